@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.20)
+# C is enabled because FindHDF5's try_compile needs it.
+project(hns VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# Bit-identical trajectories need the same float arithmetic everywhere: no FMA contraction.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+
+option(HNS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HNS_WITH_TORCH "Build the learning module (LibTorch)" ON)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(box2d REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(fmt REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(Threads REQUIRED)
+if(HNS_WITH_TORCH)
+  # Debian's libtorch-dev by default; a user's own (CUDA) build through -DTorch_DIR=...
+  find_package(Torch REQUIRED)
+endif()
+
+add_subdirectory(src)
+
+if(HNS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,265 @@
+#pragma once
+// Every tunable number of hns, with its unit, its default (the reference spec,
+// ../shared/spec/environment.md) and its allowed range, in one place.
+//
+// Works with: yaml_io.hpp (reading/writing through visit()), load_config() below.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hns/config/fields.hpp"
+
+namespace hns {
+
+struct ArenaConfig {
+  double half_size = 25.0;      // usable area is [-half_size, half_size]^2
+  double wall_thickness = 0.5;  // boundary walls centred at +-(half_size + thickness/2)
+  template <class V>
+  void visit(V& v) {
+    v.number("half_size", half_size, 5.0, 500.0, "m, half-width of the usable square");
+    v.number("wall_thickness", wall_thickness, 0.01, 10.0, "m, boundary wall thickness");
+  }
+};
+
+struct ObstacleConfig {
+  std::string placement = "grid";  // grid: 1 m cell centres (public code); uniform: continuous
+  double quadrant_min = 8.5;       // each coordinate of a quadrant obstacle, from the origin
+  double quadrant_max = 11.5;
+  double centre_extent = 1.5;  // centre obstacle coordinates in [-extent, extent]
+  bool centre_obstacle = true;
+  double wall_length = 8.0;
+  double wall_thickness = 0.3;
+  double cylinder_diameter = 6.0;
+  double l_bar_length = 6.0;
+  double l_bar_thickness = 0.6;
+  double cross_bar_length = 6.0;
+  double cross_bar_thickness = 0.26;
+  template <class V>
+  void visit(V& v) {
+    v.choice("placement", placement, {"grid", "uniform"},
+             "grid: cell centres 8.5..11.5 (public code); uniform: any value in the range");
+    v.number("quadrant_min", quadrant_min, 0.0, 100.0, "m, min |x|,|y| of a quadrant obstacle centre");
+    v.number("quadrant_max", quadrant_max, 0.0, 100.0, "m, max |x|,|y| of a quadrant obstacle centre");
+    v.number("centre_extent", centre_extent, 0.0, 100.0, "m, centre obstacle coordinates in [-e, e]");
+    v.flag("centre_obstacle", centre_obstacle, "place a fifth obstacle near the centre");
+    v.number("wall_length", wall_length, 0.1, 100.0, "m, straight wall length");
+    v.number("wall_thickness", wall_thickness, 0.01, 10.0, "m, straight wall thickness");
+    v.number("cylinder_diameter", cylinder_diameter, 0.1, 100.0, "m");
+    v.number("l_bar_length", l_bar_length, 0.1, 100.0, "m, each bar of the L");
+    v.number("l_bar_thickness", l_bar_thickness, 0.01, 10.0, "m");
+    v.number("cross_bar_length", cross_bar_length, 0.1, 100.0, "m, each bar of the +");
+    v.number("cross_bar_thickness", cross_bar_thickness, 0.01, 10.0, "m");
+  }
+};
+
+struct SpawnConfig {
+  double ring_inner = 14.5;  // spawn where ring_inner <= max(|x|,|y|) <= ring_outer
+  double ring_outer = 18.5;
+  double clear_half_size = 0.5;  // the box around a spawn point must be free of obstacles
+  double min_separation = 10.0;  // from every agent already placed
+  int max_tries = 1000;
+  template <class V>
+  void visit(V& v) {
+    v.number("ring_inner", ring_inner, 0.0, 500.0, "m, inner edge of the square spawn ring");
+    v.number("ring_outer", ring_outer, 0.0, 500.0, "m, outer edge of the square spawn ring");
+    v.number("clear_half_size", clear_half_size, 0.0, 10.0, "m, half-size of the obstacle-free box");
+    v.number("min_separation", min_separation, 0.0, 100.0, "m, distance to every placed agent");
+    v.number("max_tries", max_tries, 1, 1000000, "tries per agent before taking the last one");
+  }
+};
+
+struct AgentConfig {
+  double radius = 0.75;
+  double seeker_speed = 5.0;
+  double hider_speed = 8.0;
+  double seeker_turn_rate = 720.0;  // deg/s
+  double hider_turn_rate = 0.0;     // deg/s, 0 = turns at once
+  double capture_distance = 1.5;    // centre distance that counts as touch
+  template <class V>
+  void visit(V& v) {
+    v.number("radius", radius, 0.05, 10.0, "m, disc radius of every agent");
+    v.number("seeker_speed", seeker_speed, 0.0, 100.0, "m/s, constant");
+    v.number("hider_speed", hider_speed, 0.0, 100.0, "m/s, constant");
+    v.number("seeker_turn_rate", seeker_turn_rate, 0.0, 100000.0, "deg/s, 0 = instant");
+    v.number("hider_turn_rate", hider_turn_rate, 0.0, 100000.0, "deg/s, 0 = instant");
+    v.number("capture_distance", capture_distance, 0.0, 100.0, "m, centre distance of a capture");
+  }
+};
+
+struct TimeConfig {
+  int physics_hz = 50;
+  int decision_every = 10;  // physics steps per decision step (0.2 s)
+  double episode_seconds = 120.0;
+  template <class V>
+  void visit(V& v) {
+    v.number("physics_hz", physics_hz, 1, 10000, "Hz, physics and heuristic rate");
+    v.number("decision_every", decision_every, 1, 10000, "physics steps per decision step");
+    v.number("episode_seconds", episode_seconds, 0.1, 100000.0, "s, time limit");
+  }
+};
+
+struct SeekerConfig {
+  double detect_half_size = 16.0;  // axis-aligned detection box
+  bool occlusion = false;          // obstacles hide hiders (off in the paper)
+  double fan_half_angle = 60.0;    // deg
+  double fan_step = 10.0;          // deg between fan rays
+  double ray_range = 5.0;
+  double ray_clearance = 0.3;  // rays test the obstacles grown by this margin
+  double avoid_max = 50.0;     // deg, largest heading offset tried
+  double avoid_step = 10.0;
+  double side_ray = 10.0;       // deg, the extra rays either side of a tried heading
+  double blocked_turn = 60.0;   // deg, turn when nothing is clear
+  double last_seen_arrive = 1.0;  // forget the last-seen position within this distance
+  double wall_forget = 1.5;       // ... or when it lies this close to a boundary wall
+  double explore_inset = 4.0;     // m from the boundary, the loop followed when exploring
+  double explore_lookahead = 5.0;
+  template <class V>
+  void visit(V& v) {
+    v.number("detect_half_size", detect_half_size, 0.0, 500.0, "m, half-size of the detection box");
+    v.flag("occlusion", occlusion, "obstacles hide hiders from seekers (paper: false)");
+    v.number("fan_half_angle", fan_half_angle, 0.0, 180.0, "deg, obstacle ray fan half-angle");
+    v.number("fan_step", fan_step, 0.5, 90.0, "deg, angle between fan rays");
+    v.number("ray_range", ray_range, 0.1, 100.0, "m, obstacle ray range");
+    v.number("ray_clearance", ray_clearance, 0.0, 5.0, "m, obstacles are grown by this for rays");
+    v.number("avoid_max", avoid_max, 0.0, 180.0, "deg, largest heading offset tried");
+    v.number("avoid_step", avoid_step, 0.5, 90.0, "deg, offset step");
+    v.number("side_ray", side_ray, 0.0, 90.0, "deg, rays either side of a tried heading");
+    v.number("blocked_turn", blocked_turn, 0.0, 180.0, "deg, turn when no heading is clear");
+    v.number("last_seen_arrive", last_seen_arrive, 0.0, 100.0, "m, forget last-seen within this");
+    v.number("wall_forget", wall_forget, 0.0, 100.0, "m, forget a last-seen this close to a wall");
+    v.number("explore_inset", explore_inset, 0.0, 100.0, "m, wall-following loop inset");
+    v.number("explore_lookahead", explore_lookahead, 0.1, 100.0, "m, lookahead along the loop");
+  }
+};
+
+struct HiderConfig {
+  double sense_radius = 10.0;
+  bool occlusion = false;
+  double wall_sense = 3.0;   // walls closer than this count as blockers in the gap search
+  double wall_margin = 1.5;  // turn away from / slide along walls closer than this
+  double gap_hold = 0.6;     // s, keep a run-through-the-gap choice
+  double avoid_step = 10.0;
+  double side_ray = 10.0;
+  double ray_range = 5.0;
+  double ray_clearance = 0.3;
+  template <class V>
+  void visit(V& v) {
+    v.number("sense_radius", sense_radius, 0.0, 500.0, "m, seekers sensed within this radius");
+    v.flag("occlusion", occlusion, "obstacles hide seekers from hiders (paper: false)");
+    v.number("wall_sense", wall_sense, 0.0, 100.0, "m, walls within this are gap-search blockers");
+    v.number("wall_margin", wall_margin, 0.0, 100.0, "m, slide along walls closer than this");
+    v.number("gap_hold", gap_hold, 0.0, 100.0, "s, hold a run-through-the-gap choice");
+    v.number("avoid_step", avoid_step, 0.5, 90.0, "deg, obstacle avoidance rotation step");
+    v.number("side_ray", side_ray, 0.0, 90.0, "deg, rays either side of the heading");
+    v.number("ray_range", ray_range, 0.1, 100.0, "m, obstacle ray range");
+    v.number("ray_clearance", ray_clearance, 0.0, 5.0, "m, obstacles are grown by this for rays");
+  }
+};
+
+struct NavigatorConfig {
+  double push_out = 1.5;  // targets closer than this are pushed out to it
+  double arrive = 0.76;
+  double ray_step = 9.0;  // deg, over 360
+  double ray_range = 5.0;
+  double ray_clearance = 0.3;
+  template <class V>
+  void visit(V& v) {
+    v.number("push_out", push_out, 0.0, 100.0, "m, minimum target distance");
+    v.number("arrive", arrive, 0.0, 100.0, "m, arrival radius");
+    v.number("ray_step", ray_step, 0.5, 90.0, "deg, candidate heading step over 360");
+    v.number("ray_range", ray_range, 0.1, 100.0, "m, obstacle ray range");
+    v.number("ray_clearance", ray_clearance, 0.0, 5.0, "m, obstacles are grown by this for rays");
+  }
+};
+
+// The simulation domain: every number of environment.md.
+struct SimConfig {
+  ArenaConfig arena;
+  ObstacleConfig obstacles;
+  SpawnConfig spawn;
+  AgentConfig agents;
+  TimeConfig time;
+  SeekerConfig seeker;
+  HiderConfig hider;
+  NavigatorConfig navigator;
+  template <class V>
+  void visit(V& v) {
+    v.section("arena", arena, "arena square and boundary walls");
+    v.section("obstacles", obstacles, "the five random obstacles");
+    v.section("spawn", spawn, "spawn ring rules");
+    v.section("agents", agents, "disc agents");
+    v.section("time", time, "physics and decision rates");
+    v.section("seeker", seeker, "heuristic seeker");
+    v.section("hider", hider, "heuristic hider");
+    v.section("navigator", navigator, "waypoint navigator (policies and the human)");
+  }
+};
+
+struct CollectConfig {
+  std::string settings = "all";  // "all" = the spec's 10 settings, or "2v1,3v3"
+  int episodes = 800;            // per setting
+  int seed = 0;
+  template <class V>
+  void visit(V& v) {
+    v.text("settings", settings, "'all' (the 10 settings) or a comma list such as 2v1,3v3");
+    v.number("episodes", episodes, 1, 100000000, "episodes per setting");
+    v.number("seed", seed, 0, 2000000000, "run seed; episode seeds derive from it");
+  }
+};
+
+struct EvalConfig {
+  std::string setting = "3v3";
+  int seeds = 3;
+  int first_seed = 1000;  // evaluation seeds 1000, 1001, ... in their own seed stream
+  int episodes = 150;     // per seed
+  std::string policy = "heuristic";
+  std::string team = "";  // "2+1" for a mixed team; empty = single policy
+  template <class V>
+  void visit(V& v) {
+    v.text("setting", setting, "NvM: N seekers against M hiders");
+    v.number("seeds", seeds, 1, 1000, "number of evaluation seeds");
+    v.number("first_seed", first_seed, 0, 2000000000, "first evaluation seed");
+    v.number("episodes", episodes, 1, 100000000, "episodes per seed");
+    v.text("policy", policy, "heuristic, a run folder, or name=path,... for a mixed team");
+    v.text("team", team, "k+m split of a mixed team, empty for a single policy");
+  }
+};
+
+struct RunConfig {
+  int jobs = 0;  // worker threads for episodes; 0 = all cores
+  template <class V>
+  void visit(V& v) { v.number("jobs", jobs, 0, 1024, "worker threads, 0 = all cores"); }
+};
+
+// The whole resolved configuration of a command.
+struct Config {
+  SimConfig sim;
+  CollectConfig collect;
+  EvalConfig eval;
+  RunConfig run;
+  template <class V>
+  void visit(V& v) {
+    v.section("sim", sim, "simulation domain (environment.md)");
+    v.section("collect", collect, "hns collect");
+    v.section("eval", eval, "hns eval");
+    v.section("run", run, "execution");
+  }
+};
+
+// Defaults, then the YAML file (if any), then each "key.path=value" override.
+// Throws ConfigError naming the file or override and the key.
+Config load_config(const std::optional<std::string>& file, const std::vector<std::string>& overrides);
+
+// Applies one YAML document (text) on top of cfg; `source` names it in errors.
+void apply_yaml(Config& cfg, const std::string& yaml_text, const std::string& source);
+
+// The resolved config as commented YAML; apply_yaml(Config{}, to_yaml(c)) == c.
+std::string to_yaml(const Config& cfg);
+
+// Every field's dotted path, kind and doc.
+std::vector<FieldInfo> config_schema();
+
+// Cross-field checks (ranges that depend on each other); throws ConfigError.
+void validate(const Config& cfg, const std::string& source);
+
+}  // namespace hns

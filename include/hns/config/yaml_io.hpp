@@ -1,0 +1,107 @@
+#pragma once
+// YAML reading and writing of config structs through their visit() field lists.
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "hns/config/fields.hpp"
+
+namespace hns {
+
+// Reads the keys present in a YAML mapping into a struct; absent keys keep their
+// defaults. Unknown keys, wrong types and out-of-range values throw ConfigError
+// naming the source and the dotted key.
+class YamlReader {
+ public:
+  YamlReader(YAML::Node node, std::string prefix, std::string source);
+
+  template <class T>
+  void number(const char* key, T& value, double lo, double hi, const char* doc);
+  void flag(const char* key, bool& value, const char* doc);
+  void choice(const char* key, std::string& value, std::initializer_list<const char*> options,
+              const char* doc);
+  void text(const char* key, std::string& value, const char* doc);
+  template <class S>
+  void section(const char* key, S& sub, const char* doc);
+
+  // Throws on any key of the mapping that no field claimed.
+  void reject_unknown() const;
+
+ private:
+  std::string path(const char* key) const;
+  [[noreturn]] void fail(const char* key, const std::string& what) const;
+  YAML::Node take(const char* key);  // null node when absent
+  std::string scalar_text(const YAML::Node& n) const;
+
+  YAML::Node node_;
+  std::string prefix_;
+  std::string source_;
+  std::set<std::string> seen_;
+};
+
+// Emits a struct as a commented YAML mapping.
+class YamlWriter {
+ public:
+  explicit YamlWriter(YAML::Emitter& out) : out_(out) {}
+
+  template <class T>
+  void number(const char* key, T& value, double, double, const char* doc) {
+    out_ << YAML::Key << key << YAML::Value << value << YAML::Comment(doc);
+  }
+  void flag(const char* key, bool& value, const char* doc) {
+    out_ << YAML::Key << key << YAML::Value << value << YAML::Comment(doc);
+  }
+  void choice(const char* key, std::string& value, std::initializer_list<const char*>, const char* doc) {
+    out_ << YAML::Key << key << YAML::Value << value << YAML::Comment(doc);
+  }
+  void text(const char* key, std::string& value, const char* doc) {
+    out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << value << YAML::Comment(doc);
+  }
+  template <class S>
+  void section(const char* key, S& sub, const char* doc) {
+    out_ << YAML::Key << key << YAML::Comment(doc) << YAML::Value << YAML::BeginMap;
+    sub.visit(*this);
+    out_ << YAML::EndMap;
+  }
+
+ private:
+  YAML::Emitter& out_;
+};
+
+// ---- template definitions -------------------------------------------------
+
+template <class T>
+void YamlReader::number(const char* key, T& value, double lo, double hi, const char*) {
+  YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsScalar()) fail(key, "expected a number");
+  double parsed = 0.0;
+  try {
+    parsed = n.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected a number, got '" + scalar_text(n) + "'");
+  }
+  if (!std::isfinite(parsed)) fail(key, "expected a finite number, got '" + scalar_text(n) + "'");
+  if constexpr (std::is_integral_v<T>) {
+    if (parsed != std::floor(parsed)) fail(key, "expected an integer, got '" + scalar_text(n) + "'");
+  }
+  if (parsed < lo || parsed > hi) {
+    fail(key, "value " + scalar_text(n) + " is out of range [" + YAML::Node(lo).as<std::string>() + ", " +
+                  YAML::Node(hi).as<std::string>() + "]");
+  }
+  value = static_cast<T>(parsed);
+}
+
+template <class S>
+void YamlReader::section(const char* key, S& sub, const char*) {
+  YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsMap()) fail(key, "expected a mapping of keys");
+  YamlReader child(n, path(key), source_);
+  sub.visit(child);
+  child.reject_unknown();
+}
+
+}  // namespace hns

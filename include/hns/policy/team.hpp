@@ -1,0 +1,46 @@
+#pragma once
+// Who drives each agent of an episode, physics step by physics step.
+//
+// Every seeker has a controller slot: its own heuristic, a human, or a learned
+// policy. A human or learned policy acts by giving the seeker a waypoint (at the
+// decision rate); the navigator then drives it there, and on arrival the seeker's
+// own heuristic resumes. Hiders always run the heuristic hider.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "hns/policy/heuristic_hider.hpp"
+#include "hns/policy/heuristic_seeker.hpp"
+#include "hns/policy/navigator.hpp"
+
+namespace hns {
+
+// Stored in datasets as uint8.
+enum class ControllerKind : uint8_t { Own = 0, Human = 1, Learned = 2 };
+
+struct SeekerSlot {
+  ControllerKind kind = ControllerKind::Own;
+  std::optional<Vec2> waypoint;  // the navigator's target while not Own
+};
+
+class TeamController {
+ public:
+  explicit TeamController(const World& world);
+
+  // Desired headings of every seeker and hider for the next physics step.
+  void headings(const World& world, std::vector<double>& seekers, std::vector<double>& hiders);
+
+  // Gives seeker i a waypoint (pushed out to the navigator's minimum distance).
+  void command(const World& world, int seeker, const Vec2& target, ControllerKind kind);
+  // Hands seeker i back to its own heuristic.
+  void release(int seeker);
+
+  const std::vector<SeekerSlot>& slots() const { return slots_; }
+
+ private:
+  std::vector<HeuristicSeeker> seekers_;
+  std::vector<HeuristicHider> hiders_;
+  std::vector<SeekerSlot> slots_;
+};
+
+}  // namespace hns

@@ -1,0 +1,49 @@
+#pragma once
+// One recorded episode: the state at every decision step and who controlled
+// each seeker. Observations are a deterministic function of this history, so
+// datasets store it instead of pixels.
+//
+// Works with: Episode (hns/eval) which fills it, hns/data which stores it, and the
+// renderer which replays it.
+#include <cstdint>
+#include <vector>
+
+#include "hns/sim/map.hpp"
+#include "hns/sim/setting.hpp"
+
+namespace hns {
+
+struct EpisodeRecord {
+  uint64_t seed = 0;
+  Setting setting;
+  int index = 0;  // episode index within its run
+  bool success = false;
+  int num_steps = 0;             // T decision steps
+  double last_capture_s = -1.0;  // -1 when nothing was caught
+  std::vector<Obstacle> obstacles;
+  // Row-major arrays; t in [0, T] for poses, [0, T) for controls.
+  std::vector<float> seekers_pose;     // [T+1, S, 3] x, y, yaw
+  std::vector<float> hiders_pose;      // [T+1, H, 3]
+  std::vector<uint8_t> hiders_alive;   // [T+1, H]
+  std::vector<uint8_t> controller;     // [T, S] 0 own, 1 human, 2 learned
+  std::vector<float> waypoint;         // [T, S, 2], NaN when none
+  // Guidance sessions only.
+  int interventions = 0;
+  double human_seconds = 0.0;
+  double wall_minutes = 0.0;
+
+  int seekers() const { return setting.seekers; }
+  int hiders() const { return setting.hiders; }
+  Pose seeker_pose(int t, int s) const {
+    const float* p = &seekers_pose[(static_cast<size_t>(t) * seekers() + s) * 3];
+    return {Vec2(p[0], p[1]), p[2]};
+  }
+  Pose hider_pose(int t, int h) const {
+    const float* p = &hiders_pose[(static_cast<size_t>(t) * hiders() + h) * 3];
+    return {Vec2(p[0], p[1]), p[2]};
+  }
+  bool hider_alive(int t, int h) const { return hiders_alive[static_cast<size_t>(t) * hiders() + h] != 0; }
+  uint8_t controller_at(int t, int s) const { return controller[static_cast<size_t>(t) * seekers() + s]; }
+};
+
+}  // namespace hns

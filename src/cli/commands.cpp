@@ -1,0 +1,145 @@
+#include "commands.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "hns/config/config.hpp"
+#include "hns/data/dataset.hpp"
+#include "hns/eval/bench.hpp"
+#include "hns/eval/collect.hpp"
+#include "hns/eval/evaluate.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hns::cli {
+
+namespace {
+
+constexpr int kBadInput = 2;
+
+int fail(const std::string& message, int status = kBadInput) {
+  std::cerr << "hns: error: " << message << "\n";
+  return status;
+}
+
+// Flags are overrides of config keys, applied after the file and before trailing ones.
+Config resolve(const CommonOptions& common, std::vector<std::string> flag_overrides) {
+  if (common.jobs >= 0) flag_overrides.push_back("run.jobs=" + std::to_string(common.jobs));
+  flag_overrides.insert(flag_overrides.end(), common.overrides.begin(), common.overrides.end());
+  return load_config(common.config, flag_overrides);
+}
+
+// Fails before any work if the output's folder cannot be made or written.
+void check_writable(const std::string& out) {
+  const fs::path parent = fs::absolute(out).parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec || !fs::is_directory(parent)) throw DatasetError(out + ": cannot create folder " + parent.string());
+  const fs::path probe = parent / (".hns-write-test-" + std::to_string(::getpid()));
+  std::ofstream test(probe);
+  if (!test) throw DatasetError(out + ": folder " + parent.string() + " is not writable");
+  test.close();
+  fs::remove(probe, ec);
+  if (fs::is_directory(out)) throw DatasetError(out + ": is a folder, expected a file path");
+}
+
+// Writes text to path via a temporary file and a rename: never half-written.
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << text;
+    if (!f) throw DatasetError(path + ": cannot write");
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace
+
+int run_collect(const CollectOptions& o) {
+  try {
+    std::vector<std::string> flags;
+    if (o.setting && o.settings) return fail("give --setting or --settings, not both");
+    if (o.setting) flags.push_back("collect.settings=" + *o.setting);
+    if (o.settings) flags.push_back("collect.settings=" + *o.settings);
+    if (o.episodes) flags.push_back("collect.episodes=" + std::to_string(*o.episodes));
+    if (o.seed) flags.push_back("collect.seed=" + std::to_string(*o.seed));
+    const Config cfg = resolve(o.common, flags);
+    try {
+      parse_settings(cfg.collect.settings);
+    } catch (const std::invalid_argument& e) {
+      return fail(std::string("collect.settings: ") + e.what());
+    }
+    check_writable(o.out);
+    const CollectSummary s = collect(cfg, o.out, o.resume);
+    write_atomically(o.out + ".config.yaml", to_yaml(cfg));
+    std::cout << "collect: wrote " << s.written << " episodes (" << s.skipped << " kept from before), "
+              << s.successes << " successful, to " << o.out << "\n";
+    return 0;
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  } catch (const DatasetError& e) {
+    return fail(e.what());
+  }
+}
+
+int run_eval(const EvalOptions& o) {
+  try {
+    std::vector<std::string> flags;
+    if (o.setting) flags.push_back("eval.setting=" + *o.setting);
+    if (o.seeds) flags.push_back("eval.seeds=" + std::to_string(*o.seeds));
+    if (o.first_seed) flags.push_back("eval.first_seed=" + std::to_string(*o.first_seed));
+    if (o.episodes) flags.push_back("eval.episodes=" + std::to_string(*o.episodes));
+    if (o.policy) flags.push_back("eval.policy=" + *o.policy);
+    if (o.team) flags.push_back("eval.team=" + *o.team);
+    const Config cfg = resolve(o.common, flags);
+    try {
+      parse_setting(cfg.eval.setting);
+    } catch (const std::invalid_argument& e) {
+      return fail(std::string("eval.setting: ") + e.what());
+    }
+    if (cfg.eval.policy != "heuristic")
+      return fail("eval.policy: '" + cfg.eval.policy + "' is not available in this build (use heuristic)");
+    if (o.out) check_writable(*o.out);
+    const EvalResult result = evaluate(cfg, nullptr, cfg.eval.policy);
+    std::cout << format_table({result});
+    if (o.out) write_atomically(*o.out, to_json(result, to_yaml(cfg)));
+    return 0;
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  } catch (const DatasetError& e) {
+    return fail(e.what());
+  }
+}
+
+int run_bench_sim(const BenchSimOptions& o) {
+  try {
+    const Config cfg = resolve(o.common, {});
+    if (o.episodes <= 0) return fail("--episodes must be positive");
+    try {
+      parse_setting(o.setting);
+    } catch (const std::invalid_argument& e) {
+      return fail(std::string("--setting: ") + e.what());
+    }
+    const SimBenchResult r = bench_sim(cfg.sim, o.setting, static_cast<int>(o.episodes), static_cast<int>(o.seed));
+    std::printf("bench sim: setting %s, %ld episodes, 1 thread\n", o.setting.c_str(), o.episodes);
+    std::printf("physics_steps=%ld\nwall_seconds=%.3f\nsimulated_seconds=%.1f\n", r.physics_steps, r.wall_seconds,
+                r.simulated_seconds);
+    std::printf("steps_per_s=%.0f\nrealtime_factor=%.1f\n", r.steps_per_second(), r.realtime_factor());
+    return 0;
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  }
+}
+
+int run_config(const CommonOptions& o) {
+  try {
+    std::cout << to_yaml(resolve(o, {}));
+    return 0;
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  }
+}
+
+}  // namespace hns::cli

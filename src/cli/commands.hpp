@@ -1,0 +1,43 @@
+#pragma once
+// The subcommands of `hns`. Each returns the process exit status.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hns::cli {
+
+// Options every command shares: --config FILE and trailing key.path=value overrides.
+struct CommonOptions {
+  std::optional<std::string> config;
+  std::vector<std::string> overrides;
+  int jobs = -1;  // -1: keep the config's run.jobs
+};
+
+struct CollectOptions {
+  CommonOptions common;
+  std::optional<std::string> setting, settings;
+  std::optional<long> episodes, seed;
+  std::string out;
+  bool resume = false;
+};
+
+struct EvalOptions {
+  CommonOptions common;
+  std::optional<std::string> setting, policy, team;
+  std::optional<long> seeds, episodes, first_seed;
+  std::optional<std::string> out;
+};
+
+struct BenchSimOptions {
+  CommonOptions common;
+  std::string setting = "3v3";
+  long episodes = 20;
+  long seed = 0;
+};
+
+int run_collect(const CollectOptions& o);
+int run_eval(const EvalOptions& o);
+int run_bench_sim(const BenchSimOptions& o);
+int run_config(const CommonOptions& o);
+
+}  // namespace hns::cli

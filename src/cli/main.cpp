@@ -1,0 +1,75 @@
+// hns: the single executable. Parses flags and dispatches to a subcommand.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "commands.hpp"
+
+using namespace hns::cli;
+
+namespace {
+
+void add_common(CLI::App* cmd, CommonOptions& c) {
+  cmd->add_option("--config", c.config, "YAML experiment config");
+  cmd->add_option("--jobs", c.jobs, "worker threads (0 = all cores)");
+  cmd->add_option("overrides", c.overrides, "trailing key.path=value overrides");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hns: multi-robot hide-and-seek from single-human guidance"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "hns 0.1.0");
+
+  CollectOptions collect;
+  auto* c = app.add_subcommand("collect", "collect heuristic-team episodes into an hns dataset");
+  add_common(c, collect.common);
+  c->add_option("--setting", collect.setting, "one setting, e.g. 3v3");
+  c->add_option("--settings", collect.settings, "comma list (2v1,3v3) or 'all' (the 10 settings)");
+  c->add_option("--episodes", collect.episodes, "episodes per setting");
+  c->add_option("--seed", collect.seed, "run seed");
+  c->add_option("--out", collect.out, "output .h5")->required();
+  c->add_flag("--resume", collect.resume, "complete an interrupted dataset");
+
+  EvalOptions eval;
+  auto* e = app.add_subcommand("eval", "success rates over evaluation seeds");
+  add_common(e, eval.common);
+  e->add_option("--setting", eval.setting, "NvM");
+  e->add_option("--seeds", eval.seeds, "number of seeds");
+  e->add_option("--first-seed", eval.first_seed, "first evaluation seed");
+  e->add_option("--episodes", eval.episodes, "episodes per seed");
+  e->add_option("--policy", eval.policy, "heuristic");
+  e->add_option("--team", eval.team, "k+m split of a mixed team");
+  e->add_option("--out", eval.out, "output .json");
+
+  auto* bench = app.add_subcommand("bench", "benchmarks that print their figures");
+  bench->require_subcommand(1);
+  BenchSimOptions bench_sim;
+  auto* bs = bench->add_subcommand("sim", "physics steps/s and real-time factor on one core");
+  add_common(bs, bench_sim.common);
+  bs->add_option("--setting", bench_sim.setting, "NvM");
+  bs->add_option("--episodes", bench_sim.episodes, "episodes to run");
+  bs->add_option("--seed", bench_sim.seed, "bench seed");
+
+  CommonOptions config;
+  auto* cf = app.add_subcommand("config", "print the resolved config as YAML");
+  add_common(cf, config);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "hns: error: %s (see hns --help)\n", e.what());
+    return 2;
+  }
+  if (c->parsed()) return run_collect(collect);
+  if (e->parsed()) return run_eval(eval);
+  if (bs->parsed()) return run_bench_sim(bench_sim);
+  if (cf->parsed()) return run_config(config);
+  return 2;
+}

@@ -1,0 +1,107 @@
+#include "hns/config/config.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "hns/config/yaml_io.hpp"
+
+namespace hns {
+
+namespace {
+
+// Reads the whole file or throws a one-line ConfigError.
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open config file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+// "a.b.c=value" -> {a: {b: {c: value}}}, the value parsed as YAML so types work.
+YAML::Node override_node(const std::string& item) {
+  const auto eq = item.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("override '" + item + "': expected key.path=value");
+  const std::string key = item.substr(0, eq);
+  const std::string value = item.substr(eq + 1);
+  YAML::Node leaf;
+  try {
+    leaf = YAML::Load(value.empty() ? "\"\"" : value);
+  } catch (const YAML::Exception&) {
+    leaf = YAML::Node(value);
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw ConfigError("override '" + item + "': empty key segment");
+    parts.push_back(part);
+  }
+  YAML::Node node = leaf;
+  for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
+    YAML::Node parent(YAML::NodeType::Map);
+    parent[*it] = node;
+    node = parent;
+  }
+  return node;
+}
+
+void apply_node(Config& cfg, const YAML::Node& root, const std::string& source) {
+  if (root.IsNull() || !root.IsDefined()) return;
+  if (!root.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
+  YamlReader reader(root, "", source);
+  cfg.visit(reader);
+  reader.reject_unknown();
+}
+
+}  // namespace
+
+void apply_yaml(Config& cfg, const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  apply_node(cfg, root, source);
+}
+
+Config load_config(const std::optional<std::string>& file, const std::vector<std::string>& overrides) {
+  Config cfg;
+  if (file) apply_yaml(cfg, read_text_file(*file), *file);
+  for (const auto& item : overrides) apply_node(cfg, override_node(item), "override '" + item + "'");
+  validate(cfg, file ? *file : std::string("config"));
+  return cfg;
+}
+
+std::string to_yaml(const Config& cfg) {
+  Config copy = cfg;
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap;
+  YamlWriter writer(out);
+  copy.visit(writer);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+std::vector<FieldInfo> config_schema() {
+  Config cfg;
+  FieldCollector collector;
+  cfg.visit(collector);
+  return collector.fields;
+}
+
+void validate(const Config& cfg, const std::string& source) {
+  const auto& s = cfg.sim;
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw ConfigError(source + ": key '" + key + "': " + what);
+  };
+  if (s.obstacles.quadrant_min > s.obstacles.quadrant_max)
+    fail("sim.obstacles.quadrant_min", "must not exceed sim.obstacles.quadrant_max");
+  if (s.spawn.ring_inner > s.spawn.ring_outer) fail("sim.spawn.ring_inner", "must not exceed sim.spawn.ring_outer");
+  if (s.spawn.ring_outer + s.agents.radius > s.arena.half_size)
+    fail("sim.spawn.ring_outer", "spawn ring reaches outside the arena");
+}
+
+}  // namespace hns

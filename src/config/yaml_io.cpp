@@ -1,0 +1,70 @@
+#include "hns/config/yaml_io.hpp"
+
+namespace hns {
+
+YamlReader::YamlReader(YAML::Node node, std::string prefix, std::string source)
+    : node_(std::move(node)), prefix_(std::move(prefix)), source_(std::move(source)) {}
+
+std::string YamlReader::path(const char* key) const {
+  return prefix_.empty() ? std::string(key) : prefix_ + "." + key;
+}
+
+void YamlReader::fail(const char* key, const std::string& what) const {
+  throw ConfigError(source_ + ": key '" + path(key) + "': " + what);
+}
+
+YAML::Node YamlReader::take(const char* key) {
+  seen_.insert(key);
+  if (!node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  YAML::Node n = node_[key];
+  if (!n.IsDefined() || n.IsNull()) return YAML::Node(YAML::NodeType::Undefined);
+  return n;
+}
+
+std::string YamlReader::scalar_text(const YAML::Node& n) const {
+  return n.IsScalar() ? n.Scalar() : std::string("<") + (n.IsMap() ? "mapping" : "sequence") + ">";
+}
+
+void YamlReader::flag(const char* key, bool& value, const char*) {
+  YAML::Node n = take(key);
+  if (!n) return;
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+    value = n.as<bool>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected true or false, got '" + scalar_text(n) + "'");
+  }
+}
+
+void YamlReader::choice(const char* key, std::string& value, std::initializer_list<const char*> options,
+                        const char*) {
+  YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsScalar()) fail(key, "expected one of its choices");
+  std::string listed;
+  for (const char* option : options) {
+    if (n.Scalar() == option) {
+      value = option;
+      return;
+    }
+    listed += (listed.empty() ? "" : ", ") + std::string(option);
+  }
+  fail(key, "'" + n.Scalar() + "' is not one of: " + listed);
+}
+
+void YamlReader::text(const char* key, std::string& value, const char*) {
+  YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsScalar()) fail(key, "expected a string");
+  value = n.Scalar();
+}
+
+void YamlReader::reject_unknown() const {
+  if (!node_ || !node_.IsMap()) return;
+  for (const auto& item : node_) {
+    const std::string key = item.first.as<std::string>();
+    if (!seen_.count(key)) throw ConfigError(source_ + ": unknown key '" + path(key.c_str()) + "'");
+  }
+}
+
+}  // namespace hns

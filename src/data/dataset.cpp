@@ -1,0 +1,287 @@
+#include "hns/data/dataset.hpp"
+
+#include <H5Cpp.h>
+#include <hdf5.h>
+
+#include <cstdio>
+#include <filesystem>
+
+namespace hns {
+
+namespace {
+
+// HDF5 stores creation times in object headers by default; turning that off makes
+// equal datasets byte-identical files.
+H5::Group create_group(const H5::CommonFG& parent, hid_t parent_id, const std::string& name) {
+  (void)parent;
+  const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(gcpl, false);
+  const hid_t id = H5Gcreate2(parent_id, name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  if (id < 0) throw H5::GroupIException("create_group", "cannot create group " + name);
+  H5::Group group(id);
+  H5Gclose(id);  // H5::Group(id) took its own reference
+  return group;
+}
+
+H5::DSetCreatPropList dataset_plist() {
+  H5::DSetCreatPropList plist;
+  H5Pset_obj_track_times(plist.getId(), false);
+  return plist;
+}
+
+H5::StrType string_type() { return H5::StrType(H5::PredType::C_S1, H5T_VARIABLE); }
+
+template <class T>
+H5::PredType pred_type();
+template <>
+H5::PredType pred_type<float>() { return H5::PredType::NATIVE_FLOAT; }
+template <>
+H5::PredType pred_type<uint8_t>() { return H5::PredType::NATIVE_UINT8; }
+template <>
+H5::PredType pred_type<int64_t>() { return H5::PredType::NATIVE_INT64; }
+template <>
+H5::PredType pred_type<uint64_t>() { return H5::PredType::NATIVE_UINT64; }
+template <>
+H5::PredType pred_type<double>() { return H5::PredType::NATIVE_DOUBLE; }
+
+void write_string_attr(H5::H5Object& obj, const char* name, const std::string& value) {
+  H5::Attribute attr = obj.createAttribute(name, string_type(), H5::DataSpace(H5S_SCALAR));
+  const char* c = value.c_str();
+  attr.write(string_type(), &c);
+}
+
+std::string read_string_attr(const H5::H5Object& obj, const char* name) {
+  H5::Attribute attr = obj.openAttribute(name);
+  std::string value;
+  attr.read(attr.getStrType(), value);
+  return value;
+}
+
+template <class T>
+void write_attr(H5::H5Object& obj, const char* name, T value) {
+  H5::Attribute attr = obj.createAttribute(name, pred_type<T>(), H5::DataSpace(H5S_SCALAR));
+  attr.write(pred_type<T>(), &value);
+}
+
+template <class T>
+T read_attr(const H5::H5Object& obj, const char* name) {
+  T value{};
+  obj.openAttribute(name).read(pred_type<T>(), &value);
+  return value;
+}
+
+template <class T>
+void write_array(H5::Group& group, const char* name, const std::vector<T>& data, std::vector<hsize_t> dims) {
+  H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
+  H5::DataSet ds = group.createDataSet(name, pred_type<T>(), space, dataset_plist());
+  if (!data.empty()) ds.write(data.data(), pred_type<T>());
+}
+
+template <class T>
+std::vector<T> read_array(const H5::Group& group, const char* name, size_t expected) {
+  H5::DataSet ds = group.openDataSet(name);
+  const hssize_t n = ds.getSpace().getSimpleExtentNpoints();
+  if (static_cast<size_t>(n) != expected)
+    throw DatasetError(std::string("dataset '") + name + "' has " + std::to_string(n) + " values, expected " +
+                       std::to_string(expected));
+  std::vector<T> data(expected);
+  if (expected) ds.read(data.data(), pred_type<T>());
+  return data;
+}
+
+bool is_complete(const H5::Group& group) { return group.attrExists("complete"); }
+
+std::vector<std::string> group_names(const H5::Group& group) {
+  std::vector<std::string> names;
+  for (hsize_t i = 0; i < group.getNumObjs(); ++i) names.push_back(group.getObjnameByIdx(i));
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// Opens a file as an hns dataset or throws a one-line DatasetError.
+H5::H5File open_dataset(const std::string& path, unsigned flags) {
+  if (!std::filesystem::exists(path)) throw DatasetError(path + ": no such file");
+  H5::H5File file;
+  try {
+    if (!H5::H5File::isHdf5(path)) throw DatasetError(path + ": not an HDF5 file");
+    file.openFile(path, flags);
+  } catch (const H5::Exception&) {
+    throw DatasetError(path + ": cannot open as HDF5 (corrupt or locked)");
+  }
+  try {
+    if (!file.attrExists("format") || read_string_attr(file, "format") != kDatasetFormat)
+      throw DatasetError(path + ": not an hns dataset (no format = \"hns-dataset\" attribute)");
+    const auto version = read_attr<int64_t>(file, "format_version");
+    if (version != kDatasetVersion)
+      throw DatasetError(path + ": dataset format version " + std::to_string(version) + ", this build reads " +
+                         std::to_string(kDatasetVersion));
+  } catch (const H5::Exception&) {
+    throw DatasetError(path + ": unreadable hns dataset header");
+  }
+  return file;
+}
+
+}  // namespace
+
+std::string episode_name(const Setting& setting, int index) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s_%06d", setting.name().c_str(), index);
+  return buf;
+}
+
+// ---- writer ----------------------------------------------------------------
+
+struct DatasetWriter::Impl {
+  std::string path;
+  H5::H5File file;
+  H5::Group episodes;
+  int complete = 0;
+};
+
+DatasetWriter::DatasetWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+DatasetWriter::DatasetWriter(DatasetWriter&&) noexcept = default;
+DatasetWriter::~DatasetWriter() {
+  if (impl_) close();
+}
+
+DatasetWriter DatasetWriter::create(const std::string& path, const std::string& config_yaml) {
+  H5::Exception::dontPrint();
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  try {
+    impl->file = H5::H5File(path, H5F_ACC_TRUNC);
+    write_string_attr(impl->file, "format", kDatasetFormat);
+    write_attr<int64_t>(impl->file, "format_version", kDatasetVersion);
+    write_string_attr(impl->file, "config", config_yaml);
+    impl->episodes = create_group(impl->file, impl->file.getId(), "episodes");
+    impl->file.flush(H5F_SCOPE_GLOBAL);
+  } catch (const H5::Exception&) {
+    throw DatasetError(path + ": cannot create the output file (check the folder exists and is writable)");
+  }
+  return DatasetWriter(std::move(impl));
+}
+
+DatasetWriter DatasetWriter::resume(const std::string& path, const std::string& config_yaml) {
+  H5::Exception::dontPrint();
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->file = open_dataset(path, H5F_ACC_RDWR);
+  if (read_string_attr(impl->file, "config") != config_yaml)
+    throw DatasetError(path + ": made with another config; --resume needs the same config and flags");
+  impl->episodes = impl->file.openGroup("episodes");
+  // Drop the episode an interrupted run was writing.
+  for (const std::string& name : group_names(impl->episodes)) {
+    if (is_complete(impl->episodes.openGroup(name)))
+      ++impl->complete;
+    else
+      impl->episodes.unlink(name);
+  }
+  impl->file.flush(H5F_SCOPE_GLOBAL);
+  return DatasetWriter(std::move(impl));
+}
+
+bool DatasetWriter::has(const std::string& name) const { return impl_->episodes.nameExists(name); }
+int DatasetWriter::complete_count() const { return impl_->complete; }
+
+void DatasetWriter::write(const EpisodeRecord& r) {
+  const hsize_t T = r.num_steps, S = r.seekers(), H = r.hiders();
+  H5::Group g = create_group(impl_->episodes, impl_->episodes.getId(), episode_name(r.setting, r.index));
+  write_array(g, "seekers_pose", r.seekers_pose, {T + 1, S, 3});
+  write_array(g, "hiders_pose", r.hiders_pose, {T + 1, H, 3});
+  write_array(g, "hiders_alive", r.hiders_alive, {T + 1, H});
+  write_array(g, "controller", r.controller, {T, S});
+  write_array(g, "waypoint", r.waypoint, {T, S, 2});
+  std::vector<double> obstacles;
+  for (const Obstacle& o : r.obstacles)
+    for (double v : {double(o.type), o.position.x(), o.position.y(), o.yaw}) obstacles.push_back(v);
+  write_array(g, "obstacles", obstacles, {r.obstacles.size(), 4});
+  write_attr<uint64_t>(g, "seed", r.seed);
+  write_string_attr(g, "setting", r.setting.name());
+  write_attr<int64_t>(g, "index", r.index);
+  write_attr<int64_t>(g, "num_seekers", r.seekers());
+  write_attr<int64_t>(g, "num_hiders", r.hiders());
+  write_attr<uint8_t>(g, "success", r.success ? 1 : 0);
+  write_attr<int64_t>(g, "num_steps", r.num_steps);
+  write_attr<double>(g, "last_capture_s", r.last_capture_s);
+  write_attr<int64_t>(g, "interventions", r.interventions);
+  write_attr<double>(g, "human_seconds", r.human_seconds);
+  write_attr<double>(g, "wall_minutes", r.wall_minutes);
+  // Written last: marks the episode as whole.
+  write_attr<uint8_t>(g, "complete", 1);
+  g.close();
+  impl_->file.flush(H5F_SCOPE_GLOBAL);
+  ++impl_->complete;
+}
+
+void DatasetWriter::close() {
+  if (!impl_) return;
+  impl_->episodes.close();
+  impl_->file.close();
+  impl_.reset();
+}
+
+// ---- reader ----------------------------------------------------------------
+
+struct DatasetReader::Impl {
+  std::string path;
+  H5::H5File file;
+  H5::Group episodes;
+  std::string config;
+  std::vector<std::string> names;
+};
+
+DatasetReader::DatasetReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  H5::Exception::dontPrint();
+  impl_->path = path;
+  impl_->file = open_dataset(path, H5F_ACC_RDONLY);
+  try {
+    impl_->config = read_string_attr(impl_->file, "config");
+    impl_->episodes = impl_->file.openGroup("episodes");
+    for (const std::string& name : group_names(impl_->episodes))
+      if (is_complete(impl_->episodes.openGroup(name))) impl_->names.push_back(name);
+  } catch (const H5::Exception&) {
+    throw DatasetError(path + ": corrupt hns dataset (cannot list episodes)");
+  }
+}
+
+DatasetReader::~DatasetReader() = default;
+DatasetReader::DatasetReader(DatasetReader&&) noexcept = default;
+
+const std::string& DatasetReader::config_yaml() const { return impl_->config; }
+const std::vector<std::string>& DatasetReader::episodes() const { return impl_->names; }
+
+EpisodeRecord DatasetReader::read(const std::string& name) const {
+  EpisodeRecord r;
+  try {
+    H5::Group g = impl_->episodes.openGroup(name);
+    r.seed = read_attr<uint64_t>(g, "seed");
+    r.setting = parse_setting(read_string_attr(g, "setting"));
+    r.index = static_cast<int>(read_attr<int64_t>(g, "index"));
+    r.success = read_attr<uint8_t>(g, "success") != 0;
+    r.num_steps = static_cast<int>(read_attr<int64_t>(g, "num_steps"));
+    r.last_capture_s = read_attr<double>(g, "last_capture_s");
+    r.interventions = static_cast<int>(read_attr<int64_t>(g, "interventions"));
+    r.human_seconds = read_attr<double>(g, "human_seconds");
+    r.wall_minutes = read_attr<double>(g, "wall_minutes");
+    const size_t T = r.num_steps, S = r.seekers(), H = r.hiders();
+    r.seekers_pose = read_array<float>(g, "seekers_pose", (T + 1) * S * 3);
+    r.hiders_pose = read_array<float>(g, "hiders_pose", (T + 1) * H * 3);
+    r.hiders_alive = read_array<uint8_t>(g, "hiders_alive", (T + 1) * H);
+    r.controller = read_array<uint8_t>(g, "controller", T * S);
+    r.waypoint = read_array<float>(g, "waypoint", T * S * 2);
+    H5::DataSet obs = g.openDataSet("obstacles");
+    const auto count = static_cast<size_t>(obs.getSpace().getSimpleExtentNpoints()) / 4;
+    const auto values = read_array<double>(g, "obstacles", count * 4);
+    for (size_t k = 0; k < count; ++k)
+      r.obstacles.push_back({static_cast<ObstacleType>(int(values[4 * k])), Vec2(values[4 * k + 1], values[4 * k + 2]),
+                             values[4 * k + 3]});
+  } catch (const H5::Exception&) {
+    throw DatasetError(impl_->path + ": episode '" + name + "' is missing or corrupt");
+  } catch (const std::invalid_argument& e) {
+    throw DatasetError(impl_->path + ": episode '" + name + "': " + e.what());
+  }
+  return r;
+}
+
+}  // namespace hns

@@ -1,0 +1,23 @@
+#include "hns/eval/bench.hpp"
+
+#include <chrono>
+
+#include "hns/eval/episode.hpp"
+
+namespace hns {
+
+SimBenchResult bench_sim(const SimConfig& cfg, const std::string& setting_name, int episodes, int seed) {
+  const Setting setting = parse_setting(setting_name);
+  SimBenchResult result;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < episodes; ++i) {
+    Episode episode(cfg, setting, episode_seed(SeedPurpose::Bench, seed, i), i);
+    while (!episode.done()) episode.step();
+    result.physics_steps += episode.world().physics_steps();
+    result.simulated_seconds += episode.world().time();
+  }
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace hns

@@ -1,0 +1,43 @@
+#include "hns/eval/collect.hpp"
+
+#include "hns/data/dataset.hpp"
+#include "hns/eval/episode.hpp"
+#include "hns/util/parallel.hpp"
+#include "hns/util/progress.hpp"
+
+namespace hns {
+
+CollectSummary collect(const Config& cfg, const std::string& out, bool resume) {
+  const std::vector<Setting> settings = parse_settings(cfg.collect.settings);
+  const std::string config_yaml = to_yaml(cfg);
+  DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
+  CollectSummary summary;
+  Progress progress("collect", static_cast<long>(settings.size()) * cfg.collect.episodes);
+  for (const Setting& setting : settings) {
+    // The episodes this call still has to make.
+    std::vector<int> todo;
+    for (int i = 0; i < cfg.collect.episodes; ++i) {
+      if (writer.has(episode_name(setting, i))) {
+        ++summary.skipped;
+        progress.tick();
+      } else {
+        todo.push_back(i);
+      }
+    }
+    const uint64_t run_seed = setting_run_seed(cfg.collect.seed, setting);
+    parallel_ordered<EpisodeRecord>(
+        todo, cfg.run.jobs,
+        [&](int i) { return run_heuristic_episode(cfg.sim, setting, episode_seed(SeedPurpose::Collect, run_seed, i), i); },
+        [&](int, EpisodeRecord& record) {
+          writer.write(record);
+          ++summary.written;
+          summary.successes += record.success ? 1 : 0;
+          progress.tick();
+        });
+  }
+  progress.finish();
+  writer.close();
+  return summary;
+}
+
+}  // namespace hns

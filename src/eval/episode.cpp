@@ -1,0 +1,69 @@
+#include "hns/eval/episode.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace hns {
+
+Episode::Episode(const SimConfig& cfg, Setting setting, uint64_t seed, int index)
+    : world_(std::make_unique<World>(cfg, setting, seed)), team_(std::make_unique<TeamController>(*world_)) {
+  record_.seed = seed;
+  record_.setting = setting;
+  record_.index = index;
+  record_.obstacles = world_->map().obstacles;
+}
+
+Episode::Episode(const SimConfig& cfg, MapLayout map, const std::vector<Pose>& seekers, const std::vector<Pose>& hiders)
+    : world_(std::make_unique<World>(cfg, map, seekers, hiders)), team_(std::make_unique<TeamController>(*world_)) {
+  record_.setting = {static_cast<int>(seekers.size()), static_cast<int>(hiders.size())};
+  record_.obstacles = map.obstacles;
+}
+
+void Episode::record_state() {
+  for (const Agent& a : world_->seekers())
+    for (double v : {a.pose.position.x(), a.pose.position.y(), a.pose.yaw}) record_.seekers_pose.push_back(float(v));
+  for (const Agent& a : world_->hiders()) {
+    for (double v : {a.pose.position.x(), a.pose.position.y(), a.pose.yaw}) record_.hiders_pose.push_back(float(v));
+    record_.hiders_alive.push_back(a.alive ? 1 : 0);
+  }
+}
+
+void Episode::begin_decision_step() {
+  if (state_recorded_) return;
+  record_state();
+  state_recorded_ = true;
+}
+
+void Episode::run_decision_step() {
+  if (done()) return;
+  begin_decision_step();
+  constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
+  for (const SeekerSlot& slot : team_->slots()) {
+    record_.controller.push_back(static_cast<uint8_t>(slot.kind));
+    record_.waypoint.push_back(slot.waypoint ? float(slot.waypoint->x()) : kNone);
+    record_.waypoint.push_back(slot.waypoint ? float(slot.waypoint->y()) : kNone);
+  }
+  const int every = world_->config().time.decision_every;
+  for (int k = 0; k < every && !world_->done(); ++k) {
+    team_->headings(*world_, seeker_headings_, hider_headings_);
+    world_->step(seeker_headings_, hider_headings_);
+  }
+  ++decision_step_;
+  state_recorded_ = false;
+}
+
+EpisodeRecord Episode::finish() {
+  record_state();
+  record_.num_steps = decision_step_;
+  record_.success = world_->all_caught();
+  record_.last_capture_s = world_->last_capture_time();
+  return std::move(record_);
+}
+
+EpisodeRecord run_heuristic_episode(const SimConfig& cfg, Setting setting, uint64_t seed, int index) {
+  Episode episode(cfg, setting, seed, index);
+  while (!episode.done()) episode.step();
+  return episode.finish();
+}
+
+}  // namespace hns

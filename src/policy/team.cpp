@@ -1,0 +1,39 @@
+#include "hns/policy/team.hpp"
+
+namespace hns {
+
+TeamController::TeamController(const World& world) {
+  for (int i = 0; i < static_cast<int>(world.seekers().size()); ++i)
+    seekers_.emplace_back(i, derive_seed(world.seed(), 100 + i));
+  for (int i = 0; i < static_cast<int>(world.hiders().size()); ++i) hiders_.emplace_back(i);
+  slots_.assign(world.seekers().size(), {});
+}
+
+void TeamController::headings(const World& world, std::vector<double>& seekers, std::vector<double>& hiders) {
+  const auto& nav = world.config().navigator;
+  seekers.resize(seekers_.size());
+  hiders.resize(hiders_.size());
+  for (size_t i = 0; i < seekers_.size(); ++i) {
+    // The heuristic runs every step so its memory stays current while a waypoint drives.
+    seekers[i] = seekers_[i].heading(world);
+    SeekerSlot& slot = slots_[i];
+    if (!slot.waypoint) continue;
+    const Vec2& p = world.seekers()[i].pose.position;
+    if (navigator_arrived(p, *slot.waypoint, nav)) {
+      release(static_cast<int>(i));
+      continue;
+    }
+    seekers[i] = navigator_heading(world.scene(), p, *slot.waypoint, nav);
+  }
+  for (size_t i = 0; i < hiders_.size(); ++i) hiders[i] = hiders_[i].heading(world);
+}
+
+void TeamController::command(const World& world, int seeker, const Vec2& target, ControllerKind kind) {
+  const Pose& pose = world.seekers()[seeker].pose;
+  slots_[seeker].waypoint = push_out_target(pose.position, pose.yaw, target, world.config().navigator);
+  slots_[seeker].kind = kind;
+}
+
+void TeamController::release(int seeker) { slots_[seeker] = SeekerSlot{}; }
+
+}  // namespace hns

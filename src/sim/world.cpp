@@ -1,0 +1,223 @@
+#include "hns/sim/world.hpp"
+
+#include <box2d/box2d.h>
+
+#include <cmath>
+#include <cstring>
+
+namespace hns {
+
+namespace {
+
+// Collision categories: hiders pass through hiders and seekers (a seeker touching
+// a hider is a capture, decided by distance, not a bounce).
+constexpr uint16_t kWallBit = 0x1, kObstacleBit = 0x2, kSeekerBit = 0x4, kHiderBit = 0x8;
+
+b2Vec2 to_b2(const Vec2& v) { return b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y())); }
+
+void add_box(b2Body* body, const Vec2& centre_local, const Vec2& half, double angle, uint16_t category) {
+  b2PolygonShape shape;
+  shape.SetAsBox(static_cast<float>(half.x()), static_cast<float>(half.y()), to_b2(centre_local),
+                 static_cast<float>(angle));
+  b2FixtureDef fixture;
+  fixture.shape = &shape;
+  fixture.filter.categoryBits = category;
+  fixture.filter.maskBits = kSeekerBit | kHiderBit;
+  body->CreateFixture(&fixture);
+}
+
+// Turns `from` toward `to` by at most max_turn (rad); max_turn <= 0 turns at once.
+double turn_toward(double from, double to, double max_turn) {
+  const double delta = wrap_angle(to - from);
+  if (max_turn <= 0 || std::abs(delta) <= max_turn) return wrap_angle(to);
+  return wrap_angle(from + (delta > 0 ? max_turn : -max_turn));
+}
+
+std::vector<Agent> agents_at(const std::vector<Pose>& poses) {
+  std::vector<Agent> agents;
+  for (const Pose& p : poses) agents.push_back({p, true, -1.0});
+  return agents;
+}
+
+}  // namespace
+
+World::World(const SimConfig& cfg, Setting setting, uint64_t episode_seed) : cfg_(cfg), seed_(episode_seed) {
+  Rng map_rng(derive_seed(episode_seed, 1));
+  map_ = generate_map(cfg, map_rng);
+  Rng spawn_rng(derive_seed(episode_seed, 2));
+  const auto spawns = generate_spawns(cfg, map_.scene, setting.seekers + setting.hiders, spawn_rng);
+  seekers_ = agents_at({spawns.begin(), spawns.begin() + setting.seekers});
+  hiders_ = agents_at({spawns.begin() + setting.seekers, spawns.end()});
+  build_bodies();
+}
+
+World::World(const SimConfig& cfg, MapLayout map, const std::vector<Pose>& seekers, const std::vector<Pose>& hiders)
+    : cfg_(cfg), map_(std::move(map)), seekers_(agents_at(seekers)), hiders_(agents_at(hiders)) {
+  build_bodies();
+}
+
+World::~World() = default;
+
+void World::build_bodies() {
+  dt_ = 1.0 / cfg_.time.physics_hz;
+  max_steps_ = static_cast<int>(std::llround(cfg_.time.episode_seconds * cfg_.time.physics_hz));
+  seeker_contacts_.assign(seekers_.size(), {});
+  hider_contacts_.assign(hiders_.size(), {});
+  physics_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
+
+  // Boundary walls: four static boxes centred at +-(half + thickness/2).
+  b2BodyDef static_def;
+  b2Body* walls = physics_->CreateBody(&static_def);
+  const double h = cfg_.arena.half_size, t = cfg_.arena.wall_thickness, c = h + t / 2, len = h + t;
+  add_box(walls, {c, 0}, {t / 2, len}, 0, kWallBit);
+  add_box(walls, {-c, 0}, {t / 2, len}, 0, kWallBit);
+  add_box(walls, {0, c}, {len, t / 2}, 0, kWallBit);
+  add_box(walls, {0, -c}, {len, t / 2}, 0, kWallBit);
+
+  // Obstacles: their boxes and circles as static fixtures.
+  b2Body* obstacles = physics_->CreateBody(&static_def);
+  for (const Shape& s : map_.scene.shapes) {
+    if (s.kind == Shape::Kind::Box) {
+      add_box(obstacles, s.centre, s.half, s.angle, kObstacleBit);
+      continue;
+    }
+    b2CircleShape circle;
+    circle.m_p = to_b2(s.centre);
+    circle.m_radius = static_cast<float>(s.radius);
+    b2FixtureDef fixture;
+    fixture.shape = &circle;
+    fixture.filter.categoryBits = kObstacleBit;
+    fixture.filter.maskBits = kSeekerBit | kHiderBit;
+    obstacles->CreateFixture(&fixture);
+  }
+
+  // Agents: dynamic discs whose velocity we set every step.
+  auto make_agent = [&](const Agent& a, uint16_t category, uint16_t mask) {
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.position = to_b2(a.pose.position);
+    def.fixedRotation = true;
+    b2Body* body = physics_->CreateBody(&def);
+    b2CircleShape disc;
+    disc.m_radius = static_cast<float>(cfg_.agents.radius);
+    b2FixtureDef fixture;
+    fixture.shape = &disc;
+    fixture.density = 1.0f;
+    fixture.friction = 0.0f;
+    fixture.filter.categoryBits = category;
+    fixture.filter.maskBits = mask;
+    body->CreateFixture(&fixture);
+    return body;
+  };
+  for (const Agent& a : seekers_) seeker_bodies_.push_back(make_agent(a, kSeekerBit, kWallBit | kObstacleBit | kSeekerBit));
+  for (const Agent& a : hiders_) hider_bodies_.push_back(make_agent(a, kHiderBit, kWallBit | kObstacleBit));
+}
+
+// The physics step as named phases.
+void World::step(const std::vector<double>& seeker_headings, const std::vector<double>& hider_headings) {
+  if (done()) return;
+  move(seeker_headings, hider_headings);
+  collide();
+  capture();
+  sense_contacts();
+  ++steps_;
+}
+
+// Move: turn each agent toward its desired heading at its turn rate; constant speed along it.
+void World::move(const std::vector<double>& seeker_headings, const std::vector<double>& hider_headings) {
+  const auto& ac = cfg_.agents;
+  auto drive = [&](std::vector<Agent>& agents, std::vector<b2Body*>& bodies, const std::vector<double>& headings,
+                   double turn_rate_deg, double speed) {
+    for (size_t i = 0; i < agents.size(); ++i) {
+      if (!agents[i].alive) continue;
+      agents[i].pose.yaw = turn_toward(agents[i].pose.yaw, headings[i], deg2rad(turn_rate_deg) * dt_);
+      bodies[i]->SetLinearVelocity(to_b2(unit(agents[i].pose.yaw) * speed));
+    }
+  };
+  drive(seekers_, seeker_bodies_, seeker_headings, ac.seeker_turn_rate, ac.seeker_speed);
+  drive(hiders_, hider_bodies_, hider_headings, ac.hider_turn_rate, ac.hider_speed);
+}
+
+// Collide: Box2D resolves contacts with walls, obstacles and between seekers.
+void World::collide() {
+  physics_->Step(static_cast<float>(dt_), 8, 3);
+  auto read_back = [](std::vector<Agent>& agents, std::vector<b2Body*>& bodies) {
+    for (size_t i = 0; i < agents.size(); ++i) {
+      const b2Vec2 p = bodies[i]->GetPosition();
+      agents[i].pose.position = Vec2(p.x, p.y);
+    }
+  };
+  read_back(seekers_, seeker_bodies_);
+  read_back(hiders_, hider_bodies_);
+}
+
+// Capture: a seeker touching a hider (centre distance <= capture_distance) removes it.
+void World::capture() {
+  const double reach2 = cfg_.agents.capture_distance * cfg_.agents.capture_distance;
+  for (size_t h = 0; h < hiders_.size(); ++h) {
+    if (!hiders_[h].alive) continue;
+    for (const Agent& s : seekers_) {
+      if ((s.pose.position - hiders_[h].pose.position).squaredNorm() > reach2) continue;
+      hiders_[h].alive = false;
+      hiders_[h].caught_at = (steps_ + 1) * dt_;
+      hider_bodies_[h]->SetEnabled(false);
+      break;
+    }
+  }
+}
+
+// Contacts the heuristics react to: boundary walls and other seekers.
+void World::sense_contacts() {
+  const double touch = cfg_.agents.radius + 0.05;
+  auto wall_contact = [&](const Agent& a, Contacts& c) {
+    c = {};
+    const Vec2& p = a.pose.position;
+    const double h = map_.scene.half_size;
+    if (p.x() > h - touch) c.wall_normal.x() -= 1;
+    if (p.x() < -h + touch) c.wall_normal.x() += 1;
+    if (p.y() > h - touch) c.wall_normal.y() -= 1;
+    if (p.y() < -h + touch) c.wall_normal.y() += 1;
+    c.wall = c.wall_normal.squaredNorm() > 0;
+    if (c.wall) c.wall_normal.normalize();
+  };
+  for (size_t i = 0; i < hiders_.size(); ++i) wall_contact(hiders_[i], hider_contacts_[i]);
+  const double bump2 = (2 * cfg_.agents.radius + 0.05) * (2 * cfg_.agents.radius + 0.05);
+  for (size_t i = 0; i < seekers_.size(); ++i) {
+    wall_contact(seekers_[i], seeker_contacts_[i]);
+    for (size_t j = 0; j < seekers_.size(); ++j)
+      if (j != i && (seekers_[i].pose.position - seekers_[j].pose.position).squaredNorm() <= bump2)
+        seeker_contacts_[i].seeker = true;
+  }
+}
+
+int World::hiders_left() const {
+  int n = 0;
+  for (const Agent& h : hiders_) n += h.alive ? 1 : 0;
+  return n;
+}
+
+double World::last_capture_time() const {
+  double t = -1.0;
+  for (const Agent& h : hiders_) t = std::max(t, h.caught_at);
+  return t;
+}
+
+uint64_t World::state_hash() const {
+  uint64_t hash = 1469598103934665603ull;
+  auto feed = [&](const void* data, size_t n) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < n; ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
+  };
+  for (const auto* team : {&seekers_, &hiders_}) {
+    for (const Agent& a : *team) {
+      feed(a.pose.position.data(), 2 * sizeof(double));
+      feed(&a.pose.yaw, sizeof(double));
+      const unsigned char alive = a.alive ? 1 : 0;
+      feed(&alive, 1);
+    }
+  }
+  feed(&steps_, sizeof(steps_));
+  return hash;
+}
+
+}  // namespace hns
