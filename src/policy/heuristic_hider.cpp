@@ -77,6 +77,15 @@ double slide_along_walls(const Vec2& position, double heading, double half_size,
   return heading_of(d);
 }
 
+double turn_away_from_walls(const Vec2& position, double heading, double half_size, double margin) {
+  Vec2 d = unit(heading);
+  for (int axis = 0; axis < 2; ++axis) {
+    if ((half_size - position[axis] < margin && d[axis] > 0) || (half_size + position[axis] < margin && d[axis] < 0))
+      d[axis] = -d[axis];
+  }
+  return heading_of(d);
+}
+
 double HeuristicHider::heading(const World& world) {
   const Agent& me = world.hiders()[index_];
   if (!me.alive) return me.pose.yaw;
@@ -88,6 +97,7 @@ double HeuristicHider::heading(const World& world) {
     desired = escape_heading(world, seekers);
   } else {
     hold_left_ = 0.0;
+    desired = turn_away_from_walls(me.pose.position, desired, world.scene().half_size, hc.wall_margin);
   }
   // Slide along walls, avoid obstacles, then keep clear of the walls.
   const double half = world.scene().half_size;

@@ -135,7 +135,7 @@ struct SeekerConfig {
 struct HiderConfig {
   double sense_radius = 10.0;
   bool occlusion = false;
-  double wall_sense = 3.0;   // walls closer than this count as blockers in the gap search
+  double wall_sense = 3.25;  // walls closer than this block escape arcs (calibrated: see README)
   double wall_margin = 1.5;  // turn away from / slide along walls closer than this
   double gap_hold = 0.6;     // s, keep a run-through-the-gap choice
   double avoid_step = 10.0;

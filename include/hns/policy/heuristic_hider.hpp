@@ -59,4 +59,7 @@ class HeuristicHider {
 // (slide along them; out of a corner along its diagonal).
 double slide_along_walls(const Vec2& position, double heading, double half_size, double margin);
 
+// Reflects the part of a heading that points into walls closer than margin.
+double turn_away_from_walls(const Vec2& position, double heading, double half_size, double margin);
+
 }  // namespace hns
