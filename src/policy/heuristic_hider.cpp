@@ -15,16 +15,25 @@ int bin_of(double angle) {
   return static_cast<int>(deg) % kBins;
 }
 
-// Per 1-degree bin: free (< 0) or blocked, with the blocker's distance.
+// Per 1-degree bin: free (< 0) or blocked, with the blocker's distance and, for
+// walls, the wall's outward normal.
 struct BinCircle {
   std::array<double, kBins> blocked_distance;
-  BinCircle() { blocked_distance.fill(-1.0); }
-  void block(int bin, double distance) {
-    double& d = blocked_distance[(bin % kBins + kBins) % kBins];
-    d = d < 0 ? distance : std::min(d, distance);
+  std::array<double, kBins> wall_normal;  // NaN for a seeker
+  BinCircle() {
+    blocked_distance.fill(-1.0);
+    wall_normal.fill(std::nan(""));
   }
-  bool blocked(int bin) const { return blocked_distance[(bin % kBins + kBins) % kBins] >= 0; }
-  double distance(int bin) const { return blocked_distance[(bin % kBins + kBins) % kBins]; }
+  static int wrap(int bin) { return (bin % kBins + kBins) % kBins; }
+  void block(int bin, double distance, double normal) {
+    double& d = blocked_distance[wrap(bin)];
+    if (d >= 0 && d <= distance) return;
+    d = distance;
+    wall_normal[wrap(bin)] = normal;
+  }
+  bool blocked(int bin) const { return blocked_distance[wrap(bin)] >= 0; }
+  double distance(int bin) const { return blocked_distance[wrap(bin)]; }
+  double normal(int bin) const { return wall_normal[wrap(bin)]; }
 };
 
 }  // namespace
@@ -34,9 +43,9 @@ EscapeArc widest_escape_arc(const std::vector<Blocker>& seekers, const std::vect
   for (const WallArc& w : walls) {
     const int lo = static_cast<int>(std::floor(rad2deg(w.centre - w.half_width)));
     const int hi = static_cast<int>(std::ceil(rad2deg(w.centre + w.half_width)));
-    for (int b = lo; b <= hi; ++b) circle.block(b, w.edge_distance);
+    for (int b = lo; b <= hi; ++b) circle.block(b, w.edge_distance, w.centre);
   }
-  for (const Blocker& s : seekers) circle.block(bin_of(s.angle), s.distance);
+  for (const Blocker& s : seekers) circle.block(bin_of(s.angle), s.distance, std::nan(""));
 
   // Walk the circle once from a blocked bin, measuring each run of free bins.
   int first = 0;
@@ -54,6 +63,8 @@ EscapeArc widest_escape_arc(const std::vector<Blocker>& seekers, const std::vect
       best.width = deg2rad(width_bins);
       best.start_distance = std::max(circle.distance(run_start), 1e-3);
       best.end_distance = std::max(circle.distance(b), 1e-3);
+      best.start_wall = circle.normal(run_start);
+      best.end_wall = circle.normal(b);
     }
     run_start = b;
   }
@@ -149,7 +160,10 @@ double HeuristicHider::escape_heading(const World& world, const std::vector<Bloc
   if (seekers.size() == 1 && walls.empty()) return wrap_angle(seekers[0].angle + kPi);
   const EscapeArc arc = widest_escape_arc(seekers, walls);
   if (arc.width <= 0.0) return wrap_angle(seekers[0].angle + kPi);
-  const double aim = wrap_angle(arc.aim());
+  // At a wall (closer than wall_margin) the way out is along it.
+  const Vec2& p = world.hiders()[index_].pose.position;
+  const bool at_wall = world.scene().wall_distance(p) < world.config().hider.wall_margin;
+  const double aim = wrap_angle(arc.aim(at_wall));
   // Surrounded (no open half-plane): commit to the gap for gap_hold seconds.
   if (arc.width < kPi) {
     hold_left_ = world.config().hider.gap_hold - dt;

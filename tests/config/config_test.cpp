@@ -1,1 +1,116 @@
+// The config: one field list drives parsing, printing and the schema.
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "hns/config/config.hpp"
+
+namespace hns {
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string error_of(const std::string& yaml) {
+  Config cfg;
+  try {
+    apply_yaml(cfg, yaml, "exp.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, DefaultsAreTheSpecNumbers) {
+  const Config cfg;
+  EXPECT_EQ(cfg.sim.arena.half_size, 25.0);
+  EXPECT_EQ(cfg.sim.agents.radius, 0.75);
+  EXPECT_EQ(cfg.sim.agents.seeker_speed, 5.0);
+  EXPECT_EQ(cfg.sim.agents.hider_speed, 8.0);
+  EXPECT_EQ(cfg.sim.time.physics_hz, 50);
+  EXPECT_EQ(cfg.sim.time.decision_every, 10);
+  EXPECT_EQ(cfg.sim.time.episode_seconds, 120.0);
+  EXPECT_EQ(cfg.sim.seeker.detect_half_size, 16.0);
+  EXPECT_EQ(cfg.sim.hider.sense_radius, 10.0);
+  EXPECT_EQ(cfg.sim.navigator.arrive, 0.76);
+}
+
+TEST(Config, ShippedDefaultFileMatchesTheStruct) {
+  // configs/default.yaml is `hns config` output; regenerate it with
+  // `hns config > configs/default.yaml` after changing a field.
+  EXPECT_EQ(read_file(std::string(HNS_SOURCE_DIR) + "/configs/default.yaml"), to_yaml(Config{}));
+}
+
+TEST(Config, YamlRoundTripKeepsEveryField) {
+  Config changed;
+  changed.sim.agents.hider_speed = 7.25;
+  changed.sim.obstacles.placement = "uniform";
+  changed.sim.seeker.occlusion = true;
+  changed.collect.settings = "2v1,3v3";
+  Config back;
+  apply_yaml(back, to_yaml(changed), "round-trip");
+  EXPECT_EQ(to_yaml(back), to_yaml(changed));
+  EXPECT_EQ(back.sim.agents.hider_speed, 7.25);
+  EXPECT_TRUE(back.sim.seeker.occlusion);
+}
+
+TEST(Config, SchemaListsEveryLeafOnce) {
+  const auto schema = config_schema();
+  std::set<std::string> paths;
+  for (const auto& f : schema) {
+    EXPECT_TRUE(paths.insert(f.path).second) << f.path;
+    EXPECT_FALSE(f.doc.empty()) << f.path;
+  }
+  EXPECT_TRUE(paths.count("sim.agents.capture_distance"));
+  EXPECT_TRUE(paths.count("eval.first_seed"));
+}
+
+TEST(Config, UnknownKeyNamesKeyAndFile) {
+  EXPECT_EQ(error_of("sim:\n  agents:\n    sped: 3\n"), "exp.yaml: unknown key 'sim.agents.sped'");
+}
+
+TEST(Config, WrongTypeNamesKey) {
+  const std::string e = error_of("sim:\n  agents:\n    hider_speed: fast\n");
+  EXPECT_NE(e.find("exp.yaml: key 'sim.agents.hider_speed': expected a number"), std::string::npos) << e;
+  EXPECT_NE(error_of("sim:\n  seeker:\n    occlusion: maybe\n").find("expected true or false"), std::string::npos);
+  EXPECT_NE(error_of("collect:\n  episodes: 2.5\n").find("expected an integer"), std::string::npos);
+  EXPECT_NE(error_of("sim: 3\n").find("expected a mapping"), std::string::npos);
+}
+
+TEST(Config, OutOfRangeNamesKey) {
+  const std::string e = error_of("collect:\n  episodes: 0\n");
+  EXPECT_NE(e.find("key 'collect.episodes': value 0 is out of range"), std::string::npos) << e;
+  EXPECT_NE(error_of("sim:\n  obstacles:\n    placement: spiral\n").find("not one of: grid, uniform"), std::string::npos);
+}
+
+TEST(Config, MalformedYamlNamesLine) {
+  const std::string e = error_of("sim:\n  agents: [1, 2\n");
+  EXPECT_NE(e.find("exp.yaml: malformed YAML at line"), std::string::npos) << e;
+}
+
+TEST(Config, OverridesApplyAfterFileAndAreChecked) {
+  const Config cfg = load_config(std::nullopt, {"sim.agents.hider_speed=6", "collect.settings=2v1"});
+  EXPECT_EQ(cfg.sim.agents.hider_speed, 6.0);
+  EXPECT_EQ(cfg.collect.settings, "2v1");
+  try {
+    load_config(std::nullopt, {"sim.agent.radius=1"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "override 'sim.agent.radius=1': unknown key 'sim.agent'");
+  }
+  EXPECT_THROW(load_config(std::nullopt, {"noequals"}), ConfigError);
+  EXPECT_THROW(load_config(std::string("/nonexistent/x.yaml"), {}), ConfigError);
+}
+
+TEST(Config, CrossFieldChecks) {
+  EXPECT_THROW(load_config(std::nullopt, {"sim.spawn.ring_inner=19"}), ConfigError);
+  EXPECT_THROW(load_config(std::nullopt, {"sim.obstacles.quadrant_min=12"}), ConfigError);
+}
+
+}  // namespace
+}  // namespace hns

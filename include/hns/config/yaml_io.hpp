@@ -2,6 +2,7 @@
 // YAML reading and writing of config structs through their visit() field lists.
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
 #include <set>
 #include <string>
@@ -48,7 +49,7 @@ class YamlWriter {
 
   template <class T>
   void number(const char* key, T& value, double, double, const char* doc) {
-    out_ << YAML::Key << key << YAML::Value << value << YAML::Comment(doc);
+    out_ << YAML::Key << key << YAML::Value << shortest(value) << YAML::Comment(doc);
   }
   void flag(const char* key, bool& value, const char* doc) {
     out_ << YAML::Key << key << YAML::Value << value << YAML::Comment(doc);
@@ -67,6 +68,13 @@ class YamlWriter {
   }
 
  private:
+  // The shortest text that reads back as the same number.
+  template <class T>
+  static std::string shortest(T value) {
+    char buf[64];
+    const auto end = std::to_chars(buf, buf + sizeof buf, value).ptr;
+    return std::string(buf, end);
+  }
   YAML::Emitter& out_;
 };
 

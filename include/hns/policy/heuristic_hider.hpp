@@ -6,6 +6,8 @@
 // widest free arc (aiming between its two edges in proportion to their
 // distances), holds a surrounded choice for a while, slides along walls, and
 // avoids obstacles and walls.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "hns/sim/world.hpp"
@@ -18,8 +20,21 @@ struct EscapeArc {
   double width = 0.0;  // rad
   double start_distance = 0.0;
   double end_distance = 0.0;
-  // Aim inside the arc, keeping more angular clearance from the nearer edge.
-  double aim() const { return start + width * end_distance / (start_distance + end_distance); }
+  double start_wall = std::nan("");  // outward normal when that edge is a wall, else NaN
+  double end_wall = std::nan("");
+  // Aim inside the arc, keeping more angular clearance from the nearer edge, in
+  // proportion to the edges' distances. With `slide` (the hider is at a wall)
+  // and a wall at one edge: slide along that wall, away from the seeker.
+  double aim(bool slide = false) const {
+    const bool wall_start = !std::isnan(start_wall), wall_end = !std::isnan(end_wall);
+    if (slide && wall_start != wall_end) {
+      const double tangent = wall_start ? start_wall + kPi / 2 : end_wall - kPi / 2;
+      const double offset = std::clamp(wrap_angle(tangent - start), 0.0, width);
+      const double into = wrap_angle(tangent - start);
+      if (into >= 0.0 && into <= width) return start + offset;
+    }
+    return start + width * end_distance / (start_distance + end_distance);
+  }
 };
 
 struct Blocker {

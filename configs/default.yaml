@@ -1,0 +1,78 @@
+sim:  # simulation domain (environment.md)
+  arena:  # arena square and boundary walls
+    half_size: 25  # m, half-width of the usable square
+    wall_thickness: 0.5  # m, boundary wall thickness
+  obstacles:  # the five random obstacles
+    placement: grid  # grid: cell centres 8.5..11.5 (public code); uniform: any value in the range
+    quadrant_min: 8.5  # m, min |x|,|y| of a quadrant obstacle centre
+    quadrant_max: 11.5  # m, max |x|,|y| of a quadrant obstacle centre
+    centre_extent: 1.5  # m, centre obstacle coordinates in [-e, e]
+    centre_obstacle: true  # place a fifth obstacle near the centre
+    wall_length: 8  # m, straight wall length
+    wall_thickness: 0.3  # m, straight wall thickness
+    cylinder_diameter: 6  # m
+    l_bar_length: 6  # m, each bar of the L
+    l_bar_thickness: 0.6  # m
+    cross_bar_length: 6  # m, each bar of the +
+    cross_bar_thickness: 0.26  # m
+  spawn:  # spawn ring rules
+    ring_inner: 14.5  # m, inner edge of the square spawn ring
+    ring_outer: 18.5  # m, outer edge of the square spawn ring
+    clear_half_size: 0.5  # m, half-size of the obstacle-free box
+    min_separation: 10  # m, distance to every placed agent
+    max_tries: 1000  # tries per agent before taking the last one
+  agents:  # disc agents
+    radius: 0.75  # m, disc radius of every agent
+    seeker_speed: 5  # m/s, constant
+    hider_speed: 8  # m/s, constant
+    seeker_turn_rate: 720  # deg/s, 0 = instant
+    hider_turn_rate: 0  # deg/s, 0 = instant
+    capture_distance: 1.5  # m, centre distance of a capture
+  time:  # physics and decision rates
+    physics_hz: 50  # Hz, physics and heuristic rate
+    decision_every: 10  # physics steps per decision step
+    episode_seconds: 120  # s, time limit
+  seeker:  # heuristic seeker
+    detect_half_size: 16  # m, half-size of the detection box
+    occlusion: false  # obstacles hide hiders from seekers (paper: false)
+    fan_half_angle: 60  # deg, obstacle ray fan half-angle
+    fan_step: 10  # deg, angle between fan rays
+    ray_range: 5  # m, obstacle ray range
+    ray_clearance: 0.3  # m, obstacles are grown by this for rays
+    avoid_max: 50  # deg, largest heading offset tried
+    avoid_step: 10  # deg, offset step
+    side_ray: 10  # deg, rays either side of a tried heading
+    blocked_turn: 60  # deg, turn when no heading is clear
+    last_seen_arrive: 1  # m, forget last-seen within this
+    wall_forget: 1.5  # m, forget a last-seen this close to a wall
+    explore_inset: 4  # m, wall-following loop inset
+    explore_lookahead: 5  # m, lookahead along the loop
+  hider:  # heuristic hider
+    sense_radius: 10  # m, seekers sensed within this radius
+    occlusion: false  # obstacles hide seekers from hiders (paper: false)
+    wall_sense: 3.25  # m, walls within this are gap-search blockers
+    wall_margin: 1.5  # m, slide along walls closer than this
+    gap_hold: 0.6  # s, hold a run-through-the-gap choice
+    avoid_step: 10  # deg, obstacle avoidance rotation step
+    side_ray: 10  # deg, rays either side of the heading
+    ray_range: 5  # m, obstacle ray range
+    ray_clearance: 0.3  # m, obstacles are grown by this for rays
+  navigator:  # waypoint navigator (policies and the human)
+    push_out: 1.5  # m, minimum target distance
+    arrive: 0.76  # m, arrival radius
+    ray_step: 9  # deg, candidate heading step over 360
+    ray_range: 5  # m, obstacle ray range
+    ray_clearance: 0.3  # m, obstacles are grown by this for rays
+collect:  # hns collect
+  settings: "all"  # 'all' (the 10 settings) or a comma list such as 2v1,3v3
+  episodes: 800  # episodes per setting
+  seed: 0  # run seed; episode seeds derive from it
+eval:  # hns eval
+  setting: "3v3"  # NvM: N seekers against M hiders
+  seeds: 3  # number of evaluation seeds
+  first_seed: 1000  # first evaluation seed
+  episodes: 150  # episodes per seed
+  policy: "heuristic"  # heuristic, a run folder, or name=path,... for a mixed team
+  team: ""  # k+m split of a mixed team, empty for a single policy
+run:  # execution
+  jobs: 0  # worker threads, 0 = all cores
