@@ -63,6 +63,15 @@ sim:  # simulation domain (environment.md)
     ray_step: 9  # deg, candidate heading step over 360
     ray_range: 5  # m, obstacle ray range
     ray_clearance: 0.3  # m, obstacles are grown by this for rays
+observation:  # seeker maps and policy input (learning.md)
+  size: 156  # pixels, width = height of a seeker's map
+  view_half: 14.5  # m, half-size of the refreshed square
+  reveal: square  # square: all of the square (paper); line_of_sight: only what obstacles do not hide
+  teammates: true  # draw the other seekers on each map (false: teammate ablation)
+  frames: 5  # frames stacked into the policy input
+  frame_spacing: 5  # decision steps between stacked frames
+  hider_view_size: 64  # pixels, the hider's circular view
+  hider_view_radius: 10  # m, radius of the hider's view
 collect:  # hns collect
   settings: "all"  # 'all' (the 10 settings) or a comma list such as 2v1,3v3
   episodes: 800  # episodes per setting

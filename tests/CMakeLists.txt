@@ -6,7 +6,7 @@ add_executable(hns_tests
   data/dataset_test.cpp
   cli/cli_test.cpp
 )
-target_link_libraries(hns_tests PRIVATE hns_eval GTest::gtest GTest::gtest_main ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
+target_link_libraries(hns_tests PRIVATE hns_render GTest::gtest GTest::gtest_main ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(hns_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 add_dependencies(hns_tests hns)
 target_compile_definitions(hns_tests PRIVATE HNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HNS_BINARY="$<TARGET_FILE:hns>")

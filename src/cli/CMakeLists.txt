@@ -1,2 +1,2 @@
 add_executable(hns main.cpp commands.cpp)
-target_link_libraries(hns PRIVATE hns_eval CLI11::CLI11 fmt::fmt)
+target_link_libraries(hns PRIVATE hns_render CLI11::CLI11 fmt::fmt)

@@ -9,6 +9,8 @@
 #include "hns/eval/bench.hpp"
 #include "hns/eval/collect.hpp"
 #include "hns/eval/evaluate.hpp"
+#include "hns/render/gl_context.hpp"
+#include "hns/render/views.hpp"
 
 namespace fs = std::filesystem;
 
@@ -129,6 +131,81 @@ int run_bench_sim(const BenchSimOptions& o) {
     std::printf("steps_per_s=%.0f\nrealtime_factor=%.1f\n", r.steps_per_second(), r.realtime_factor());
     return 0;
   } catch (const ConfigError& e) {
+    return fail(e.what());
+  }
+}
+
+// A dataset's own config, then the command's --config and overrides on top.
+Config dataset_config(const DatasetReader& reader, const CommonOptions& common) {
+  Config base;
+  apply_yaml(base, reader.config_yaml(), "the dataset's config");
+  return load_config(base, common.config, common.overrides);
+}
+
+int run_replay(const ReplayCliOptions& o) {
+  try {
+    DatasetReader reader(o.data);
+    if (o.episode < 0 || o.episode >= static_cast<long>(reader.episodes().size()))
+      return fail(o.data + ": --episode " + std::to_string(o.episode) + " out of range (the file has " +
+                  std::to_string(reader.episodes().size()) + " episodes)");
+    if (o.size < 32 || o.fps <= 0) return fail("--size must be at least 32 and --fps positive");
+    const Config cfg = dataset_config(reader, o.common);
+    ReplayOptions options;
+    options.view = o.view;
+    options.size = static_cast<int>(o.size);
+    options.fps = static_cast<int>(o.fps);
+    options.video = o.video;
+    options.frames_dir = o.frames;
+    if (o.video) check_writable(*o.video);
+    if (o.frames) check_writable(*o.frames + "/x");
+    replay_episode(reader.read(static_cast<size_t>(o.episode)), cfg, options);
+    std::cout << "replay: " << reader.episodes()[o.episode] << " -> " << (o.video ? *o.video : *o.frames) << "\n";
+    return 0;
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  } catch (const DatasetError& e) {
+    return fail(e.what());
+  } catch (const RenderError& e) {
+    return fail(e.what());
+  }
+}
+
+int run_export(const ExportOptions& o) {
+  try {
+    DatasetReader reader(o.data);
+    if (o.size < 32 || o.size > 2048) return fail("--size must be in [32, 2048]");
+    const Config cfg = dataset_config(reader, o.common);
+    check_writable(o.out);
+    export_observations(o.data, o.out, cfg, static_cast<int>(o.size));
+    std::cout << "export: " << reader.episodes().size() << " episodes with obs/seeker_map -> " << o.out << "\n";
+    return 0;
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  } catch (const DatasetError& e) {
+    return fail(e.what());
+  } catch (const RenderError& e) {
+    return fail(e.what());
+  }
+}
+
+int run_bench_render(const BenchRenderOptions& o) {
+  try {
+    const Config cfg = resolve(o.common, {"observation.size=" + std::to_string(o.size)});
+    if (o.episodes <= 0) return fail("--episodes must be positive");
+    parse_setting(o.setting);
+    const RenderBenchResult r = bench_render(cfg, o.setting, static_cast<int>(o.episodes));
+    const double total = r.sim_seconds + r.render_seconds;
+    std::printf("bench render: setting %s, %ld episodes, %ldx%ld maps, %d-frame stacks, 1 thread\n", o.setting.c_str(),
+                o.episodes, o.size, o.size, cfg.observation.frames);
+    std::printf("observations=%ld\nsim_seconds=%.3f (%.1f%%)\nrender_seconds=%.3f (%.1f%%)\n", r.observations,
+                r.sim_seconds, 100 * r.sim_seconds / total, r.render_seconds, 100 * r.render_seconds / total);
+    std::printf("render_only_obs_per_s=%.0f\nobs_per_s=%.0f\n", r.render_only_per_second(), r.obs_per_second());
+    return 0;
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  } catch (const std::invalid_argument& e) {
+    return fail(std::string("--setting: ") + e.what());
+  } catch (const RenderError& e) {
     return fail(e.what());
   }
 }

@@ -35,7 +35,33 @@ struct BenchSimOptions {
   long seed = 0;
 };
 
+struct ReplayCliOptions {
+  CommonOptions common;
+  std::string data;
+  long episode = 0;
+  std::string view = "god";
+  std::optional<std::string> video, frames;
+  long size = 512;
+  long fps = 10;
+};
+
+struct ExportOptions {
+  CommonOptions common;
+  std::string data, out;
+  long size = 156;
+};
+
+struct BenchRenderOptions {
+  CommonOptions common;
+  std::string setting = "3v3";
+  long episodes = 3;
+  long size = 156;
+};
+
 int run_collect(const CollectOptions& o);
+int run_replay(const ReplayCliOptions& o);
+int run_export(const ExportOptions& o);
+int run_bench_render(const BenchRenderOptions& o);
 int run_eval(const EvalOptions& o);
 int run_bench_sim(const BenchSimOptions& o);
 int run_config(const CommonOptions& o);

@@ -11,6 +11,10 @@ namespace {
 void add_common(CLI::App* cmd, CommonOptions& c) {
   cmd->add_option("--config", c.config, "YAML experiment config");
   cmd->add_option("--jobs", c.jobs, "worker threads (0 = all cores)");
+}
+
+// Trailing key.path=value overrides: added after a command's own positionals.
+void add_overrides(CLI::App* cmd, CommonOptions& c) {
   cmd->add_option("overrides", c.overrides, "trailing key.path=value overrides");
 }
 
@@ -51,9 +55,39 @@ int main(int argc, char** argv) {
   bs->add_option("--episodes", bench_sim.episodes, "episodes to run");
   bs->add_option("--seed", bench_sim.seed, "bench seed");
 
+  BenchRenderOptions bench_render;
+  auto* br = bench->add_subcommand("render", "seeker observations/s on one core, sim vs render time");
+  add_common(br, bench_render.common);
+  br->add_option("--setting", bench_render.setting, "NvM");
+  br->add_option("--episodes", bench_render.episodes, "episodes to run");
+  br->add_option("--size", bench_render.size, "map size in pixels");
+
+  ReplayCliOptions replay;
+  auto* rp = app.add_subcommand("replay", "render a recorded episode as an mp4 or PNG frames");
+  add_common(rp, replay.common);
+  rp->add_option("data", replay.data, "hns dataset (.h5)")->required();
+  rp->add_option("--episode", replay.episode, "episode number in file order, or use --name");
+  rp->add_option("--view", replay.view, "god or seeker:K");
+  rp->add_option("--video", replay.video, "output .mp4");
+  rp->add_option("--frames", replay.frames, "output folder of PNGs");
+  rp->add_option("--size", replay.size, "god view size in pixels");
+  rp->add_option("--fps", replay.fps, "video frames per second (5 = real time)");
+
+  ExportOptions exp;
+  auto* ex = app.add_subcommand("export", "a dataset plus rendered seeker maps (obs/seeker_map)");
+  add_common(ex, exp.common);
+  ex->add_option("data", exp.data, "hns dataset (.h5)")->required();
+  ex->add_option("--out", exp.out, "output .h5")->required();
+  ex->add_option("--size", exp.size, "map size in pixels");
+
   CommonOptions config;
   auto* cf = app.add_subcommand("config", "print the resolved config as YAML");
   add_common(cf, config);
+
+  for (auto [cmd, common] : std::initializer_list<std::pair<CLI::App*, CommonOptions*>>{
+           {c, &collect.common}, {e, &eval.common}, {bs, &bench_sim.common}, {br, &bench_render.common},
+           {rp, &replay.common}, {ex, &exp.common}, {cf, &config}})
+    add_overrides(cmd, *common);
 
   try {
     app.parse(argc, argv);
@@ -71,5 +105,8 @@ int main(int argc, char** argv) {
   if (e->parsed()) return run_eval(eval);
   if (bs->parsed()) return run_bench_sim(bench_sim);
   if (cf->parsed()) return run_config(config);
+  if (br->parsed()) return run_bench_render(bench_render);
+  if (rp->parsed()) return run_replay(replay);
+  if (ex->parsed()) return run_export(exp);
   return 2;
 }

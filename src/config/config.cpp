@@ -67,7 +67,10 @@ void apply_yaml(Config& cfg, const std::string& yaml_text, const std::string& so
 }
 
 Config load_config(const std::optional<std::string>& file, const std::vector<std::string>& overrides) {
-  Config cfg;
+  return load_config(Config{}, file, overrides);
+}
+
+Config load_config(Config cfg, const std::optional<std::string>& file, const std::vector<std::string>& overrides) {
   if (file) apply_yaml(cfg, read_text_file(*file), *file);
   for (const auto& item : overrides) apply_node(cfg, override_node(item), "override '" + item + "'");
   validate(cfg, file ? *file : std::string("config"));

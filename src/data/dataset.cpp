@@ -184,7 +184,7 @@ DatasetWriter DatasetWriter::resume(const std::string& path, const std::string& 
 bool DatasetWriter::has(const std::string& name) const { return impl_->episodes.nameExists(name); }
 int DatasetWriter::complete_count() const { return impl_->complete; }
 
-void DatasetWriter::write(const EpisodeRecord& r) {
+void DatasetWriter::write(const EpisodeRecord& r, const std::vector<uint8_t>* observations, int size) {
   const hsize_t T = r.num_steps, S = r.seekers(), H = r.hiders();
   H5::Group g = create_group(impl_->episodes, impl_->episodes.getId(), episode_name(r.setting, r.index));
   write_array(g, "seekers_pose", r.seekers_pose, {T + 1, S, 3});
@@ -207,6 +207,16 @@ void DatasetWriter::write(const EpisodeRecord& r) {
   write_attr<int64_t>(g, "interventions", r.interventions);
   write_attr<double>(g, "human_seconds", r.human_seconds);
   write_attr<double>(g, "wall_minutes", r.wall_minutes);
+  if (observations) {
+    H5::Group obs = create_group(g, g.getId(), "obs");
+    const hsize_t px = static_cast<hsize_t>(size);
+    hsize_t dims[5] = {T + 1, S, px, px, 4}, chunk[5] = {1, S, px, px, 4};
+    H5::DSetCreatPropList plist = dataset_plist();
+    plist.setChunk(5, chunk);
+    plist.setDeflate(4);
+    H5::DataSet ds = obs.createDataSet("seeker_map", H5::PredType::NATIVE_UINT8, H5::DataSpace(5, dims), plist);
+    ds.write(observations->data(), H5::PredType::NATIVE_UINT8);
+  }
   // Written last: marks the episode as whole.
   write_attr<uint8_t>(g, "complete", 1);
   g.close();

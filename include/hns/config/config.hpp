@@ -195,6 +195,30 @@ struct SimConfig {
   }
 };
 
+// The seekers' SLAM-style maps and the policy input (environment.md "What each agent sees").
+struct ObservationConfig {
+  int size = 156;           // pixels, square image of the whole arena
+  double view_half = 14.5;  // m, half-size of the square refreshed around a seeker
+  std::string reveal = "square";
+  bool teammates = true;    // draw the other seekers (off: the teammate ablation)
+  int frames = 5;           // stacked frames
+  int frame_spacing = 5;    // decision steps between stacked frames
+  int hider_view_size = 64;
+  double hider_view_radius = 10.0;
+  template <class V>
+  void visit(V& v) {
+    v.number("size", size, 32, 2048, "pixels, width = height of a seeker's map");
+    v.number("view_half", view_half, 0.5, 500.0, "m, half-size of the refreshed square");
+    v.choice("reveal", reveal, {"square", "line_of_sight"},
+             "square: all of the square (paper); line_of_sight: only what obstacles do not hide");
+    v.flag("teammates", teammates, "draw the other seekers on each map (false: teammate ablation)");
+    v.number("frames", frames, 1, 32, "frames stacked into the policy input");
+    v.number("frame_spacing", frame_spacing, 1, 100, "decision steps between stacked frames");
+    v.number("hider_view_size", hider_view_size, 16, 2048, "pixels, the hider's circular view");
+    v.number("hider_view_radius", hider_view_radius, 0.5, 500.0, "m, radius of the hider's view");
+  }
+};
+
 struct CollectConfig {
   std::string settings = "all";  // "all" = the spec's 10 settings, or "2v1,3v3"
   int episodes = 800;            // per setting
@@ -234,12 +258,14 @@ struct RunConfig {
 // The whole resolved configuration of a command.
 struct Config {
   SimConfig sim;
+  ObservationConfig observation;
   CollectConfig collect;
   EvalConfig eval;
   RunConfig run;
   template <class V>
   void visit(V& v) {
     v.section("sim", sim, "simulation domain (environment.md)");
+    v.section("observation", observation, "seeker maps and policy input (learning.md)");
     v.section("collect", collect, "hns collect");
     v.section("eval", eval, "hns eval");
     v.section("run", run, "execution");
@@ -249,6 +275,8 @@ struct Config {
 // Defaults, then the YAML file (if any), then each "key.path=value" override.
 // Throws ConfigError naming the file or override and the key.
 Config load_config(const std::optional<std::string>& file, const std::vector<std::string>& overrides);
+// The same on top of a given base config (e.g. the one stored in a dataset).
+Config load_config(Config base, const std::optional<std::string>& file, const std::vector<std::string>& overrides);
 
 // Applies one YAML document (text) on top of cfg; `source` names it in errors.
 void apply_yaml(Config& cfg, const std::string& yaml_text, const std::string& source);

@@ -43,8 +43,9 @@ class DatasetWriter {
 
   bool has(const std::string& name) const;
   int complete_count() const;
-  // Writes one episode and flushes the file.
-  void write(const EpisodeRecord& record);
+  // Writes one episode and flushes the file; with `observations`, also
+  // obs/seeker_map uint8 [T+1, S, size, size, 4], gzip-compressed.
+  void write(const EpisodeRecord& record, const std::vector<uint8_t>* observations = nullptr, int size = 0);
   // Flushes and closes the file.
   void close();
 

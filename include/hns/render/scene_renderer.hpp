@@ -1,0 +1,78 @@
+#pragma once
+// Orthographic top-down drawing of the arena.
+//
+// The static layer (floor, walls, obstacles) is rasterised through OSMesa once
+// per episode; the agents' discs are painted over it every decision step with
+// the same pixel-centre rule GL uses for polygons. The frames are those of
+// drawing everything through GL each step, at a fraction of the cost.
+//
+// Works with: SeekerMaps (which keeps each seeker's memory from these frames),
+// replay/export (god views), and the state at one decision step (StepState),
+// taken alike from a live World or a dataset record.
+#include <cstdint>
+#include <vector>
+
+#include "hns/config/config.hpp"
+#include "hns/render/gl_context.hpp"
+#include "hns/sim/map.hpp"
+#include "hns/sim/trajectory.hpp"
+#include "hns/sim/world.hpp"
+
+namespace hns {
+
+struct Rgb {
+  uint8_t r, g, b;
+};
+// The spec's colours.
+constexpr Rgb kUnseenColour{0, 0, 0}, kFloorColour{190, 153, 108}, kObstacleColour{58, 58, 58},
+    kWallColour{250, 166, 41}, kSeekerColour{255, 0, 0}, kHiderColour{0, 255, 0};
+
+// Poses at one decision step, in the float precision datasets store, so live
+// runs and replays draw exactly the same frames.
+struct StepState {
+  std::vector<Pose> seekers;
+  std::vector<Pose> hiders;
+  std::vector<uint8_t> hider_alive;
+};
+StepState state_at(const EpisodeRecord& record, int t);
+StepState state_of(const World& world);
+
+// World metres <-> pixels of a square image of the arena and its walls.
+struct PixelMap {
+  int size = 156;
+  double extent = 25.5;  // the image spans [-extent, extent] in x and y
+  double pixel() const { return 2 * extent / size; }
+  double column_x(int col) const { return -extent + (col + 0.5) * pixel(); }
+  double row_y(int row) const { return extent - (row + 0.5) * pixel(); }
+};
+
+class SceneRenderer {
+ public:
+  SceneRenderer(const SimConfig& sim, int size);
+
+  void set_obstacles(const std::vector<Obstacle>& obstacles);
+  const PixelMap& pixels() const { return map_; }
+  const StaticScene& scene() const { return scene_; }
+
+  // Floor, walls, obstacles and alive hiders, no seekers: RGBA, row 0 at the top.
+  const std::vector<uint8_t>& draw_live(const StepState& state);
+  // The seekers' discs as bit flags, one byte per pixel: bit i is set where
+  // seeker i's disc covers the pixel (overlaps keep every bit).
+  const std::vector<uint8_t>& draw_seeker_bits(const StepState& state);
+  // Everything (a god view), optionally seekers too: RGBA.
+  const std::vector<uint8_t>& draw_all(const StepState& state);
+
+ private:
+  void draw_static();
+  // Calls paint(pixel index) for every pixel whose centre lies in the disc.
+  template <class Paint>
+  void for_disc_pixels(const Vec2& centre, double radius, Paint&& paint) const;
+  SimConfig sim_;
+  PixelMap map_;
+  GlContext gl_;
+  std::vector<Obstacle> obstacles_;
+  StaticScene scene_;
+  std::vector<uint8_t> static_, live_, bits_, all_;
+};
+
+}  // namespace hns

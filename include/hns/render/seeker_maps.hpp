@@ -1,0 +1,77 @@
+#pragma once
+// Each seeker's SLAM-style map and the policy's frame stacks.
+//
+// Every decision step: the live scene is drawn once (SceneRenderer) and shared;
+// each seeker copies the square around itself (or, with reveal: line_of_sight,
+// only what it can see inside it) into its own memory; the rest keeps what was
+// last seen there (stale hiders stay as ghosts; never-seen is black). Then every
+// seeker's current disc is drawn on top, and a fourth channel marks its own disc.
+#include <cstdint>
+#include <vector>
+
+#include "hns/config/config.hpp"
+#include "hns/render/scene_renderer.hpp"
+
+namespace hns {
+
+class SeekerMaps {
+ public:
+  SeekerMaps(const SimConfig& sim, const ObservationConfig& obs, SceneRenderer& renderer);
+
+  // New episode: memories black again.
+  void begin_episode(const std::vector<Obstacle>& obstacles, int num_seekers);
+  // Refreshes every memory from this step's state and composes the observations.
+  void update(const StepState& state);
+
+  int size() const { return size_; }
+  int seekers() const { return static_cast<int>(memory_.size()); }
+  // Seeker s's observation, H x W x 4 (RGB + self mask 0/255), row 0 at the top.
+  const std::vector<uint8_t>& observation(int s) const { return observation_[s]; }
+  // Seeker s's memory alone, H x W x 3.
+  const std::vector<uint8_t>& memory(int s) const { return memory_[s]; }
+
+ private:
+  void refresh(int s, const Vec2& position, const std::vector<uint8_t>& live);
+  void compose(int s, const std::vector<uint8_t>& bits);
+
+  SimConfig sim_;
+  ObservationConfig obs_;
+  SceneRenderer& renderer_;
+  int size_ = 0;
+  std::vector<std::vector<uint8_t>> memory_, observation_;
+};
+
+// The last frames of one seeker and the policy input stacked from them: frames
+// at t - spacing*(N-1), ..., t - spacing, t, oldest first, 4 channels each;
+// early in an episode the earliest frame on that grid (t mod spacing) repeats.
+class FrameHistory {
+ public:
+  FrameHistory(int frames, int spacing, int size);
+  void clear();
+  // Appends the observation (H x W x 4) of decision step t = count().
+  void push(const std::vector<uint8_t>& observation_hwc);
+  int count() const { return count_; }
+  // The stack at the newest step, uint8 [frames*4, H, W] (channels first).
+  void stack(uint8_t* out) const;
+  size_t stack_bytes() const { return static_cast<size_t>(frames_) * 4 * size_ * size_; }
+  // The step index each stacked frame comes from, for step t.
+  static std::vector<int> stack_steps(int t, int frames, int spacing);
+
+ private:
+  int frames_, spacing_, size_, capacity_;
+  int count_ = 0;
+  std::vector<std::vector<uint8_t>> ring_;
+};
+
+// Replays a recorded episode through SeekerMaps: calls visit(t, maps) for every
+// decision step t in [0, T] after the maps were updated with state t.
+template <class Visit>
+void replay_maps(const EpisodeRecord& record, SeekerMaps& maps, Visit&& visit) {
+  maps.begin_episode(record.obstacles, record.seekers());
+  for (int t = 0; t <= record.num_steps; ++t) {
+    maps.update(state_at(record, t));
+    visit(t, maps);
+  }
+}
+
+}  // namespace hns

@@ -1,0 +1,141 @@
+#include "hns/render/scene_renderer.hpp"
+
+#include <GL/gl.h>
+
+#include <cmath>
+#include <cstring>
+
+namespace hns {
+
+namespace {
+
+void colour(Rgb c) { glColor3ub(c.r, c.g, c.b); }
+
+void draw_box(const Vec2& centre, const Vec2& half, double angle) {
+  const Vec2 u = unit(angle) * half.x(), v = unit(angle + kPi / 2) * half.y();
+  glBegin(GL_QUADS);
+  const Vec2 corners[4] = {centre - u - v, centre + u - v, centre + u + v, centre - u + v};
+  for (const Vec2& p : corners) glVertex2d(p.x(), p.y());
+  glEnd();
+}
+
+void draw_disc(const Vec2& centre, double radius, int segments) {
+  glBegin(GL_TRIANGLE_FAN);
+  glVertex2d(centre.x(), centre.y());
+  for (int k = 0; k <= segments; ++k) {
+    const Vec2 p = centre + unit(2 * kPi * k / segments) * radius;
+    glVertex2d(p.x(), p.y());
+  }
+  glEnd();
+}
+
+}  // namespace
+
+StepState state_at(const EpisodeRecord& r, int t) {
+  StepState s;
+  for (int i = 0; i < r.seekers(); ++i) s.seekers.push_back(r.seeker_pose(t, i));
+  for (int i = 0; i < r.hiders(); ++i) {
+    s.hiders.push_back(r.hider_pose(t, i));
+    s.hider_alive.push_back(r.hider_alive(t, i) ? 1 : 0);
+  }
+  return s;
+}
+
+StepState state_of(const World& world) {
+  // Round through float exactly as the dataset does.
+  auto as_stored = [](const Pose& p) {
+    return Pose{Vec2(float(p.position.x()), float(p.position.y())), float(p.yaw)};
+  };
+  StepState s;
+  for (const Agent& a : world.seekers()) s.seekers.push_back(as_stored(a.pose));
+  for (const Agent& a : world.hiders()) {
+    s.hiders.push_back(as_stored(a.pose));
+    s.hider_alive.push_back(a.alive ? 1 : 0);
+  }
+  return s;
+}
+
+SceneRenderer::SceneRenderer(const SimConfig& sim, int size)
+    : sim_(sim), map_{size, sim.arena.half_size + sim.arena.wall_thickness}, gl_(size, size) {
+  scene_.half_size = sim.arena.half_size;
+  glViewport(0, 0, size, size);
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glOrtho(-map_.extent, map_.extent, -map_.extent, map_.extent, -1, 1);
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_DITHER);
+}
+
+void SceneRenderer::set_obstacles(const std::vector<Obstacle>& obstacles) {
+  obstacles_ = obstacles;
+  scene_ = make_layout(obstacles, sim_).scene;
+  gl_.make_current();
+  draw_static();
+  glFinish();
+  static_.assign(gl_.pixels(), gl_.pixels() + static_cast<size_t>(map_.size) * map_.size * 4);
+}
+
+// Walls (orange) under the floor (tan), then the obstacles (dark grey).
+void SceneRenderer::draw_static() {
+  glClearColor(kWallColour.r / 255.f, kWallColour.g / 255.f, kWallColour.b / 255.f, 1.f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  const double h = sim_.arena.half_size;
+  colour(kFloorColour);
+  draw_box({0, 0}, {h, h}, 0.0);
+  colour(kObstacleColour);
+  for (const Shape& s : scene_.shapes) {
+    if (s.kind == Shape::Kind::Box)
+      draw_box(s.centre, s.half, s.angle);
+    else
+      draw_disc(s.centre, s.radius, 64);
+  }
+}
+
+template <class Paint>
+void SceneRenderer::for_disc_pixels(const Vec2& c, double radius, Paint&& paint) const {
+  const double px = map_.pixel();
+  const int col0 = std::max(0, int(std::ceil((c.x() - radius + map_.extent) / px - 0.5)));
+  const int col1 = std::min(map_.size - 1, int(std::floor((c.x() + radius + map_.extent) / px - 0.5)));
+  const int row0 = std::max(0, int(std::ceil((map_.extent - (c.y() + radius)) / px - 0.5)));
+  const int row1 = std::min(map_.size - 1, int(std::floor((map_.extent - (c.y() - radius)) / px - 0.5)));
+  for (int row = row0; row <= row1; ++row) {
+    const double dy = map_.row_y(row) - c.y();
+    for (int col = col0; col <= col1; ++col) {
+      const double dx = map_.column_x(col) - c.x();
+      if (dx * dx + dy * dy <= radius * radius) paint(static_cast<size_t>(row) * map_.size + col);
+    }
+  }
+}
+
+const std::vector<uint8_t>& SceneRenderer::draw_live(const StepState& state) {
+  live_ = static_;
+  for (size_t i = 0; i < state.hiders.size(); ++i) {
+    if (!state.hider_alive[i]) continue;
+    for_disc_pixels(state.hiders[i].position, sim_.agents.radius, [&](size_t p) {
+      live_[p * 4] = kHiderColour.r, live_[p * 4 + 1] = kHiderColour.g, live_[p * 4 + 2] = kHiderColour.b;
+    });
+  }
+  return live_;
+}
+
+const std::vector<uint8_t>& SceneRenderer::draw_seeker_bits(const StepState& state) {
+  bits_.assign(static_cast<size_t>(map_.size) * map_.size, 0);
+  for (size_t i = 0; i < state.seekers.size() && i < 8; ++i) {
+    const uint8_t bit = static_cast<uint8_t>(1u << i);
+    for_disc_pixels(state.seekers[i].position, sim_.agents.radius, [&](size_t p) { bits_[p] |= bit; });
+  }
+  return bits_;
+}
+
+const std::vector<uint8_t>& SceneRenderer::draw_all(const StepState& state) {
+  all_ = draw_live(state);
+  for (const Pose& s : state.seekers)
+    for_disc_pixels(s.position, sim_.agents.radius, [&](size_t p) {
+      all_[p * 4] = kSeekerColour.r, all_[p * 4 + 1] = kSeekerColour.g, all_[p * 4 + 2] = kSeekerColour.b;
+    });
+  return all_;
+}
+
+}  // namespace hns

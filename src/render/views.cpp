@@ -1,0 +1,164 @@
+#include "hns/render/views.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "hns/data/dataset.hpp"
+#include "hns/eval/episode.hpp"
+#include "hns/render/seeker_maps.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hns {
+
+namespace {
+
+// RGBA or RGB buffer -> BGR image.
+cv::Mat to_bgr(const std::vector<uint8_t>& pixels, int size, int channels) {
+  cv::Mat src(size, size, channels == 4 ? CV_8UC4 : CV_8UC3, const_cast<uint8_t*>(pixels.data()));
+  cv::Mat bgr;
+  cv::cvtColor(src, bgr, channels == 4 ? cv::COLOR_RGBA2BGR : cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+cv::Point to_px(const PixelMap& pm, const Vec2& p) {
+  return {int((p.x() + pm.extent) / pm.pixel()), int((pm.extent - p.y()) / pm.pixel())};
+}
+
+// Trails, captures, human control and click targets over a god-view frame.
+void annotate(cv::Mat& img, const EpisodeRecord& r, int t, const PixelMap& pm) {
+  const cv::Scalar seeker_trail(60, 60, 200), hider_trail(60, 160, 60), orange(0, 140, 255), white(255, 255, 255);
+  for (int s = 0; s < r.seekers(); ++s)
+    for (int k = std::max(1, t - 50); k <= t; ++k)
+      cv::line(img, to_px(pm, r.seeker_pose(k - 1, s).position), to_px(pm, r.seeker_pose(k, s).position), seeker_trail, 1);
+  for (int h = 0; h < r.hiders(); ++h) {
+    for (int k = std::max(1, t - 50); k <= t; ++k)
+      if (r.hider_alive(k, h))
+        cv::line(img, to_px(pm, r.hider_pose(k - 1, h).position), to_px(pm, r.hider_pose(k, h).position), hider_trail, 1);
+    // A caught hider: an X where it was last alive.
+    for (int k = 1; k <= t; ++k)
+      if (r.hider_alive(k - 1, h) && !r.hider_alive(k, h)) {
+        const cv::Point c = to_px(pm, r.hider_pose(k - 1, h).position);
+        cv::line(img, c + cv::Point(-6, -6), c + cv::Point(6, 6), white, 2);
+        cv::line(img, c + cv::Point(-6, 6), c + cv::Point(6, -6), white, 2);
+      }
+  }
+  if (t >= r.num_steps) return;
+  for (int s = 0; s < r.seekers(); ++s) {
+    if (r.controller_at(t, s) != 1) continue;
+    const cv::Point c = to_px(pm, r.seeker_pose(t, s).position);
+    cv::circle(img, c, 10, orange, 2);
+    const float* w = &r.waypoint[(static_cast<size_t>(t) * r.seekers() + s) * 2];
+    if (std::isnan(w[0])) continue;
+    const cv::Point target = to_px(pm, Vec2(w[0], w[1]));
+    cv::line(img, c, target, orange, 1);
+    cv::drawMarker(img, target, orange, cv::MARKER_CROSS, 14, 2);
+  }
+}
+
+int seeker_of_view(const std::string& view, int seekers) {
+  if (view == "god") return -1;
+  if (view.rfind("seeker:", 0) != 0) throw RenderError("--view '" + view + "': expected god or seeker:K");
+  const std::string k = view.substr(7);
+  if (k.empty() || k.find_first_not_of("0123456789") != std::string::npos || std::stoi(k) >= seekers)
+    throw RenderError("--view '" + view + "': seeker index must be 0.." + std::to_string(seekers - 1));
+  return std::stoi(k);
+}
+
+}  // namespace
+
+void replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptions& o) {
+  const int seeker = seeker_of_view(o.view, r.seekers());
+  if (o.video.has_value() == o.frames_dir.has_value()) throw RenderError("give one of --video or --frames");
+  SceneRenderer god(cfg.sim, o.size);
+  god.set_obstacles(r.obstacles);
+  SceneRenderer map_renderer(cfg.sim, cfg.observation.size);
+  SeekerMaps maps(cfg.sim, cfg.observation, map_renderer);
+
+  // Write into a temporary name, renamed when complete.
+  const std::string tmp = o.video ? *o.video + ".partial.mp4" : *o.frames_dir + ".partial";
+  cv::VideoWriter writer;
+  if (o.frames_dir) fs::create_directories(tmp);
+  replay_maps(r, maps, [&](int t, SeekerMaps& m) {
+    cv::Mat frame;
+    if (seeker < 0) {
+      frame = to_bgr(god.draw_all(state_at(r, t)), o.size, 4);
+      annotate(frame, r, t, god.pixels());
+    } else {
+      cv::resize(to_bgr(m.observation(seeker), m.size(), 4), frame, cv::Size(o.size, o.size), 0, 0, cv::INTER_NEAREST);
+    }
+    if (o.video) {
+      if (!writer.isOpened() && !writer.open(tmp, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), o.fps, frame.size()))
+        throw RenderError(*o.video + ": cannot open the video writer");
+      writer.write(frame);
+    } else {
+      char name[32];
+      std::snprintf(name, sizeof name, "/%05d.png", t);
+      if (!cv::imwrite(tmp + name, frame)) throw RenderError(*o.frames_dir + ": cannot write frames");
+    }
+  });
+  writer.release();
+  const std::string final_path = o.video ? *o.video : *o.frames_dir;
+  if (o.frames_dir && fs::exists(final_path)) fs::remove_all(final_path);
+  fs::rename(tmp, final_path);
+}
+
+void export_observations(const std::string& in, const std::string& out, const Config& cfg, int size) {
+  DatasetReader reader(in);
+  ObservationConfig obs = cfg.observation;
+  obs.size = size;
+  SceneRenderer renderer(cfg.sim, size);
+  SeekerMaps maps(cfg.sim, obs, renderer);
+  const std::string tmp = out + ".partial";
+  {
+    DatasetWriter writer = DatasetWriter::create(tmp, reader.config_yaml());
+    for (const std::string& name : reader.episodes()) {
+      const EpisodeRecord r = reader.read(name);
+      const size_t frame = static_cast<size_t>(size) * size * 4;
+      std::vector<uint8_t> all(static_cast<size_t>(r.num_steps + 1) * r.seekers() * frame);
+      replay_maps(r, maps, [&](int t, SeekerMaps& m) {
+        for (int s = 0; s < r.seekers(); ++s)
+          std::copy(m.observation(s).begin(), m.observation(s).end(),
+                    all.begin() + (static_cast<size_t>(t) * r.seekers() + s) * frame);
+      });
+      writer.write(r, &all, size);
+    }
+  }
+  fs::rename(tmp, out);
+}
+
+RenderBenchResult bench_render(const Config& cfg, const std::string& setting_name, int episodes) {
+  using Clock = std::chrono::steady_clock;
+  const Setting setting = parse_setting(setting_name);
+  SceneRenderer renderer(cfg.sim, cfg.observation.size);
+  SeekerMaps maps(cfg.sim, cfg.observation, renderer);
+  std::vector<FrameHistory> history(setting.seekers,
+                                    FrameHistory(cfg.observation.frames, cfg.observation.frame_spacing, cfg.observation.size));
+  std::vector<uint8_t> stack(history[0].stack_bytes());
+  RenderBenchResult result;
+  for (int i = 0; i < episodes; ++i) {
+    Episode episode(cfg.sim, setting, episode_seed(SeedPurpose::Bench, 0, i), i);
+    maps.begin_episode(episode.world().map().obstacles, setting.seekers);
+    for (auto& h : history) h.clear();
+    while (!episode.done()) {
+      const auto t0 = Clock::now();
+      maps.update(state_of(episode.world()));
+      for (int s = 0; s < setting.seekers; ++s) {
+        history[s].push(maps.observation(s));
+        history[s].stack(stack.data());
+      }
+      const auto t1 = Clock::now();
+      episode.step();
+      const auto t2 = Clock::now();
+      result.render_seconds += std::chrono::duration<double>(t1 - t0).count();
+      result.sim_seconds += std::chrono::duration<double>(t2 - t1).count();
+      result.observations += setting.seekers;
+    }
+  }
+  return result;
+}
+
+}  // namespace hns
