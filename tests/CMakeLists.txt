@@ -5,6 +5,7 @@ add_executable(hns_tests
   policy/policy_test.cpp
   data/dataset_test.cpp
   cli/cli_test.cpp
+  render/render_test.cpp
 )
 target_link_libraries(hns_tests PRIVATE hns_render GTest::gtest GTest::gtest_main ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(hns_tests PRIVATE ${HDF5_INCLUDE_DIRS})
