@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   add_common(rp, replay.common);
   rp->add_option("data", replay.data, "hns dataset (.h5)")->required();
   rp->add_option("--episode", replay.episode, "episode number in file order, or use --name");
-  rp->add_option("--view", replay.view, "god or seeker:K");
+  rp->add_option("--view", replay.view, "god, seeker:K (its map) or hider:K (its circular view)");
   rp->add_option("--video", replay.video, "output .mp4");
   rp->add_option("--frames", replay.frames, "output folder of PNGs");
   rp->add_option("--size", replay.size, "god view size in pixels");

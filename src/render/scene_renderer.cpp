@@ -138,4 +138,20 @@ const std::vector<uint8_t>& SceneRenderer::draw_all(const StepState& state) {
   return all_;
 }
 
+std::vector<uint8_t> SceneRenderer::hider_view(const StepState& state, int h, double radius, int size) {
+  const std::vector<uint8_t>& all = draw_all(state);
+  const Vec2 centre = state.hiders[h].position;
+  std::vector<uint8_t> view(static_cast<size_t>(size) * size * 3, 0);
+  for (int row = 0; row < size; ++row)
+    for (int col = 0; col < size; ++col) {
+      const Vec2 offset((col + 0.5) / size * 2 - 1, 1 - (row + 0.5) / size * 2);
+      if (offset.squaredNorm() > 1.0) continue;
+      const Vec2 p = centre + offset * radius;
+      const int src_col = int((p.x() + map_.extent) / map_.pixel()), src_row = int((map_.extent - p.y()) / map_.pixel());
+      if (src_col < 0 || src_row < 0 || src_col >= map_.size || src_row >= map_.size) continue;
+      std::memcpy(&view[(static_cast<size_t>(row) * size + col) * 3], &all[(static_cast<size_t>(src_row) * map_.size + src_col) * 4], 3);
+    }
+  return view;
+}
+
 }  // namespace hns

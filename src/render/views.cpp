@@ -59,19 +59,27 @@ void annotate(cv::Mat& img, const EpisodeRecord& r, int t, const PixelMap& pm) {
   }
 }
 
-int seeker_of_view(const std::string& view, int seekers) {
-  if (view == "god") return -1;
-  if (view.rfind("seeker:", 0) != 0) throw RenderError("--view '" + view + "': expected god or seeker:K");
-  const std::string k = view.substr(7);
-  if (k.empty() || k.find_first_not_of("0123456789") != std::string::npos || std::stoi(k) >= seekers)
-    throw RenderError("--view '" + view + "': seeker index must be 0.." + std::to_string(seekers - 1));
-  return std::stoi(k);
+// "god" -> (god, 0); "seeker:K" / "hider:K" -> that agent, checked against the team size.
+struct View {
+  enum Kind { God, Seeker, Hider } kind = God;
+  int index = 0;
+};
+View parse_view(const std::string& view, int seekers, int hiders) {
+  if (view == "god") return {};
+  const auto colon = view.find(':');
+  const std::string who = view.substr(0, colon), k = colon == std::string::npos ? "" : view.substr(colon + 1);
+  if ((who != "seeker" && who != "hider") || k.empty() || k.find_first_not_of("0123456789") != std::string::npos ||
+      k.size() > 3)
+    throw RenderError("--view '" + view + "': expected god, seeker:K or hider:K");
+  const int team = who == "seeker" ? seekers : hiders;
+  if (std::stoi(k) >= team) throw RenderError("--view '" + view + "': index must be 0.." + std::to_string(team - 1));
+  return {who == "seeker" ? View::Seeker : View::Hider, std::stoi(k)};
 }
 
 }  // namespace
 
 void replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptions& o) {
-  const int seeker = seeker_of_view(o.view, r.seekers());
+  const View view = parse_view(o.view, r.seekers(), r.hiders());
   if (o.video.has_value() == o.frames_dir.has_value()) throw RenderError("give one of --video or --frames");
   SceneRenderer god(cfg.sim, o.size);
   god.set_obstacles(r.obstacles);
@@ -84,11 +92,16 @@ void replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptio
   if (o.frames_dir) fs::create_directories(tmp);
   replay_maps(r, maps, [&](int t, SeekerMaps& m) {
     cv::Mat frame;
-    if (seeker < 0) {
+    if (view.kind == View::God) {
       frame = to_bgr(god.draw_all(state_at(r, t)), o.size, 4);
       annotate(frame, r, t, god.pixels());
+    } else if (view.kind == View::Seeker) {
+      cv::resize(to_bgr(m.observation(view.index), m.size(), 4), frame, cv::Size(o.size, o.size), 0, 0,
+                 cv::INTER_NEAREST);
     } else {
-      cv::resize(to_bgr(m.observation(seeker), m.size(), 4), frame, cv::Size(o.size, o.size), 0, 0, cv::INTER_NEAREST);
+      const int n = cfg.observation.hider_view_size;
+      const auto pixels = god.hider_view(state_at(r, t), view.index, cfg.observation.hider_view_radius, n);
+      cv::resize(to_bgr(pixels, n, 3), frame, cv::Size(o.size, o.size), 0, 0, cv::INTER_NEAREST);
     }
     if (o.video) {
       if (!writer.isOpened() && !writer.open(tmp, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), o.fps, frame.size()))

@@ -59,8 +59,11 @@ class SceneRenderer {
   // The seekers' discs as bit flags, one byte per pixel: bit i is set where
   // seeker i's disc covers the pixel (overlaps keep every bit).
   const std::vector<uint8_t>& draw_seeker_bits(const StepState& state);
-  // Everything (a god view), optionally seekers too: RGBA.
+  // Everything (a god view), seekers too: RGBA.
   const std::vector<uint8_t>& draw_all(const StepState& state);
+  // A hider's circular egocentric view: `radius` metres around hider h, world
+  // axes, `size` x `size` RGB, black outside the circle (sampled from draw_all).
+  std::vector<uint8_t> hider_view(const StepState& state, int h, double radius, int size);
 
  private:
   void draw_static();
