@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include "hns/config/config.hpp"
 #include "hns/data/dataset.hpp"
@@ -11,6 +12,11 @@
 #include "hns/eval/evaluate.hpp"
 #include "hns/render/gl_context.hpp"
 #include "hns/render/views.hpp"
+#ifdef HNS_WITH_TORCH
+#include "hns/learn/bench.hpp"
+#include "hns/learn/policy.hpp"
+#include "hns/learn/train.hpp"
+#endif
 
 namespace fs = std::filesystem;
 
@@ -95,16 +101,29 @@ int run_eval(const EvalOptions& o) {
     if (o.episodes) flags.push_back("eval.episodes=" + std::to_string(*o.episodes));
     if (o.policy) flags.push_back("eval.policy=" + *o.policy);
     if (o.team) flags.push_back("eval.team=" + *o.team);
+    if (o.device) flags.push_back("train.device=" + *o.device);
+    if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
     const Config cfg = resolve(o.common, flags);
     try {
       parse_setting(cfg.eval.setting);
     } catch (const std::invalid_argument& e) {
       return fail(std::string("eval.setting: ") + e.what());
     }
-    if (cfg.eval.policy != "heuristic")
-      return fail("eval.policy: '" + cfg.eval.policy + "' is not available in this build (use heuristic)");
     if (o.out) check_writable(*o.out);
-    const EvalResult result = evaluate(cfg, nullptr, cfg.eval.policy);
+    EvalResult result;
+    if (cfg.eval.policy == "heuristic" && cfg.eval.team.empty()) {
+      result = evaluate(cfg, nullptr, cfg.eval.policy);
+    } else {
+#ifdef HNS_WITH_TORCH
+      const TeamSpec team = parse_team(cfg.eval.policy, cfg.eval.team, parse_setting(cfg.eval.setting), cfg);
+      LearnedEvalStats stats;
+      result = evaluate_team(cfg, team, nullptr, &stats);
+      std::printf("learned decisions: %ld in %.1f s = %.0f decisions/s\n", stats.decisions, stats.seconds,
+                  stats.decisions / stats.seconds);
+#else
+      return fail("eval.policy: learned policies need a build with LibTorch (HNS_WITH_TORCH=ON)");
+#endif
+    }
     std::cout << format_table({result});
     if (o.out) write_atomically(*o.out, to_json(result, to_yaml(cfg)));
     return 0;
@@ -112,6 +131,12 @@ int run_eval(const EvalOptions& o) {
     return fail(e.what());
   } catch (const DatasetError& e) {
     return fail(e.what());
+  } catch (const RenderError& e) {
+    return fail(e.what());
+#ifdef HNS_WITH_TORCH
+  } catch (const TrainError& e) {
+    return fail(e.what());
+#endif
   }
 }
 
@@ -208,6 +233,91 @@ int run_bench_render(const BenchRenderOptions& o) {
   } catch (const RenderError& e) {
     return fail(e.what());
   }
+}
+
+int run_train(const TrainOptions& o) {
+#ifdef HNS_WITH_TORCH
+  try {
+    std::vector<std::string> flags;
+    if (o.method) flags.push_back("train.method=" + *o.method);
+    if (o.device) flags.push_back("train.device=" + *o.device);
+    if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
+    if (o.epochs) flags.push_back("train.epochs=" + std::to_string(*o.epochs));
+    TrainRequest request;
+    request.cfg = resolve(o.common, flags);
+    request.overrides = flags;
+    request.overrides.insert(request.overrides.end(), o.common.overrides.begin(), o.common.overrides.end());
+    request.heuristic = o.data;
+    request.human = o.human;
+    request.out = o.out;
+    request.from = o.from;
+    request.resume = o.resume;
+    check_device(request.cfg.train.device);
+    // Every input is checked before any work.
+    const bool needs_heuristic = !(o.from || o.resume);
+    if (needs_heuristic && o.data.empty()) return fail("--data: give the D_heuristic dataset(s)");
+    for (const auto& path : o.data) DatasetReader check(path);
+    if (o.human) DatasetReader check(*o.human);
+    if (o.from && !fs::is_directory(*o.from)) return fail("--from " + *o.from + ": no such run folder");
+    check_writable(o.out + "/config.yaml");
+    const std::string policy = train(request);
+    std::cout << "train: " << request.cfg.train.method << " -> " << policy << "\n";
+    return 0;
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  } catch (const DatasetError& e) {
+    return fail(e.what());
+  } catch (const TrainError& e) {
+    return fail(e.what());
+  } catch (const RenderError& e) {
+    return fail(e.what());
+  }
+#else
+  (void)o;
+  return fail("hns train needs a build with LibTorch (HNS_WITH_TORCH=ON)");
+#endif
+}
+
+int run_bench_train(const BenchTrainOptions& o) {
+#ifdef HNS_WITH_TORCH
+  try {
+    std::vector<std::string> flags;
+    if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
+    const Config cfg = resolve(o.common, flags);
+    std::string data = o.data.value_or("");
+    if (data.empty()) {
+      // A small fresh dataset: 3v3 heuristic episodes.
+      data = (fs::temp_directory_path() / ("hns_bench_train_" + std::to_string(::getpid()) + ".h5")).string();
+      Config c = cfg;
+      c.collect.settings = "3v3";
+      c.collect.episodes = static_cast<int>(o.episodes);
+      collect(c, data, false);
+    }
+    const int threads = cfg.train.threads > 0 ? cfg.train.threads : static_cast<int>(std::thread::hardware_concurrency());
+    std::printf("bench train: ResNet-18 (20-channel input), batch %d, %d threads, IL-Long target\n", cfg.train.batch,
+                threads);
+    for (long size : o.sizes) {
+      const TrainBenchResult r = bench_train(cfg, data, static_cast<int>(size), static_cast<int>(o.steps),
+                                             static_cast<int>(o.episodes));
+      std::printf("size %ld: %ld samples drawn at %.0f/s; train %.1f samples/s (network + batching); "
+                  "inference %.1f samples/s\n",
+                  size, r.samples, r.render_per_s(), r.train_per_s(), r.infer_per_s());
+      std::printf("train_samples_per_s_%ld=%.2f\nend_to_end_train_samples_per_s_%ld=%.2f\ninfer_samples_per_s_%ld=%.2f\n",
+                  size, r.train_per_s(), size, r.end_to_end_per_s(), size, r.infer_per_s());
+    }
+    if (!o.data) fs::remove(data);
+    return 0;
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  } catch (const DatasetError& e) {
+    return fail(e.what());
+  } catch (const RenderError& e) {
+    return fail(e.what());
+  }
+#else
+  (void)o;
+  return fail("hns bench train needs a build with LibTorch (HNS_WITH_TORCH=ON)");
+#endif
 }
 
 int run_config(const CommonOptions& o) {

@@ -23,7 +23,8 @@ struct CollectOptions {
 
 struct EvalOptions {
   CommonOptions common;
-  std::optional<std::string> setting, policy, team;
+  std::optional<std::string> setting, policy, team, device;
+  std::optional<long> threads;
   std::optional<long> seeds, episodes, first_seed;
   std::optional<std::string> out;
 };
@@ -58,7 +59,28 @@ struct BenchRenderOptions {
   long size = 156;
 };
 
+struct TrainOptions {
+  CommonOptions common;
+  std::optional<std::string> method, device, profile;
+  std::vector<std::string> data;
+  std::optional<std::string> human, from;
+  std::string out;
+  std::optional<long> threads, epochs;
+  bool resume = false;
+};
+
+struct BenchTrainOptions {
+  CommonOptions common;
+  std::optional<std::string> data;
+  std::vector<long> sizes{156, 64};
+  long steps = 5;
+  long episodes = 4;
+  std::optional<long> threads;
+};
+
 int run_collect(const CollectOptions& o);
+int run_train(const TrainOptions& o);
+int run_bench_train(const BenchTrainOptions& o);
 int run_replay(const ReplayCliOptions& o);
 int run_export(const ExportOptions& o);
 int run_bench_render(const BenchRenderOptions& o);

@@ -45,6 +45,21 @@ int main(int argc, char** argv) {
   e->add_option("--policy", eval.policy, "heuristic");
   e->add_option("--team", eval.team, "k+m split of a mixed team");
   e->add_option("--out", eval.out, "output .json");
+  e->add_option("--device", eval.device, "cpu or cuda (learned policies)");
+  e->add_option("--threads", eval.threads, "torch intra-op threads (0 = all cores)");
+
+  TrainOptions train;
+  auto* tr = app.add_subcommand("train", "train a method's stages (IL, IL-Long, PE-N, PE-H, PE-T, fine-tuning)");
+  add_common(tr, train.common);
+  tr->add_option("--method", train.method, "il, il-long, il-ft, il-long-ft, pe-n, pe-h, pe-t");
+  tr->add_option("--data", train.data, "D_heuristic dataset(s)")->delimiter(',');
+  tr->add_option("--human", train.human, "D_human dataset (fine-tuning)");
+  tr->add_option("--out", train.out, "run folder")->required();
+  tr->add_option("--from", train.from, "reuse finished stages of another run folder");
+  tr->add_flag("--resume", train.resume, "continue a killed run");
+  tr->add_option("--device", train.device, "cpu or cuda");
+  tr->add_option("--threads", train.threads, "torch intra-op threads (0 = all cores)");
+  tr->add_option("--epochs", train.epochs, "epochs of the D_heuristic stages");
 
   auto* bench = app.add_subcommand("bench", "benchmarks that print their figures");
   bench->require_subcommand(1);
@@ -80,13 +95,23 @@ int main(int argc, char** argv) {
   ex->add_option("--out", exp.out, "output .h5")->required();
   ex->add_option("--size", exp.size, "map size in pixels");
 
+  BenchTrainOptions bench_train;
+  auto* bt = bench->add_subcommand("train", "policy training/inference samples/s, dataset to optimizer step");
+  add_common(bt, bench_train.common);
+  bt->add_option("--data", bench_train.data, "dataset to draw samples from (default: a small fresh collect)");
+  bt->add_option("--sizes", bench_train.sizes, "frame sizes")->delimiter(',');
+  bt->add_option("--steps", bench_train.steps, "optimizer steps per size");
+  bt->add_option("--episodes", bench_train.episodes, "episodes rendered per size");
+  bt->add_option("--threads", bench_train.threads, "torch intra-op threads (0 = all cores)");
+
   CommonOptions config;
   auto* cf = app.add_subcommand("config", "print the resolved config as YAML");
   add_common(cf, config);
 
   for (auto [cmd, common] : std::initializer_list<std::pair<CLI::App*, CommonOptions*>>{
            {c, &collect.common}, {e, &eval.common}, {bs, &bench_sim.common}, {br, &bench_render.common},
-           {rp, &replay.common}, {ex, &exp.common}, {cf, &config}})
+           {rp, &replay.common}, {ex, &exp.common}, {cf, &config}, {tr, &train.common},
+           {bt, &bench_train.common}})
     add_overrides(cmd, *common);
 
   try {
@@ -106,6 +131,8 @@ int main(int argc, char** argv) {
   if (bs->parsed()) return run_bench_sim(bench_sim);
   if (cf->parsed()) return run_config(config);
   if (br->parsed()) return run_bench_render(bench_render);
+  if (tr->parsed()) return run_train(train);
+  if (bt->parsed()) return run_bench_train(bench_train);
   if (rp->parsed()) return run_replay(replay);
   if (ex->parsed()) return run_export(exp);
   return 2;

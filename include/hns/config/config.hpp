@@ -249,6 +249,43 @@ struct EvalConfig {
   }
 };
 
+// Training (learning.md "Training", the public code's values) and the devices.
+struct TrainConfig {
+  std::string method = "pe-t";
+  int epochs = 150;          // stages on D_heuristic
+  int finetune_epochs = 50;  // stages on D_human
+  int batch = 128;
+  double lr = 1e-3;
+  int seed = 42;
+  double subset = 0.2;         // random fraction of all samples kept
+  double val_fraction = 0.1;   // of the kept samples
+  int horizon_il = 1;          // decision steps ahead, IL
+  int horizon_long = 5;        // IL-Long and the team targets
+  double pad_sentinel = -30.0; // m, the (x, y) of missing seekers in team targets
+  int max_seekers = 4;         // team targets are padded to this many seekers
+  double guidance_fraction = 1.0;  // share of D_human episodes used for fine-tuning
+  std::string device = "cpu";
+  int threads = 0;             // intra-op threads, 0 = all cores
+  template <class V>
+  void visit(V& v) {
+    v.choice("method", method, {"il", "il-long", "il-ft", "il-long-ft", "pe-n", "pe-h", "pe-t"}, "the method");
+    v.number("epochs", epochs, 1, 100000, "epochs of each stage on D_heuristic");
+    v.number("finetune_epochs", finetune_epochs, 1, 100000, "epochs of fine-tuning on D_human");
+    v.number("batch", batch, 1, 65536, "batch size (fine-tuning: per half)");
+    v.number("lr", lr, 1e-8, 10.0, "Adam learning rate");
+    v.number("seed", seed, 0, 2000000000, "training seed (init, subset, split, shuffling)");
+    v.number("subset", subset, 1e-6, 1.0, "random fraction of all samples kept");
+    v.number("val_fraction", val_fraction, 0.0, 0.9, "validation share of the kept samples");
+    v.number("horizon_il", horizon_il, 1, 100, "decision steps ahead for IL");
+    v.number("horizon_long", horizon_long, 1, 100, "decision steps ahead for IL-Long and team targets");
+    v.number("pad_sentinel", pad_sentinel, -1000.0, 1000.0, "m, padding of absent seekers in team targets");
+    v.number("max_seekers", max_seekers, 1, 8, "team targets padded to this many seekers");
+    v.number("guidance_fraction", guidance_fraction, 0.01, 1.0, "share of D_human episodes for fine-tuning");
+    v.choice("device", device, {"cpu", "cuda"}, "torch device");
+    v.number("threads", threads, 0, 1024, "intra-op threads, 0 = all cores");
+  }
+};
+
 struct RunConfig {
   int jobs = 0;  // worker threads for episodes; 0 = all cores
   template <class V>
@@ -261,6 +298,7 @@ struct Config {
   ObservationConfig observation;
   CollectConfig collect;
   EvalConfig eval;
+  TrainConfig train;
   RunConfig run;
   template <class V>
   void visit(V& v) {
@@ -268,6 +306,7 @@ struct Config {
     v.section("observation", observation, "seeker maps and policy input (learning.md)");
     v.section("collect", collect, "hns collect");
     v.section("eval", eval, "hns eval");
+    v.section("train", train, "hns train (learning.md)");
     v.section("run", run, "execution");
   }
 };

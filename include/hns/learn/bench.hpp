@@ -1,0 +1,28 @@
+#pragma once
+// `hns bench train`: policy-network training and inference samples/s, end to end
+// from a dataset on disk (frames drawn, stacked, batched) to optimizer steps.
+#include <string>
+#include <vector>
+
+#include "hns/config/config.hpp"
+
+namespace hns {
+
+struct TrainBenchResult {
+  int size = 0;
+  long samples = 0;            // samples rendered into the cache
+  double render_seconds = 0;   // dataset -> frame stacks
+  long trained = 0;            // samples through optimizer steps
+  double train_seconds = 0;    // batching + forward + backward + step
+  long inferred = 0;
+  double infer_seconds = 0;
+  double render_per_s() const { return samples / render_seconds; }
+  double train_per_s() const { return trained / train_seconds; }
+  double infer_per_s() const { return inferred / infer_seconds; }
+  // Every trained sample also had to be drawn once.
+  double end_to_end_per_s() const { return trained / (train_seconds + trained / render_per_s()); }
+};
+
+TrainBenchResult bench_train(const Config& cfg, const std::string& data, int size, int steps, int max_episodes);
+
+}  // namespace hns

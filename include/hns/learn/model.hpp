@@ -1,0 +1,78 @@
+#pragma once
+// The policy networks: a ResNet-18 encoder (first convolution for 20 channels)
+// and MLP heads, composed per method (learning.md "Network" and "Methods").
+//
+// Only the learning module includes LibTorch.
+#include <torch/torch.h>
+
+#include <string>
+
+namespace hns {
+
+// ResNet-18 trunk: conv 7x7/2, max-pool, 4 stages of 2 basic blocks, global
+// average pool: 512 features.
+struct BasicBlockImpl : torch::nn::Module {
+  BasicBlockImpl(int in, int out, int stride);
+  torch::Tensor forward(const torch::Tensor& x);
+  torch::nn::Conv2d conv1{nullptr}, conv2{nullptr};
+  torch::nn::BatchNorm2d bn1{nullptr}, bn2{nullptr};
+  torch::nn::Sequential downsample{nullptr};
+};
+TORCH_MODULE(BasicBlock);
+
+struct EncoderImpl : torch::nn::Module {
+  explicit EncoderImpl(int in_channels);
+  torch::Tensor forward(const torch::Tensor& x);  // [B, C, H, W] float in [0, 1] -> [B, 512]
+  torch::nn::Conv2d conv1{nullptr};
+  torch::nn::BatchNorm2d bn1{nullptr};
+  torch::nn::Sequential layer1{nullptr}, layer2{nullptr}, layer3{nullptr}, layer4{nullptr};
+};
+TORCH_MODULE(Encoder);
+
+// in -> 256 -> 128 -> out with ReLU between.
+struct HeadImpl : torch::nn::Module {
+  HeadImpl(int in, int out);
+  torch::Tensor forward(const torch::Tensor& x);
+  torch::nn::Linear fc1{nullptr}, fc2{nullptr}, fc3{nullptr};
+};
+TORCH_MODULE(Head);
+
+// PE-N's head: teammate predictions 6 -> 128 and image features 512 -> 128,
+// concatenated, ReLU, then 256 -> 128 -> 2.
+struct PeNHeadImpl : torch::nn::Module {
+  PeNHeadImpl();
+  torch::Tensor forward(const torch::Tensor& features, const torch::Tensor& predictions);
+  torch::nn::Linear pred{nullptr}, feat{nullptr}, fc1{nullptr}, fc2{nullptr};
+};
+TORCH_MODULE(PeNHead);
+
+// The network shapes a method's stages use.
+enum class NetKind {
+  Single,  // encoder + head (IL, IL-Long, team, teammates, PE-T)
+  PeN,     // frozen teammate net A + encoder B + PE-N head
+  PeH,     // IL-Long encoder + teammate encoder (both frozen) + head 1024 -> 2
+};
+
+struct PolicyNetImpl : torch::nn::Module {
+  PolicyNetImpl(NetKind kind, int in_channels, int outputs);
+  // uint8-scaled input [B, C, H, W] in [0, 1] -> [B, outputs].
+  torch::Tensor forward(const torch::Tensor& x);
+  // What the head sees (for frozen-encoder stages): Single 512, PeN 512 + 6, PeH 1024.
+  torch::Tensor features(const torch::Tensor& x);
+  torch::Tensor head_forward(const torch::Tensor& features);
+  // The parameters trained in a head-only stage.
+  std::vector<torch::Tensor> head_parameters();
+  void freeze_encoders();
+
+  NetKind kind;
+  int outputs;
+  Encoder encoder{nullptr}, mates_encoder{nullptr};
+  Head head{nullptr}, mates_head{nullptr};
+  PeNHead pen_head{nullptr};
+};
+TORCH_MODULE(PolicyNet);
+
+// uint8 stacks [B, C, H, W] -> float in [0, 1] on the device.
+torch::Tensor to_input(const uint8_t* stacks, int64_t batch, int64_t channels, int64_t size, const torch::Device& device);
+
+}  // namespace hns

@@ -1,0 +1,54 @@
+#pragma once
+// Learned policies in evaluation: loading a run or checkpoint, and mixed teams
+// whose learned seekers decide together in one batched forward pass.
+//
+// No torch in this header.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hns/eval/evaluate.hpp"
+
+namespace hns {
+
+class LearnedPolicy {
+ public:
+  // A run folder (its policy.pt) or a checkpoint file. Throws TrainError when the
+  // checkpoint's input spec (frames, size) does not match cfg.observation.
+  static std::shared_ptr<LearnedPolicy> load(const std::string& run_or_checkpoint, const Config& cfg);
+  ~LearnedPolicy();
+
+  const std::string& path() const;
+  const std::string& method() const;
+  // n stacks (uint8 [n, frames*4, size, size]) -> n world positions.
+  std::vector<Vec2> predict(const uint8_t* stacks, int n);
+
+ private:
+  struct Impl;
+  explicit LearnedPolicy(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Who drives each seeker: nullptr = its own heuristic.
+struct TeamSpec {
+  std::string label;  // e.g. "il-long+pe-t"
+  std::string team;   // "single" or "2+1"
+  std::vector<std::shared_ptr<LearnedPolicy>> per_seeker;
+};
+
+// Parses --policy and --team for a setting: "heuristic", "RUN", or
+// "name=RUN,name=RUN" (or heuristic in place of a RUN) split by --team k+m.
+TeamSpec parse_team(const std::string& policy, const std::string& team, const Setting& setting, const Config& cfg);
+
+struct LearnedEvalStats {
+  long decisions = 0;  // learned seeker decisions
+  double seconds = 0;
+};
+
+// Evaluates a team over cfg.eval's seeds; `make_decider` (may be null) adds an
+// operator on top. Episodes run in lockstep so all learned seekers of a decision
+// step share one forward pass per policy.
+EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider,
+                         LearnedEvalStats* stats = nullptr);
+
+}  // namespace hns

@@ -1,0 +1,61 @@
+#pragma once
+// Training samples (episode, decision step, seeker) from hns datasets, with
+// their frame stacks drawn by the observation builder into a uint8 cache.
+//
+// No torch here: the cache is plain memory, so it is shared by every method.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hns/config/config.hpp"
+#include "hns/sim/trajectory.hpp"
+
+namespace hns {
+
+// The targets of one sample, all in world metres.
+struct SampleTargets {
+  float own_il[2];     // own position at t + horizon_il
+  float own_long[2];   // own position at t + horizon_long
+  float team[8];       // all seekers at t + horizon_long, sorted by distance from own, padded
+  float mates[6];      // the same without its own pair
+};
+
+struct SampleSet {
+  int frames = 5, size = 64;
+  size_t stack_bytes = 0;            // frames * 4 * size * size
+  std::vector<uint8_t> stacks;       // [n, frames*4, size, size]
+  std::vector<SampleTargets> targets;
+  std::vector<uint8_t> human;        // 1 if a human controlled the seeker at t
+  std::vector<int> episode;          // index of the source episode (in load order)
+  size_t size_n() const { return targets.size(); }
+  const uint8_t* stack(size_t i) const { return stacks.data() + i * stack_bytes; }
+};
+
+// Team targets of seeker s at step t (+ horizon), sorted by distance from its own
+// position then, padded with `sentinel` to `max_seekers` seekers.
+SampleTargets make_targets(const EpisodeRecord& r, int t, int s, const TrainConfig& cfg);
+
+// Whether (episode seed, t, s) is in the random subset: a pure function of the
+// training seed, so any subset is reproducible.
+bool in_subset(uint64_t episode_seed, int t, int s, double fraction, int seed);
+
+struct SampleFilter {
+  double subset = 1.0;       // keep this random fraction
+  bool human_episodes_only = false;
+};
+
+// Loads every complete episode of the datasets (or the first `fraction` of them)
+// and renders the kept samples' frame stacks. Progress on a terminal.
+SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg, const SampleFilter& filter,
+                       double episode_fraction = 1.0);
+
+// Builds a sample set from in-memory records (tests).
+SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const Config& cfg, double subset);
+
+// A seeded 90/10 split: indices of the training and validation samples.
+struct Split {
+  std::vector<size_t> train, val;
+};
+Split split_samples(size_t n, double val_fraction, int seed);
+
+}  // namespace hns

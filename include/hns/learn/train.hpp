@@ -1,0 +1,44 @@
+#pragma once
+// `hns train`: every stage of a method, with checkpoints, metrics and resume.
+//
+// Stages per method (learning.md "Methods"):
+//   il          il
+//   il-long     il-long
+//   il-ft       il, ft                    (ft: frozen encoder, head on D_human 0.5/0.5)
+//   il-long-ft  il-long, ft
+//   pe-t        team, pe-t-head, [ft]      (team: 8 outputs; pe-t-head: new head on its frozen encoder)
+//   pe-n        mates, pe-n, [ft]          (mates: 6 outputs = network A; pe-n: B with A's predictions)
+//   pe-h        il-long, mates, pe-h-head, [ft]
+// No torch in this header: the CLI builds without LibTorch includes.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hns/config/config.hpp"
+
+namespace hns {
+
+struct TrainError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct TrainRequest {
+  Config cfg;
+  std::vector<std::string> overrides;   // stored in overrides.yaml
+  std::vector<std::string> heuristic;   // D_heuristic files
+  std::optional<std::string> human;     // D_human file
+  std::string out;                      // run folder
+  std::optional<std::string> from;      // reuse finished stages of another run
+  bool resume = false;
+};
+
+// The stage names of a method (with or without fine-tuning data).
+std::vector<std::string> method_stages(const std::string& method, bool with_human);
+
+// Runs every stage; returns the path of the final policy checkpoint.
+std::string train(const TrainRequest& request);
+
+// Throws TrainError unless the device can be used ("cpu", or "cuda" with CUDA).
+void check_device(const std::string& device);
+
+}  // namespace hns

@@ -1,0 +1,88 @@
+#include "checkpoint.hpp"
+
+#include <filesystem>
+
+#include "hns/learn/train.hpp"
+
+namespace hns {
+
+namespace {
+const char* kind_name(NetKind k) { return k == NetKind::Single ? "single" : k == NetKind::PeN ? "pe-n" : "pe-h"; }
+NetKind kind_of(const std::string& s) {
+  if (s == "single") return NetKind::Single;
+  if (s == "pe-n") return NetKind::PeN;
+  if (s == "pe-h") return NetKind::PeH;
+  throw TrainError("unknown network kind '" + s + "'");
+}
+}  // namespace
+
+nlohmann::json CheckpointMeta::to_json() const {
+  return {{"format", "hns-checkpoint"}, {"method", method}, {"stage", stage},   {"kind", kind_name(kind)},
+          {"outputs", outputs},         {"frames", frames}, {"size", size},     {"channels", channels},
+          {"frame_spacing", frame_spacing}, {"epoch", epoch}, {"best_val", best_val}};
+}
+
+CheckpointMeta CheckpointMeta::from_json(const nlohmann::json& j) {
+  if (j.value("format", "") != "hns-checkpoint") throw TrainError("not an hns checkpoint");
+  CheckpointMeta m;
+  m.method = j.at("method");
+  m.stage = j.at("stage");
+  m.kind = kind_of(j.at("kind"));
+  m.outputs = j.at("outputs");
+  m.frames = j.at("frames");
+  m.size = j.at("size");
+  m.channels = j.at("channels");
+  m.frame_spacing = j.value("frame_spacing", 5);
+  m.epoch = j.value("epoch", 0);
+  m.best_val = j.value("best_val", 0.0);
+  return m;
+}
+
+void save_checkpoint(const std::string& path, PolicyNet& net, const CheckpointMeta& meta) {
+  torch::serialize::OutputArchive archive;
+  net->save(archive);
+  archive.write("hns_meta", c10::IValue(meta.to_json().dump()));
+  // Written whole, then renamed: a kill never leaves half a checkpoint.
+  const std::string tmp = path + ".tmp";
+  archive.save_to(tmp);
+  std::filesystem::rename(tmp, path);
+}
+
+CheckpointMeta read_checkpoint_meta(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw TrainError(path + ": no such checkpoint");
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path);
+    c10::IValue value;
+    if (!archive.try_read("hns_meta", value)) throw TrainError(path + ": not an hns checkpoint (no header)");
+    return CheckpointMeta::from_json(nlohmann::json::parse(value.toStringRef()));
+  } catch (const c10::Error&) {
+    throw TrainError(path + ": corrupt or not a checkpoint");
+  } catch (const nlohmann::json::exception&) {
+    throw TrainError(path + ": unreadable checkpoint header");
+  }
+}
+
+PolicyNet load_checkpoint(const std::string& path, CheckpointMeta* meta_out) {
+  const CheckpointMeta meta = read_checkpoint_meta(path);
+  PolicyNet net(meta.kind, meta.channels, meta.outputs);
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path);
+    net->load(archive);
+  } catch (const c10::Error&) {
+    throw TrainError(path + ": parameters do not match its header");
+  }
+  if (meta_out) *meta_out = meta;
+  return net;
+}
+
+void copy_parameters(torch::nn::Module& dst, const torch::nn::Module& src) {
+  torch::NoGradGuard no_grad;
+  auto src_params = src.named_parameters(true);
+  for (auto& p : dst.named_parameters(true)) p.value().copy_(src_params[p.key()]);
+  auto src_buffers = src.named_buffers(true);
+  for (auto& b : dst.named_buffers(true)) b.value().copy_(src_buffers[b.key()]);
+}
+
+}  // namespace hns

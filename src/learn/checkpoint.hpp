@@ -1,0 +1,31 @@
+#pragma once
+// Checkpoint files: the model's parameters plus a JSON header naming the method,
+// stage, network shape and input spec, checked on load.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "hns/learn/model.hpp"
+
+namespace hns {
+
+struct CheckpointMeta {
+  std::string method, stage;
+  NetKind kind = NetKind::Single;
+  int outputs = 2;
+  int frames = 5, size = 64, channels = 20, frame_spacing = 5;
+  int epoch = 0;
+  double best_val = 0.0;
+  nlohmann::json to_json() const;
+  static CheckpointMeta from_json(const nlohmann::json& j);
+};
+
+void save_checkpoint(const std::string& path, PolicyNet& net, const CheckpointMeta& meta);
+// Reads only the header.
+CheckpointMeta read_checkpoint_meta(const std::string& path);
+// Builds the network the header describes and loads its parameters.
+PolicyNet load_checkpoint(const std::string& path, CheckpointMeta* meta_out = nullptr);
+
+// Copies parameters and buffers of src into dst (same structure).
+void copy_parameters(torch::nn::Module& dst, const torch::nn::Module& src);
+
+}  // namespace hns

@@ -1,0 +1,129 @@
+#include "hns/learn/model.hpp"
+
+namespace hns {
+
+namespace nn = torch::nn;
+
+BasicBlockImpl::BasicBlockImpl(int in, int out, int stride) {
+  conv1 = register_module("conv1", nn::Conv2d(nn::Conv2dOptions(in, out, 3).stride(stride).padding(1).bias(false)));
+  bn1 = register_module("bn1", nn::BatchNorm2d(out));
+  conv2 = register_module("conv2", nn::Conv2d(nn::Conv2dOptions(out, out, 3).stride(1).padding(1).bias(false)));
+  bn2 = register_module("bn2", nn::BatchNorm2d(out));
+  if (stride != 1 || in != out) {
+    downsample = register_module(
+        "downsample",
+        nn::Sequential(nn::Conv2d(nn::Conv2dOptions(in, out, 1).stride(stride).bias(false)), nn::BatchNorm2d(out)));
+  }
+}
+
+torch::Tensor BasicBlockImpl::forward(const torch::Tensor& x) {
+  torch::Tensor y = torch::relu(bn1(conv1(x)));
+  y = bn2(conv2(y));
+  return torch::relu(y + (downsample ? downsample->forward(x) : x));
+}
+
+namespace {
+nn::Sequential stage(int in, int out, int stride) { return nn::Sequential(BasicBlock(in, out, stride), BasicBlock(out, out, 1)); }
+}  // namespace
+
+EncoderImpl::EncoderImpl(int in_channels) {
+  conv1 = register_module("conv1", nn::Conv2d(nn::Conv2dOptions(in_channels, 64, 7).stride(2).padding(3).bias(false)));
+  bn1 = register_module("bn1", nn::BatchNorm2d(64));
+  layer1 = register_module("layer1", stage(64, 64, 1));
+  layer2 = register_module("layer2", stage(64, 128, 2));
+  layer3 = register_module("layer3", stage(128, 256, 2));
+  layer4 = register_module("layer4", stage(256, 512, 2));
+  // He initialisation as torchvision does.
+  for (auto& m : modules(false))
+    if (auto* conv = m->as<nn::Conv2d>()) nn::init::kaiming_normal_(conv->weight, 0.0, torch::kFanOut, torch::kReLU);
+}
+
+torch::Tensor EncoderImpl::forward(const torch::Tensor& x) {
+  torch::Tensor y = torch::relu(bn1(conv1(x)));
+  y = torch::max_pool2d(y, 3, 2, 1);
+  y = layer4->forward(layer3->forward(layer2->forward(layer1->forward(y))));
+  return torch::adaptive_avg_pool2d(y, {1, 1}).flatten(1);
+}
+
+HeadImpl::HeadImpl(int in, int out) {
+  fc1 = register_module("fc1", nn::Linear(in, 256));
+  fc2 = register_module("fc2", nn::Linear(256, 128));
+  fc3 = register_module("fc3", nn::Linear(128, out));
+}
+
+torch::Tensor HeadImpl::forward(const torch::Tensor& x) { return fc3(torch::relu(fc2(torch::relu(fc1(x))))); }
+
+PeNHeadImpl::PeNHeadImpl() {
+  pred = register_module("pred", nn::Linear(6, 128));
+  feat = register_module("feat", nn::Linear(512, 128));
+  fc1 = register_module("fc1", nn::Linear(256, 128));
+  fc2 = register_module("fc2", nn::Linear(128, 2));
+}
+
+torch::Tensor PeNHeadImpl::forward(const torch::Tensor& features, const torch::Tensor& predictions) {
+  const torch::Tensor joined = torch::relu(torch::cat({feat(features), pred(predictions)}, 1));
+  return fc2(torch::relu(fc1(joined)));
+}
+
+PolicyNetImpl::PolicyNetImpl(NetKind k, int in_channels, int out) : kind(k), outputs(out) {
+  encoder = register_module("encoder", Encoder(in_channels));
+  switch (kind) {
+    case NetKind::Single:
+      head = register_module("head", Head(512, outputs));
+      break;
+    case NetKind::PeN:
+      mates_encoder = register_module("mates_encoder", Encoder(in_channels));
+      mates_head = register_module("mates_head", Head(512, 6));
+      pen_head = register_module("pen_head", PeNHead());
+      break;
+    case NetKind::PeH:
+      mates_encoder = register_module("mates_encoder", Encoder(in_channels));
+      head = register_module("head", Head(1024, outputs));
+      break;
+  }
+}
+
+torch::Tensor PolicyNetImpl::features(const torch::Tensor& x) {
+  switch (kind) {
+    case NetKind::Single:
+      return encoder(x);
+    case NetKind::PeN: {
+      torch::Tensor predictions;
+      {
+        // Network A is frozen: its predictions are inputs, not something to train.
+        torch::NoGradGuard no_grad;
+        predictions = mates_head(mates_encoder(x));
+      }
+      return torch::cat({encoder(x), predictions}, 1);
+    }
+    case NetKind::PeH:
+      return torch::cat({encoder(x), mates_encoder(x)}, 1);
+  }
+  return {};
+}
+
+torch::Tensor PolicyNetImpl::head_forward(const torch::Tensor& f) {
+  if (kind == NetKind::PeN) return pen_head(f.slice(1, 0, 512), f.slice(1, 512, 518));
+  return head(f);
+}
+
+torch::Tensor PolicyNetImpl::forward(const torch::Tensor& x) { return head_forward(features(x)); }
+
+std::vector<torch::Tensor> PolicyNetImpl::head_parameters() {
+  return kind == NetKind::PeN ? pen_head->parameters() : head->parameters();
+}
+
+void PolicyNetImpl::freeze_encoders() {
+  for (auto& p : encoder->parameters()) p.set_requires_grad(false);
+  if (mates_encoder)
+    for (auto& p : mates_encoder->parameters()) p.set_requires_grad(false);
+  if (mates_head)
+    for (auto& p : mates_head->parameters()) p.set_requires_grad(false);
+}
+
+torch::Tensor to_input(const uint8_t* stacks, int64_t batch, int64_t channels, int64_t size, const torch::Device& device) {
+  torch::Tensor t = torch::from_blob(const_cast<uint8_t*>(stacks), {batch, channels, size, size}, torch::kUInt8);
+  return t.to(device).to(torch::kFloat32).div_(255.0f);
+}
+
+}  // namespace hns

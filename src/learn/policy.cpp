@@ -1,0 +1,243 @@
+#include "hns/learn/policy.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+#include "checkpoint.hpp"
+#include "hns/eval/collect.hpp"
+#include "hns/learn/train.hpp"
+#include "hns/render/seeker_maps.hpp"
+#include "hns/util/progress.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hns {
+
+struct LearnedPolicy::Impl {
+  std::string path;
+  CheckpointMeta meta;
+  PolicyNet net{nullptr};
+  torch::Device device{torch::kCPU};
+};
+
+LearnedPolicy::LearnedPolicy(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+LearnedPolicy::~LearnedPolicy() = default;
+const std::string& LearnedPolicy::path() const { return impl_->path; }
+const std::string& LearnedPolicy::method() const { return impl_->meta.method; }
+
+std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, const Config& cfg) {
+  const std::string file = fs::is_directory(where) ? where + "/policy.pt" : where;
+  check_device(cfg.train.device);
+  auto impl = std::make_unique<Impl>();
+  impl->path = where;
+  impl->net = load_checkpoint(file, &impl->meta);
+  const auto& m = impl->meta;
+  if (m.size != cfg.observation.size || m.frames != cfg.observation.frames ||
+      m.frame_spacing != cfg.observation.frame_spacing)
+    throw TrainError(file + ": trained on " + std::to_string(m.frames) + " frames of " + std::to_string(m.size) + "x" +
+                     std::to_string(m.size) + " (spacing " + std::to_string(m.frame_spacing) +
+                     "), but the config gives observation.frames=" + std::to_string(cfg.observation.frames) +
+                     " size=" + std::to_string(cfg.observation.size) +
+                     " frame_spacing=" + std::to_string(cfg.observation.frame_spacing));
+  if (m.outputs != 2) throw TrainError(file + ": stage '" + m.stage + "' predicts " + std::to_string(m.outputs) +
+                                       " values, not a position: use the run's policy.pt");
+  impl->device = torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  impl->net->to(impl->device);
+  impl->net->eval();
+  return std::shared_ptr<LearnedPolicy>(new LearnedPolicy(std::move(impl)));
+}
+
+std::vector<Vec2> LearnedPolicy::predict(const uint8_t* stacks, int n) {
+  torch::NoGradGuard no_grad;
+  const auto& m = impl_->meta;
+  const torch::Tensor out = impl_->net->forward(to_input(stacks, n, m.channels, m.size, impl_->device)).to(torch::kCPU);
+  std::vector<Vec2> positions(n);
+  const float* p = out.data_ptr<float>();
+  for (int i = 0; i < n; ++i) positions[i] = Vec2(p[2 * i], p[2 * i + 1]);
+  return positions;
+}
+
+TeamSpec parse_team(const std::string& policy, const std::string& team, const Setting& setting, const Config& cfg) {
+  std::vector<std::pair<std::string, std::string>> parts;  // label, path
+  std::stringstream ss(policy);
+  for (std::string item; std::getline(ss, item, ',');) {
+    const auto eq = item.find('=');
+    const std::string path = eq == std::string::npos ? item : item.substr(eq + 1);
+    std::string label = eq == std::string::npos ? fs::path(path).filename().string() : item.substr(0, eq);
+    if (label.empty()) label = path;
+    parts.emplace_back(label, path);
+  }
+  TeamSpec spec;
+  std::vector<int> counts;
+  if (team.empty() || team == "single") {
+    if (parts.size() != 1) throw TrainError("--policy lists " + std::to_string(parts.size()) + " policies: give --team k+m");
+    counts = {setting.seekers};
+    spec.team = "single";
+  } else {
+    std::stringstream ts(team);
+    int total = 0;
+    for (std::string k; std::getline(ts, k, '+');) {
+      if (k.empty() || k.find_first_not_of("0123456789") != std::string::npos)
+        throw TrainError("--team '" + team + "': expected k+m such as 2+1");
+      counts.push_back(std::stoi(k));
+      total += counts.back();
+    }
+    if (total != setting.seekers)
+      throw TrainError("--team '" + team + "' has " + std::to_string(total) + " seekers, setting " + setting.name() +
+                       " has " + std::to_string(setting.seekers));
+    if (counts.size() != parts.size())
+      throw TrainError("--team '" + team + "' has " + std::to_string(counts.size()) + " groups but --policy lists " +
+                       std::to_string(parts.size()));
+    spec.team = team;
+  }
+  for (size_t g = 0; g < parts.size(); ++g) {
+    spec.label += (g ? "+" : "") + parts[g].first;
+    const auto loaded = parts[g].second == "heuristic" ? nullptr : LearnedPolicy::load(parts[g].second, cfg);
+    for (int k = 0; k < counts[g]; ++k) spec.per_seeker.push_back(loaded);
+  }
+  return spec;
+}
+
+namespace {
+
+// One episode in flight, with its own renderer, maps and frame histories.
+struct Slot {
+  int index = -1;
+  std::unique_ptr<Episode> episode;
+  std::unique_ptr<SceneRenderer> renderer;
+  std::unique_ptr<SeekerMaps> maps;
+  std::vector<FrameHistory> histories;
+  std::unique_ptr<Decider> decider;
+};
+
+struct Outcome {
+  bool success = false;
+  double last_capture = -1;
+  size_t human = 0, steps = 0;
+};
+
+}  // namespace
+
+EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider,
+                         LearnedEvalStats* stats) {
+  if (cfg.train.threads > 0) torch::set_num_threads(cfg.train.threads);
+  else torch::set_num_threads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  EvalResult result;
+  result.setting = parse_setting(cfg.eval.setting);
+  result.policy = team.label;
+  result.team = team.team;
+  const int S = result.setting.seekers;
+  if (static_cast<int>(team.per_seeker.size()) != S) throw TrainError("team size does not match the setting");
+  // The distinct policies, each decided in one batch.
+  std::vector<std::shared_ptr<LearnedPolicy>> policies;
+  for (const auto& p : team.per_seeker)
+    if (p && std::find(policies.begin(), policies.end(), p) == policies.end()) policies.push_back(p);
+
+  const int lanes = 16;
+  const size_t stack_bytes = static_cast<size_t>(cfg.observation.frames) * 4 * cfg.observation.size * cfg.observation.size;
+  Progress progress("eval " + result.setting.name(), static_cast<long>(cfg.eval.episodes) * cfg.eval.seeds);
+  const auto t0 = std::chrono::steady_clock::now();
+  long decisions = 0;
+  for (int k = 0; k < cfg.eval.seeds; ++k) {
+    const int seed = cfg.eval.first_seed + k;
+    std::vector<Outcome> outcomes(cfg.eval.episodes);
+    std::vector<Slot> slots(std::min(lanes, cfg.eval.episodes));
+    int next = 0;
+    auto start = [&](Slot& slot) {
+      if (next >= cfg.eval.episodes) {
+        slot.index = -1;
+        return;
+      }
+      slot.index = next++;
+      slot.episode = std::make_unique<Episode>(
+          cfg.sim, result.setting, episode_seed(SeedPurpose::Eval, setting_run_seed(seed, result.setting), slot.index),
+          slot.index);
+      if (!slot.renderer) {
+        slot.renderer = std::make_unique<SceneRenderer>(cfg.sim, cfg.observation.size);
+        slot.maps = std::make_unique<SeekerMaps>(cfg.sim, cfg.observation, *slot.renderer);
+        slot.histories.assign(S, FrameHistory(cfg.observation.frames, cfg.observation.frame_spacing, cfg.observation.size));
+      }
+      slot.maps->begin_episode(slot.episode->world().map().obstacles, S);
+      for (auto& h : slot.histories) h.clear();
+      slot.decider = make_decider ? make_decider(*slot.episode) : nullptr;
+    };
+    for (auto& slot : slots) start(slot);
+    std::vector<uint8_t> batch;
+    for (;;) {
+      bool any = false;
+      // Observe: every active episode's maps, then one forward pass per policy.
+      std::vector<std::vector<std::pair<Slot*, int>>> requests(policies.size());
+      for (auto& slot : slots) {
+        if (slot.index < 0) continue;
+        any = true;
+        slot.episode->begin_decision_step();
+        slot.maps->update(state_of(slot.episode->world()));
+        for (int s = 0; s < S; ++s) {
+          slot.histories[s].push(slot.maps->observation(s));
+          if (!team.per_seeker[s]) continue;
+          const size_t g = std::find(policies.begin(), policies.end(), team.per_seeker[s]) - policies.begin();
+          requests[g].emplace_back(&slot, s);
+        }
+      }
+      if (!any) break;
+      for (size_t g = 0; g < policies.size(); ++g) {
+        if (requests[g].empty()) continue;
+        batch.resize(requests[g].size() * stack_bytes);
+        for (size_t i = 0; i < requests[g].size(); ++i)
+          requests[g][i].first->histories[requests[g][i].second].stack(batch.data() + i * stack_bytes);
+        const auto targets = policies[g]->predict(batch.data(), static_cast<int>(requests[g].size()));
+        for (size_t i = 0; i < requests[g].size(); ++i) {
+          Slot& slot = *requests[g][i].first;
+          slot.episode->team().command(slot.episode->world(), requests[g][i].second, targets[i], ControllerKind::Learned);
+        }
+        decisions += static_cast<long>(requests[g].size());
+      }
+      // Act: an operator may take over, then the physics steps run.
+      for (auto& slot : slots) {
+        if (slot.index < 0) continue;
+        if (slot.decider) slot.decider->decide(*slot.episode);
+        slot.episode->run_decision_step();
+        if (!slot.episode->done()) continue;
+        const EpisodeRecord rec = slot.episode->finish();
+        Outcome& o = outcomes[slot.index];
+        o.success = rec.success;
+        o.last_capture = rec.last_capture_s;
+        o.steps = rec.controller.size();
+        for (uint8_t c : rec.controller) o.human += c == 1 ? 1 : 0;
+        progress.tick();
+        start(slot);
+      }
+    }
+    SeedResult sr;
+    sr.seed = seed;
+    sr.episodes = cfg.eval.episodes;
+    int wins = 0;
+    double capture = 0;
+    size_t human = 0, steps = 0;
+    for (const auto& o : outcomes) {
+      wins += o.success;
+      if (o.success) capture += o.last_capture;
+      human += o.human;
+      steps += o.steps;
+    }
+    sr.success_rate = static_cast<double>(wins) / sr.episodes;
+    sr.mean_last_capture_s = wins ? capture / wins : -1;
+    sr.human_share = steps ? static_cast<double>(human) / steps : 0;
+    result.seeds.push_back(sr);
+  }
+  progress.finish();
+  double sum = 0, sq = 0;
+  for (const auto& s : result.seeds) sum += s.success_rate;
+  result.success_mean = sum / result.seeds.size();
+  for (const auto& s : result.seeds) sq += (s.success_rate - result.success_mean) * (s.success_rate - result.success_mean);
+  result.success_std = std::sqrt(sq / result.seeds.size());
+  if (stats) {
+    stats->decisions = decisions;
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return result;
+}
+
+}  // namespace hns

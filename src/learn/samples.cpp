@@ -1,0 +1,123 @@
+#include "hns/learn/samples.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+
+#include "hns/data/dataset.hpp"
+#include "hns/render/seeker_maps.hpp"
+#include "hns/sim/rng.hpp"
+#include "hns/util/progress.hpp"
+
+namespace hns {
+
+SampleTargets make_targets(const EpisodeRecord& r, int t, int s, const TrainConfig& cfg) {
+  SampleTargets out{};
+  const int t_il = std::min(t + cfg.horizon_il, r.num_steps), t_long = std::min(t + cfg.horizon_long, r.num_steps);
+  const Vec2 il = r.seeker_pose(t_il, s).position, own = r.seeker_pose(t_long, s).position;
+  out.own_il[0] = float(il.x()), out.own_il[1] = float(il.y());
+  out.own_long[0] = float(own.x()), out.own_long[1] = float(own.y());
+  // The team at t + horizon_long, nearest to this seeker first (itself, at distance 0).
+  std::vector<int> order(r.seekers());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    if (a == s || b == s) return a == s && b != s;
+    return (r.seeker_pose(t_long, a).position - own).squaredNorm() < (r.seeker_pose(t_long, b).position - own).squaredNorm();
+  });
+  const float pad = float(cfg.pad_sentinel);
+  for (int k = 0; k < 4; ++k) {
+    const bool present = k < static_cast<int>(order.size()) && k < cfg.max_seekers;
+    const Vec2 p = present ? r.seeker_pose(t_long, order[k]).position : Vec2(pad, pad);
+    out.team[2 * k] = present ? float(p.x()) : pad;
+    out.team[2 * k + 1] = present ? float(p.y()) : pad;
+  }
+  std::memcpy(out.mates, out.team + 2, sizeof out.mates);
+  return out;
+}
+
+bool in_subset(uint64_t episode_seed, int t, int s, double fraction, int seed) {
+  if (fraction >= 1.0) return true;
+  const uint64_t key = derive_seed(derive_seed(derive_seed(episode_seed, static_cast<uint64_t>(seed)), t), s);
+  return static_cast<double>(mix64(key) >> 11) * 0x1.0p-53 < fraction;
+}
+
+namespace {
+
+// Replays one episode and appends the kept samples' stacks and targets.
+void add_episode(const EpisodeRecord& r, int episode_index, const Config& cfg, double subset, SeekerMaps& maps,
+                 std::vector<FrameHistory>& histories, SampleSet& out) {
+  const int last_t = r.num_steps - cfg.train.horizon_il;  // need at least t + 1 recorded
+  for (auto& h : histories) h.clear();
+  replay_maps(r, maps, [&](int t, SeekerMaps& m) {
+    for (int s = 0; s < r.seekers(); ++s) {
+      histories[s].push(m.observation(s));
+      if (t > last_t || !in_subset(r.seed, t, s, subset, cfg.train.seed)) continue;
+      const size_t offset = out.stacks.size();
+      out.stacks.resize(offset + out.stack_bytes);
+      histories[s].stack(out.stacks.data() + offset);
+      out.targets.push_back(make_targets(r, t, s, cfg.train));
+      out.human.push_back(r.controller_at(t, s) == 1 ? 1 : 0);
+      out.episode.push_back(episode_index);
+    }
+  });
+}
+
+SampleSet empty_set(const Config& cfg) {
+  SampleSet set;
+  set.frames = cfg.observation.frames;
+  set.size = cfg.observation.size;
+  set.stack_bytes = static_cast<size_t>(set.frames) * 4 * set.size * set.size;
+  return set;
+}
+
+}  // namespace
+
+SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const Config& cfg, double subset) {
+  SampleSet set = empty_set(cfg);
+  SceneRenderer renderer(cfg.sim, cfg.observation.size);
+  SeekerMaps maps(cfg.sim, cfg.observation, renderer);
+  std::vector<FrameHistory> histories(kMaxAgentsPerTeam, FrameHistory(set.frames, cfg.observation.frame_spacing, set.size));
+  for (size_t i = 0; i < records.size(); ++i) add_episode(records[i], static_cast<int>(i), cfg, subset, maps, histories, set);
+  return set;
+}
+
+SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg, const SampleFilter& filter,
+                       double episode_fraction) {
+  SampleSet set = empty_set(cfg);
+  SceneRenderer renderer(cfg.sim, cfg.observation.size);
+  SeekerMaps maps(cfg.sim, cfg.observation, renderer);
+  std::vector<FrameHistory> histories(kMaxAgentsPerTeam, FrameHistory(set.frames, cfg.observation.frame_spacing, set.size));
+  std::vector<std::pair<size_t, std::string>> episodes;
+  std::vector<DatasetReader> readers;
+  for (const auto& path : paths) {
+    readers.emplace_back(path);
+    const auto& names = readers.back().episodes();
+    const size_t keep = std::max<size_t>(1, static_cast<size_t>(names.size() * episode_fraction + 0.5));
+    for (size_t k = 0; k < std::min(keep, names.size()); ++k) episodes.emplace_back(readers.size() - 1, names[k]);
+  }
+  Progress progress("render samples", static_cast<long>(episodes.size()));
+  int index = 0;
+  for (const auto& [reader, name] : episodes) {
+    const EpisodeRecord r = readers[reader].read(name);
+    add_episode(r, index++, cfg, filter.subset, maps, histories, set);
+    progress.tick();
+  }
+  progress.finish();
+  return set;
+}
+
+Split split_samples(size_t n, double val_fraction, int seed) {
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  Rng rng(derive_seed(static_cast<uint64_t>(seed), 0x5117));
+  for (size_t i = n; i > 1; --i) std::swap(order[i - 1], order[static_cast<size_t>(rng.uniform() * i)]);
+  const size_t n_val = static_cast<size_t>(n * val_fraction + 0.5);
+  Split split;
+  split.val.assign(order.begin(), order.begin() + std::min(n_val, n));
+  split.train.assign(order.begin() + std::min(n_val, n), order.end());
+  std::sort(split.train.begin(), split.train.end());
+  std::sort(split.val.begin(), split.val.end());
+  return split;
+}
+
+}  // namespace hns

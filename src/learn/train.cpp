@@ -1,0 +1,400 @@
+#include "hns/learn/train.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "checkpoint.hpp"
+#include "hns/learn/model.hpp"
+#include "hns/learn/samples.hpp"
+#include "hns/sim/rng.hpp"
+#include "hns/util/progress.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hns {
+
+namespace {
+
+enum class Target { OwnIl, OwnLong, Team, Mates };
+enum class Mode { Full, Head, FineTune };
+
+struct StageDef {
+  std::string name;
+  NetKind kind = NetKind::Single;
+  int outputs = 2;
+  Target target = Target::OwnLong;
+  Mode mode = Mode::Full;
+};
+
+int target_dim(Target t) { return t == Target::Team ? 8 : t == Target::Mates ? 6 : 2; }
+const float* target_ptr(const SampleTargets& s, Target t) {
+  switch (t) {
+    case Target::OwnIl: return s.own_il;
+    case Target::OwnLong: return s.own_long;
+    case Target::Team: return s.team;
+    case Target::Mates: return s.mates;
+  }
+  return s.own_long;
+}
+
+// The network kind each method's final policy has.
+NetKind final_kind(const std::string& method) {
+  return method == "pe-n" ? NetKind::PeN : method == "pe-h" ? NetKind::PeH : NetKind::Single;
+}
+
+StageDef stage_def(const std::string& name, const std::string& method) {
+  if (name == "il") return {name, NetKind::Single, 2, Target::OwnIl, Mode::Full};
+  if (name == "il-long") return {name, NetKind::Single, 2, Target::OwnLong, Mode::Full};
+  if (name == "team") return {name, NetKind::Single, 8, Target::Team, Mode::Full};
+  if (name == "mates") return {name, NetKind::Single, 6, Target::Mates, Mode::Full};
+  if (name == "pe-t-head") return {name, NetKind::Single, 2, Target::OwnLong, Mode::Head};
+  if (name == "pe-n") return {name, NetKind::PeN, 2, Target::OwnLong, Mode::Full};
+  if (name == "pe-h-head") return {name, NetKind::PeH, 2, Target::OwnLong, Mode::Head};
+  if (name == "ft")
+    return {name, final_kind(method), 2, method == "il-ft" ? Target::OwnIl : Target::OwnLong, Mode::FineTune};
+  throw TrainError("unknown stage '" + name + "'");
+}
+
+// Run folder: config, overrides, metrics.csv, log, stages/<name>/{best,last}.pt.
+class RunFolder {
+ public:
+  explicit RunFolder(std::string root) : root_(std::move(root)) {}
+  std::string stage_dir(const std::string& stage) const { return root_ + "/stages/" + stage; }
+  std::string path(const std::string& name) const { return root_ + "/" + name; }
+  void log(const std::string& line) const {
+    std::ofstream(path("log.txt"), std::ios::app) << line << "\n";
+    if (isatty(fileno(stderr))) std::cerr << line << "\n";
+  }
+  void metric(const std::string& stage, int epoch, double train, double val, double rate) const {
+    const bool fresh = !fs::exists(path("metrics.csv"));
+    std::ofstream out(path("metrics.csv"), std::ios::app);
+    if (fresh) out << "stage,epoch,train_loss,val_loss,samples_per_s\n";
+    out << stage << "," << epoch << "," << train << "," << val << "," << rate << "\n";
+  }
+
+ private:
+  std::string root_;
+};
+
+struct Context {
+  const TrainRequest& request;
+  const Config& cfg;
+  torch::Device device;
+  RunFolder run;
+  SampleSet heuristic, human;
+  Split heuristic_split;
+  std::map<std::string, PolicyNet> finished;  // stage name -> its best network
+  int channels() const { return cfg.observation.frames * 4; }
+};
+
+CheckpointMeta meta_for(const Context& c, const StageDef& s) {
+  CheckpointMeta m;
+  m.method = c.cfg.train.method;
+  m.stage = s.name;
+  m.kind = s.kind;
+  m.outputs = s.outputs;
+  m.frames = c.cfg.observation.frames;
+  m.size = c.cfg.observation.size;
+  m.channels = c.channels();
+  m.frame_spacing = c.cfg.observation.frame_spacing;
+  return m;
+}
+
+torch::Tensor gather_targets(const SampleSet& set, const std::vector<size_t>& idx, Target t) {
+  const int dim = target_dim(t);
+  torch::Tensor out = torch::empty({static_cast<int64_t>(idx.size()), dim});
+  float* p = out.data_ptr<float>();
+  for (size_t i = 0; i < idx.size(); ++i) std::memcpy(p + i * dim, target_ptr(set.targets[idx[i]], t), dim * sizeof(float));
+  return out;
+}
+
+torch::Tensor gather_input(const SampleSet& set, const std::vector<size_t>& idx, const torch::Device& device,
+                           std::vector<uint8_t>& buffer) {
+  buffer.resize(idx.size() * set.stack_bytes);
+  for (size_t i = 0; i < idx.size(); ++i) std::memcpy(buffer.data() + i * set.stack_bytes, set.stack(idx[i]), set.stack_bytes);
+  return to_input(buffer.data(), static_cast<int64_t>(idx.size()), set.frames * 4, set.size, device);
+}
+
+// The head's inputs for every sample of a set, computed once with the frozen encoders.
+torch::Tensor cache_features(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch) {
+  torch::NoGradGuard no_grad;
+  net->eval();
+  std::vector<torch::Tensor> parts;
+  std::vector<uint8_t> buffer;
+  Progress progress("encode features", static_cast<long>(set.size_n()), "samples");
+  for (size_t start = 0; start < set.size_n(); start += batch) {
+    std::vector<size_t> idx;
+    for (size_t i = start; i < std::min(set.size_n(), start + batch); ++i) idx.push_back(i);
+    parts.push_back(net->features(gather_input(set, idx, device, buffer)));
+    progress.tick(static_cast<long>(idx.size()));
+  }
+  return torch::cat(parts, 0);
+}
+
+// Shuffled batches of a pool for one epoch: a pure function of (seed, stage, epoch).
+std::vector<std::vector<size_t>> epoch_batches(std::vector<size_t> pool, int batch, uint64_t seed) {
+  Rng rng(seed);
+  for (size_t i = pool.size(); i > 1; --i) std::swap(pool[i - 1], pool[static_cast<size_t>(rng.uniform() * i)]);
+  std::vector<std::vector<size_t>> batches;
+  for (size_t s = 0; s < pool.size(); s += batch)
+    batches.emplace_back(pool.begin() + s, pool.begin() + std::min(pool.size(), s + batch));
+  return batches;
+}
+
+// A forward pass over some samples of one set: full network or cached features.
+struct Forward {
+  PolicyNet net;
+  const SampleSet* set = nullptr;
+  torch::Tensor features;  // defined in head-only modes
+  torch::Device device;
+  std::vector<uint8_t> buffer;
+  torch::Tensor operator()(const std::vector<size_t>& idx) {
+    if (features.defined()) {
+      const torch::Tensor rows = torch::tensor(std::vector<int64_t>(idx.begin(), idx.end()), torch::kInt64);
+      return net->head_forward(features.index_select(0, rows.to(device)));
+    }
+    return net->forward(gather_input(*set, idx, device, buffer));
+  }
+};
+
+double mean_loss(Forward& f, const std::vector<size_t>& pool, Target t, int batch) {
+  if (pool.empty()) return std::nan("");
+  torch::NoGradGuard no_grad;
+  f.net->eval();
+  double sum = 0;
+  for (size_t s = 0; s < pool.size(); s += batch) {
+    std::vector<size_t> idx(pool.begin() + s, pool.begin() + std::min(pool.size(), s + batch));
+    sum += torch::mse_loss(f(idx), gather_targets(*f.set, idx, t).to(f.device), torch::Reduction::Sum).item<double>();
+  }
+  return sum / (pool.size() * target_dim(t));
+}
+
+// Builds a stage's network from the stages before it.
+PolicyNet initial_net(Context& c, const StageDef& s) {
+  torch::manual_seed(static_cast<uint64_t>(c.cfg.train.seed) + std::hash<std::string>{}(s.name) % 1000);
+  PolicyNet net(s.kind, c.channels(), s.outputs);
+  auto need = [&](const std::string& name) -> PolicyNet& {
+    auto it = c.finished.find(name);
+    if (it == c.finished.end()) throw TrainError("stage '" + s.name + "' needs stage '" + name + "' first");
+    return it->second;
+  };
+  if (s.name == "pe-t-head") {
+    copy_parameters(*net->encoder, *need("team")->encoder);
+    net->freeze_encoders();
+  } else if (s.name == "pe-n") {
+    copy_parameters(*net->mates_encoder, *need("mates")->encoder);
+    copy_parameters(*net->mates_head, *need("mates")->head);
+    for (auto& p : net->mates_encoder->parameters()) p.set_requires_grad(false);
+    for (auto& p : net->mates_head->parameters()) p.set_requires_grad(false);
+  } else if (s.name == "pe-h-head") {
+    copy_parameters(*net->encoder, *need("il-long")->encoder);
+    copy_parameters(*net->mates_encoder, *need("mates")->encoder);
+    net->freeze_encoders();
+  } else if (s.name == "ft") {
+    // The previous stage's network, its encoders frozen.
+    const std::string previous = c.finished.rbegin()->first;
+    PolicyNet& before = c.finished.count("pe-t-head")  ? c.finished.at("pe-t-head")
+                        : c.finished.count("pe-h-head") ? c.finished.at("pe-h-head")
+                        : c.finished.count("pe-n")      ? c.finished.at("pe-n")
+                        : c.finished.count("il-long")   ? c.finished.at("il-long")
+                                                        : need("il");
+    (void)previous;
+    copy_parameters(*net, *before);
+    net->freeze_encoders();
+  }
+  net->to(c.device);
+  return net;
+}
+
+// Trains one stage, resuming from its last checkpoint; returns its best network.
+PolicyNet run_stage(Context& c, const StageDef& s) {
+  const std::string dir = c.run.stage_dir(s.name);
+  fs::create_directories(dir);
+  const std::string best = dir + "/best.pt", last = dir + "/last.pt", optim_path = dir + "/last_optim.pt";
+  // A finished stage of this run or of --from is reused as it is.
+  if (fs::exists(dir + "/done")) return load_checkpoint(best);
+  if (c.request.from && fs::exists(*c.request.from + "/stages/" + s.name + "/done")) {
+    const std::string source = *c.request.from + "/stages/" + s.name + "/best.pt";
+    const CheckpointMeta m = read_checkpoint_meta(source);
+    if (m.size != c.cfg.observation.size || m.frames != c.cfg.observation.frames)
+      throw TrainError(source + ": input spec " + std::to_string(m.frames) + "x" + std::to_string(m.size) +
+                       " does not match this config's");
+    fs::copy_file(source, best, fs::copy_options::overwrite_existing);
+    std::ofstream(dir + "/done") << "from " << source << "\n";
+    c.run.log("stage " + s.name + ": reused from " + source);
+    return load_checkpoint(best);
+  }
+
+  PolicyNet net = initial_net(c, s);
+  const bool finetune = s.mode == Mode::FineTune;
+  const SampleSet& set = finetune ? c.human : c.heuristic;
+  if (set.size_n() == 0) throw TrainError("stage " + s.name + ": no samples");
+  Forward forward{net, &set, {}, c.device, {}};
+  if (s.mode != Mode::Full) forward.features = cache_features(net, set, c.device, c.cfg.train.batch);
+
+  // Pools: train/val; fine-tuning balances human- and heuristic-controlled samples.
+  std::vector<size_t> train_a, train_b, val_a, val_b;
+  if (finetune) {
+    const Split split = split_samples(set.size_n(), c.cfg.train.val_fraction, c.cfg.train.seed);
+    for (size_t i : split.train) (set.human[i] ? train_a : train_b).push_back(i);
+    for (size_t i : split.val) (set.human[i] ? val_a : val_b).push_back(i);
+    if (train_a.empty()) throw TrainError("stage ft: D_human has no human-controlled samples");
+    if (train_b.empty()) train_b = train_a;
+  } else {
+    train_a = c.heuristic_split.train;
+    val_a = c.heuristic_split.val;
+  }
+
+  std::vector<torch::Tensor> params;
+  for (auto& p : (s.mode == Mode::Full ? net->parameters() : net->head_parameters()))
+    if (p.requires_grad()) params.push_back(p);
+  torch::optim::Adam optimizer(params, torch::optim::AdamOptions(c.cfg.train.lr));
+  CheckpointMeta meta = meta_for(c, s);
+  int start_epoch = 0;
+  double best_val = std::numeric_limits<double>::infinity();
+  if (c.request.resume && fs::exists(last) && fs::exists(optim_path)) {
+    CheckpointMeta saved;
+    PolicyNet resumed = load_checkpoint(last, &saved);
+    copy_parameters(*net, *resumed);
+    torch::load(optimizer, optim_path);
+    start_epoch = saved.epoch + 1;
+    best_val = fs::exists(best) ? read_checkpoint_meta(best).best_val : best_val;
+    c.run.log("stage " + s.name + ": resumed after epoch " + std::to_string(saved.epoch));
+  }
+
+  const int epochs = finetune ? c.cfg.train.finetune_epochs : c.cfg.train.epochs;
+  const int batch = c.cfg.train.batch;
+  const uint64_t stage_seed = derive_seed(static_cast<uint64_t>(c.cfg.train.seed), std::hash<std::string>{}(s.name));
+  Progress progress("train " + s.name, static_cast<long>(epochs - start_epoch), "epochs");
+  for (int epoch = start_epoch; epoch < epochs; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    net->train();
+    if (s.mode != Mode::Full) net->eval();  // frozen encoders keep their statistics
+    double loss_sum = 0;
+    long seen = 0;
+    const auto batches = epoch_batches(train_a, batch, derive_seed(stage_seed, epoch));
+    const auto other = finetune ? epoch_batches(train_b, batch, derive_seed(stage_seed, 100000 + epoch))
+                                : std::vector<std::vector<size_t>>{};
+    for (size_t k = 0; k < batches.size(); ++k) {
+      torch::Tensor loss = torch::mse_loss(forward(batches[k]), gather_targets(set, batches[k], s.target).to(c.device));
+      if (finetune) {
+        const auto& b = other[k % other.size()];
+        loss = 0.5 * loss + 0.5 * torch::mse_loss(forward(b), gather_targets(set, b, s.target).to(c.device));
+      }
+      optimizer.zero_grad();
+      loss.backward();
+      optimizer.step();
+      loss_sum += loss.item<double>() * batches[k].size();
+      seen += static_cast<long>(batches[k].size() * (finetune ? 2 : 1));
+    }
+    const double train_loss = loss_sum / std::max<size_t>(1, train_a.size());
+    double val = finetune ? 0.5 * mean_loss(forward, val_a, s.target, batch) + 0.5 * mean_loss(forward, val_b, s.target, batch)
+                          : mean_loss(forward, val_a, s.target, batch);
+    if (std::isnan(val)) val = train_loss;  // too few samples to hold any out
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    meta.epoch = epoch;
+    if (val < best_val) {
+      best_val = val;
+      meta.best_val = val;
+      save_checkpoint(best, net, meta);
+    }
+    meta.best_val = best_val;
+    save_checkpoint(last, net, meta);
+    torch::save(optimizer, optim_path);
+    c.run.metric(s.name, epoch, train_loss, val, seen / seconds);
+    c.run.log("stage " + s.name + " epoch " + std::to_string(epoch) + " train " + std::to_string(train_loss) + " val " +
+              std::to_string(val));
+    progress.tick();
+  }
+  progress.finish();
+  std::ofstream(dir + "/done") << "best_val " << best_val << "\n";
+  return load_checkpoint(best);
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path + ".tmp");
+  out << text;
+  out.close();
+  fs::rename(path + ".tmp", path);
+}
+
+}  // namespace
+
+std::vector<std::string> method_stages(const std::string& method, bool with_human) {
+  std::vector<std::string> stages;
+  if (method == "il" || method == "il-ft") stages = {"il"};
+  if (method == "il-long" || method == "il-long-ft") stages = {"il-long"};
+  if (method == "pe-t") stages = {"team", "pe-t-head"};
+  if (method == "pe-n") stages = {"mates", "pe-n"};
+  if (method == "pe-h") stages = {"il-long", "mates", "pe-h-head"};
+  if (stages.empty()) throw TrainError("unknown method '" + method + "'");
+  const bool wants_ft = method == "il-ft" || method == "il-long-ft" || method.rfind("pe-", 0) == 0;
+  if (wants_ft && with_human) stages.push_back("ft");
+  return stages;
+}
+
+void check_device(const std::string& device) {
+  if (device == "cuda" && !torch::cuda::is_available())
+    throw TrainError("--device cuda: this LibTorch has no CUDA (build with -DTorch_DIR=<a CUDA LibTorch>)");
+}
+
+std::string train(const TrainRequest& r) {
+  const Config& cfg = r.cfg;
+  check_device(cfg.train.device);
+  const bool ft_method = cfg.train.method == "il-ft" || cfg.train.method == "il-long-ft";
+  if (ft_method && !r.human) throw TrainError("method " + cfg.train.method + " fine-tunes on D_human: give --human");
+  if (cfg.train.threads > 0) torch::set_num_threads(cfg.train.threads);
+  else torch::set_num_threads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+
+  // A run folder holds one config: resuming with another is an error.
+  const std::string config_yaml = to_yaml(cfg);
+  fs::create_directories(r.out);
+  const std::string config_path = r.out + "/config.yaml";
+  if (fs::exists(config_path)) {
+    std::ifstream in(config_path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (!r.resume) throw TrainError(r.out + ": already holds a run; use --resume or another --out");
+    if (ss.str() != config_yaml) throw TrainError(r.out + ": made with another config; --resume needs the same one");
+  }
+  write_text(config_path, config_yaml);
+  std::string overrides;
+  for (const auto& o : r.overrides) overrides += "- \"" + o + "\"\n";
+  write_text(r.out + "/overrides.yaml", overrides.empty() ? "[]\n" : overrides);
+
+  Context c{r, cfg, torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU), RunFolder(r.out), {}, {}, {}, {}};
+  const auto stages = method_stages(cfg.train.method, r.human.has_value());
+  bool needs_heuristic = false;
+  for (const auto& s : stages) needs_heuristic |= s != "ft" && !fs::exists(c.run.stage_dir(s) + "/done") &&
+                                                 !(r.from && fs::exists(*r.from + "/stages/" + s + "/done"));
+  if (needs_heuristic) {
+    c.heuristic = load_samples(r.heuristic, cfg, {cfg.train.subset, false});
+    c.heuristic_split = split_samples(c.heuristic.size_n(), cfg.train.val_fraction, cfg.train.seed);
+    c.run.log("D_heuristic: " + std::to_string(c.heuristic.size_n()) + " samples (" +
+              std::to_string(c.heuristic_split.train.size()) + " train, " + std::to_string(c.heuristic_split.val.size()) +
+              " val)");
+  }
+  if (r.human && std::find(stages.begin(), stages.end(), "ft") != stages.end()) {
+    c.human = load_samples({*r.human}, cfg, {1.0, false}, cfg.train.guidance_fraction);
+    size_t human = 0;
+    for (uint8_t h : c.human.human) human += h;
+    c.run.log("D_human: " + std::to_string(c.human.size_n()) + " samples, " + std::to_string(human) + " human-controlled");
+  }
+  for (const auto& name : stages) {
+    c.run.log("stage " + name);
+    c.finished.insert_or_assign(name, run_stage(c, stage_def(name, cfg.train.method)));
+  }
+  const std::string final_stage = stages.back();
+  const std::string policy = r.out + "/policy.pt";
+  fs::copy_file(c.run.stage_dir(final_stage) + "/best.pt", policy + ".tmp", fs::copy_options::overwrite_existing);
+  fs::rename(policy + ".tmp", policy);
+  c.run.log("policy: " + policy + " (stage " + final_stage + ")");
+  return policy;
+}
+
+}  // namespace hns
