@@ -83,5 +83,33 @@ eval:  # hns eval
   episodes: 150  # episodes per seed
   policy: "heuristic"  # heuristic, a run folder, or name=path,... for a mixed team
   team: ""  # k+m split of a mixed team, empty for a single policy
+train:  # hns train (learning.md)
+  method: pe-t  # the method
+  epochs: 150  # epochs of each stage on D_heuristic
+  finetune_epochs: 50  # epochs of fine-tuning on D_human
+  batch: 128  # batch size (fine-tuning: per half)
+  lr: 0.001  # Adam learning rate
+  seed: 42  # training seed (init, subset, split, shuffling)
+  subset: 0.2  # random fraction of all samples kept
+  val_fraction: 0.1  # validation share of the kept samples
+  horizon_il: 1  # decision steps ahead for IL
+  horizon_long: 5  # decision steps ahead for IL-Long and team targets
+  pad_sentinel: -30  # m, padding of absent seekers in team targets
+  max_seekers: 4  # team targets padded to this many seekers
+  guidance_fraction: 1  # share of D_human episodes for fine-tuning
+  device: cpu  # torch device
+  threads: 0  # intra-op threads, 0 = all cores
+guide:  # hns guide and the scripted operator
+  operator: human  # who guides: a person in the window, or the script
+  setting: "3v3"  # NvM
+  episodes: 10  # episodes to record
+  seed: 0  # run seed (human-guidance seed stream)
+  time_scale: 1  # window speed, 1 = real time
+  view_scale: 4  # window pixels per map pixel
+  reaction_delay: 0.4  # s, scripted operator's reaction delay
+  min_click_interval: 1  # s, scripted operator's minimum time between clicks
+  intercept_lead: 8  # m, scripted: cut-off point ahead of a fleeing hider
+  handback_distance: 4  # m, scripted: hand back this close to the hider
+  engage_distance: 18  # m, scripted: act on hiders this close to a chaser
 run:  # execution
   jobs: 0  # worker threads, 0 = all cores

@@ -1,5 +1,5 @@
 add_executable(hns main.cpp commands.cpp)
-target_link_libraries(hns PRIVATE hns_render CLI11::CLI11 fmt::fmt)
+target_link_libraries(hns PRIVATE hns_guide CLI11::CLI11 fmt::fmt)
 if(HNS_WITH_TORCH)
   # The learning module's headers are torch-free; only its library links LibTorch.
   target_link_libraries(hns PRIVATE hns_learn)

@@ -12,6 +12,8 @@
 #include "hns/eval/evaluate.hpp"
 #include "hns/render/gl_context.hpp"
 #include "hns/render/views.hpp"
+#include "hns/guide/record.hpp"
+#include "hns/guide/scripted_operator.hpp"
 #ifdef HNS_WITH_TORCH
 #include "hns/learn/bench.hpp"
 #include "hns/learn/policy.hpp"
@@ -92,6 +94,43 @@ int run_collect(const CollectOptions& o) {
   }
 }
 
+int run_guide(const GuideOptions& o) {
+  try {
+    std::vector<std::string> flags;
+    if (o.setting) flags.push_back("guide.setting=" + *o.setting);
+    if (o.episodes) flags.push_back("guide.episodes=" + std::to_string(*o.episodes));
+    if (o.seed) flags.push_back("guide.seed=" + std::to_string(*o.seed));
+    if (o.op) flags.push_back("guide.operator=" + *o.op);
+    if (o.time_scale) flags.push_back("guide.time_scale=" + std::to_string(*o.time_scale));
+    if (o.policy && *o.policy != "heuristic")
+      return fail("--policy '" + *o.policy + "': guide runs the other seekers on their heuristic in this build");
+    const Config cfg = resolve(o.common, flags);
+    try {
+      parse_setting(cfg.guide.setting);
+    } catch (const std::invalid_argument& e) {
+      return fail(std::string("guide.setting: ") + e.what());
+    }
+    if (cfg.guide.operator_kind == "human") {
+      const std::string problem = display_problem();
+      if (!problem.empty()) return fail(problem);
+    }
+    check_writable(o.out);
+    const GuideSummary s = record_guidance(cfg, o.out, o.resume);
+    write_atomically(o.out + ".config.yaml", to_yaml(cfg));
+    std::printf("guide: wrote %d episodes (%d kept from before), %d successful, %d interventions, %.0f s under human "
+                "control%s -> %s\n",
+                s.written, s.skipped, s.successes, s.interventions, s.human_seconds,
+                s.stopped ? " (stopped early; --resume continues)" : "", o.out.c_str());
+    return 0;
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  } catch (const DatasetError& e) {
+    return fail(e.what());
+  } catch (const RenderError& e) {
+    return fail(e.what());
+  }
+}
+
 int run_eval(const EvalOptions& o) {
   try {
     std::vector<std::string> flags;
@@ -103,7 +142,9 @@ int run_eval(const EvalOptions& o) {
     if (o.team) flags.push_back("eval.team=" + *o.team);
     if (o.device) flags.push_back("train.device=" + *o.device);
     if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
+    if (o.op && *o.op != "scripted") return fail("--operator '" + *o.op + "': eval supports only scripted");
     const Config cfg = resolve(o.common, flags);
+    const DeciderFactory guided = o.op ? scripted_operator_factory(cfg.guide) : DeciderFactory{};
     try {
       parse_setting(cfg.eval.setting);
     } catch (const std::invalid_argument& e) {
@@ -112,19 +153,25 @@ int run_eval(const EvalOptions& o) {
     if (o.out) check_writable(*o.out);
     EvalResult result;
     if (cfg.eval.policy == "heuristic" && cfg.eval.team.empty()) {
-      result = evaluate(cfg, nullptr, cfg.eval.policy);
+      result = evaluate(cfg, guided, cfg.eval.policy);
     } else {
 #ifdef HNS_WITH_TORCH
       const TeamSpec team = parse_team(cfg.eval.policy, cfg.eval.team, parse_setting(cfg.eval.setting), cfg);
       LearnedEvalStats stats;
-      result = evaluate_team(cfg, team, nullptr, &stats);
+      result = evaluate_team(cfg, team, guided, &stats);
       std::printf("learned decisions: %ld in %.1f s = %.0f decisions/s\n", stats.decisions, stats.seconds,
                   stats.decisions / stats.seconds);
 #else
       return fail("eval.policy: learned policies need a build with LibTorch (HNS_WITH_TORCH=ON)");
 #endif
     }
+    result.guided = o.op.has_value();
     std::cout << format_table({result});
+    if (result.guided) {
+      double share = 0;
+      for (const auto& s : result.seeds) share += s.human_share / result.seeds.size();
+      std::printf("guided by the scripted operator: human-controlled share of seeker-steps %.1f%%\n", 100 * share);
+    }
     if (o.out) write_atomically(*o.out, to_json(result, to_yaml(cfg)));
     return 0;
   } catch (const ConfigError& e) {

@@ -21,9 +21,18 @@ struct CollectOptions {
   bool resume = false;
 };
 
+struct GuideOptions {
+  CommonOptions common;
+  std::optional<std::string> setting, op, policy;
+  std::optional<long> episodes, seed;
+  std::optional<double> time_scale;
+  std::string out;
+  bool resume = false;
+};
+
 struct EvalOptions {
   CommonOptions common;
-  std::optional<std::string> setting, policy, team, device;
+  std::optional<std::string> setting, policy, team, device, op;
   std::optional<long> threads;
   std::optional<long> seeds, episodes, first_seed;
   std::optional<std::string> out;
@@ -79,6 +88,7 @@ struct BenchTrainOptions {
 };
 
 int run_collect(const CollectOptions& o);
+int run_guide(const GuideOptions& o);
 int run_train(const TrainOptions& o);
 int run_bench_train(const BenchTrainOptions& o);
 int run_replay(const ReplayCliOptions& o);

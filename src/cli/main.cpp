@@ -46,6 +46,19 @@ int main(int argc, char** argv) {
   e->add_option("--team", eval.team, "k+m split of a mixed team");
   e->add_option("--out", eval.out, "output .json");
   e->add_option("--device", eval.device, "cpu or cuda (learned policies)");
+  e->add_option("--operator", eval.op, "scripted: guided teams (the scripted operator intervenes)");
+
+  GuideOptions guide;
+  auto* gd = app.add_subcommand("guide", "record single-human guidance (D_human) in a real-time window");
+  add_common(gd, guide.common);
+  gd->add_option("--setting", guide.setting, "NvM");
+  gd->add_option("--episodes", guide.episodes, "episodes to record");
+  gd->add_option("--seed", guide.seed, "run seed");
+  gd->add_option("--operator", guide.op, "human (the window) or scripted (headless)");
+  gd->add_option("--policy", guide.policy, "the other seekers' policy (heuristic)");
+  gd->add_option("--time-scale", guide.time_scale, "window speed, 1 = real time");
+  gd->add_option("--out", guide.out, "output .h5")->required();
+  gd->add_flag("--resume", guide.resume, "complete an interrupted recording");
   e->add_option("--threads", eval.threads, "torch intra-op threads (0 = all cores)");
 
   TrainOptions train;
@@ -111,7 +124,7 @@ int main(int argc, char** argv) {
   for (auto [cmd, common] : std::initializer_list<std::pair<CLI::App*, CommonOptions*>>{
            {c, &collect.common}, {e, &eval.common}, {bs, &bench_sim.common}, {br, &bench_render.common},
            {rp, &replay.common}, {ex, &exp.common}, {cf, &config}, {tr, &train.common},
-           {bt, &bench_train.common}})
+           {bt, &bench_train.common}, {gd, &guide.common}})
     add_overrides(cmd, *common);
 
   try {
@@ -132,6 +145,7 @@ int main(int argc, char** argv) {
   if (cf->parsed()) return run_config(config);
   if (br->parsed()) return run_bench_render(bench_render);
   if (tr->parsed()) return run_train(train);
+  if (gd->parsed()) return run_guide(guide);
   if (bt->parsed()) return run_bench_train(bench_train);
   if (rp->parsed()) return run_replay(replay);
   if (ex->parsed()) return run_export(exp);

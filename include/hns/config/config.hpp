@@ -286,6 +286,35 @@ struct TrainConfig {
   }
 };
 
+// Single-human guidance (environment.md "Single-human guidance") and the scripted operator.
+struct GuideConfig {
+  std::string operator_kind = "human";  // human (window) or scripted (headless)
+  std::string setting = "3v3";
+  int episodes = 10;
+  int seed = 0;
+  double time_scale = 1.0;
+  int view_scale = 4;               // window pixels per map pixel
+  double reaction_delay = 0.4;      // s, scripted: the state it acts on is this old
+  double min_click_interval = 1.0;  // s, scripted: never two clicks closer in time
+  double intercept_lead = 8.0;      // m, scripted: how far ahead of a fleeing hider to cut it off
+  double handback_distance = 4.0;   // m, scripted: hand back when this close to its hider
+  double engage_distance = 18.0;    // m, scripted: plays only for hiders this close to a chaser
+  template <class V>
+  void visit(V& v) {
+    v.choice("operator", operator_kind, {"human", "scripted"}, "who guides: a person in the window, or the script");
+    v.text("setting", setting, "NvM");
+    v.number("episodes", episodes, 1, 100000, "episodes to record");
+    v.number("seed", seed, 0, 2000000000, "run seed (human-guidance seed stream)");
+    v.number("time_scale", time_scale, 0.05, 100.0, "window speed, 1 = real time");
+    v.number("view_scale", view_scale, 1, 16, "window pixels per map pixel");
+    v.number("reaction_delay", reaction_delay, 0.0, 10.0, "s, scripted operator's reaction delay");
+    v.number("min_click_interval", min_click_interval, 0.0, 60.0, "s, scripted operator's minimum time between clicks");
+    v.number("intercept_lead", intercept_lead, 0.0, 50.0, "m, scripted: cut-off point ahead of a fleeing hider");
+    v.number("handback_distance", handback_distance, 0.0, 50.0, "m, scripted: hand back this close to the hider");
+    v.number("engage_distance", engage_distance, 0.0, 100.0, "m, scripted: act on hiders this close to a chaser");
+  }
+};
+
 struct RunConfig {
   int jobs = 0;  // worker threads for episodes; 0 = all cores
   template <class V>
@@ -299,6 +328,7 @@ struct Config {
   CollectConfig collect;
   EvalConfig eval;
   TrainConfig train;
+  GuideConfig guide;
   RunConfig run;
   template <class V>
   void visit(V& v) {
@@ -307,6 +337,7 @@ struct Config {
     v.section("collect", collect, "hns collect");
     v.section("eval", eval, "hns eval");
     v.section("train", train, "hns train (learning.md)");
+    v.section("guide", guide, "hns guide and the scripted operator");
     v.section("run", run, "execution");
   }
 };

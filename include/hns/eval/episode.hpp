@@ -23,6 +23,7 @@ class Episode {
   World& world() { return *world_; }
   const World& world() const { return *world_; }
   TeamController& team() { return *team_; }
+  const TeamController& team() const { return *team_; }
 
   // Records the state at the start of this decision step (call before deciding).
   void begin_decision_step();

@@ -17,7 +17,7 @@ class Decider {
   virtual void decide(Episode& episode) = 0;
 };
 // Makes the decider of one episode (nullptr: the heuristic team alone).
-using DeciderFactory = std::function<std::unique_ptr<Decider>(const Episode&)>;
+using DeciderFactory = std::function<std::unique_ptr<Decider>(Episode&)>;
 
 struct SeedResult {
   int seed = 0;

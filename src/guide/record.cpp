@@ -1,0 +1,88 @@
+#include "hns/guide/record.hpp"
+
+#include <cstdlib>
+
+#include "hns/data/dataset.hpp"
+#include "hns/eval/collect.hpp"
+#include "hns/guide/scripted_operator.hpp"
+#include "hns/guide/window.hpp"
+#include "hns/util/progress.hpp"
+
+namespace hns {
+
+std::string display_problem() {
+  const char* x = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  if ((x && *x) || (wayland && *wayland)) return "";
+  return "no display for the guide window: run under a display (e.g. xvfb-run hns guide ...) or use --operator scripted";
+}
+
+namespace {
+
+// Guidance bookkeeping of a finished episode.
+void add_guidance(EpisodeRecord& r, int interventions, double time_scale, double dt_decision) {
+  r.interventions = interventions;
+  size_t human_steps = 0;
+  for (int t = 0; t < r.num_steps; ++t) {
+    bool any = false;
+    for (int s = 0; s < r.seekers(); ++s) any |= r.controller_at(t, s) == 1;
+    human_steps += any ? 1 : 0;
+  }
+  r.human_seconds = human_steps * dt_decision;
+  // The session's length at its time scale (for the scripted operator: the length a
+  // real-time session would take; no wall clock enters the data).
+  r.wall_minutes = r.num_steps * dt_decision / time_scale / 60.0;
+}
+
+}  // namespace
+
+GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume) {
+  const Setting setting = parse_setting(cfg.guide.setting);
+  const bool scripted = cfg.guide.operator_kind == "scripted";
+  const std::string config_yaml = to_yaml(cfg);
+  DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
+  const double dt_decision = cfg.sim.time.decision_every / static_cast<double>(cfg.sim.time.physics_hz);
+  std::unique_ptr<GuideWindow> window;
+  if (!scripted) window = std::make_unique<GuideWindow>(cfg, "hns guide " + setting.name());
+  GuideSummary summary;
+  Progress progress("guide " + setting.name(), cfg.guide.episodes);
+  const uint64_t run_seed = setting_run_seed(cfg.guide.seed, setting);
+  for (int i = 0; i < cfg.guide.episodes; ++i) {
+    if (writer.has(episode_name(setting, i))) {
+      ++summary.skipped;
+      progress.tick();
+      continue;
+    }
+    Episode episode(cfg.sim, setting, episode_seed(SeedPurpose::Human, run_seed, i), i);
+    int interventions = 0;
+    if (scripted) {
+      ScriptedOperator op(episode, cfg.guide);
+      while (!episode.done()) {
+        episode.begin_decision_step();
+        op.decide(episode);
+        episode.run_decision_step();
+      }
+      interventions = op.session().interventions();
+    } else {
+      GuideSession session(episode);
+      if (!window->run_episode(episode, session)) {
+        summary.stopped = true;
+        break;
+      }
+      interventions = session.interventions();
+    }
+    EpisodeRecord record = episode.finish();
+    add_guidance(record, interventions, scripted ? 1.0 : cfg.guide.time_scale, dt_decision);
+    writer.write(record);
+    ++summary.written;
+    summary.successes += record.success;
+    summary.interventions += record.interventions;
+    summary.human_seconds += record.human_seconds;
+    progress.tick();
+  }
+  progress.finish();
+  writer.close();
+  return summary;
+}
+
+}  // namespace hns
