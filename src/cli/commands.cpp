@@ -304,7 +304,7 @@ int run_train(const TrainOptions& o) {
     const bool needs_heuristic = !(o.from || o.resume);
     if (needs_heuristic && o.data.empty()) return fail("--data: give the D_heuristic dataset(s)");
     for (const auto& path : o.data) DatasetReader check(path);
-    if (o.human) DatasetReader check(*o.human);
+    for (const auto& path : o.human) DatasetReader check(path);
     if (o.from && !fs::is_directory(*o.from)) return fail("--from " + *o.from + ": no such run folder");
     check_writable(o.out + "/config.yaml");
     const std::string policy = train(request);

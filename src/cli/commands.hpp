@@ -71,8 +71,8 @@ struct BenchRenderOptions {
 struct TrainOptions {
   CommonOptions common;
   std::optional<std::string> method, device, profile;
-  std::vector<std::string> data;
-  std::optional<std::string> human, from;
+  std::vector<std::string> data, human;
+  std::optional<std::string> from;
   std::string out;
   std::optional<long> threads, epochs;
   bool resume = false;

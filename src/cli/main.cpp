@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   add_common(tr, train.common);
   tr->add_option("--method", train.method, "il, il-long, il-ft, il-long-ft, pe-n, pe-h, pe-t");
   tr->add_option("--data", train.data, "D_heuristic dataset(s)")->delimiter(',');
-  tr->add_option("--human", train.human, "D_human dataset (fine-tuning)");
+  tr->add_option("--human", train.human, "D_human dataset(s) (fine-tuning)")->delimiter(',');
   tr->add_option("--out", train.out, "run folder")->required();
   tr->add_option("--from", train.from, "reuse finished stages of another run folder");
   tr->add_flag("--resume", train.resume, "continue a killed run");

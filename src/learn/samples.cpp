@@ -120,4 +120,32 @@ Split split_samples(size_t n, double val_fraction, int seed) {
   return split;
 }
 
+std::vector<std::vector<size_t>> epoch_batches(std::vector<size_t> pool, int batch, uint64_t seed) {
+  Rng rng(seed);
+  for (size_t i = pool.size(); i > 1; --i) std::swap(pool[i - 1], pool[static_cast<size_t>(rng.uniform() * i)]);
+  std::vector<std::vector<size_t>> batches;
+  for (size_t s = 0; s < pool.size(); s += batch)
+    batches.emplace_back(pool.begin() + s, pool.begin() + std::min(pool.size(), s + batch));
+  return batches;
+}
+
+std::vector<BalancedStep> balanced_epoch(const SampleSet& set, const std::vector<size_t>& pool, int batch,
+                                         uint64_t seed) {
+  std::vector<size_t> human, heuristic;
+  for (size_t i : pool) (set.human[i] ? human : heuristic).push_back(i);
+  if (heuristic.empty()) heuristic = human;
+  std::vector<BalancedStep> steps;
+  if (human.empty()) return steps;
+  const auto h = epoch_batches(human, batch, derive_seed(seed, 1));
+  // Heuristic batches of the same sizes, cycling through a shuffled pass.
+  std::vector<size_t> order = epoch_batches(heuristic, static_cast<int>(heuristic.size()), derive_seed(seed, 2))[0];
+  size_t next = 0;
+  for (const auto& hb : h) {
+    BalancedStep step{hb, {}};
+    for (size_t k = 0; k < hb.size(); ++k) step.heuristic.push_back(order[next++ % order.size()]);
+    steps.push_back(std::move(step));
+  }
+  return steps;
+}
+
 }  // namespace hns

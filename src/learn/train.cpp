@@ -136,16 +136,6 @@ torch::Tensor cache_features(PolicyNet& net, const SampleSet& set, const torch::
   return torch::cat(parts, 0);
 }
 
-// Shuffled batches of a pool for one epoch: a pure function of (seed, stage, epoch).
-std::vector<std::vector<size_t>> epoch_batches(std::vector<size_t> pool, int batch, uint64_t seed) {
-  Rng rng(seed);
-  for (size_t i = pool.size(); i > 1; --i) std::swap(pool[i - 1], pool[static_cast<size_t>(rng.uniform() * i)]);
-  std::vector<std::vector<size_t>> batches;
-  for (size_t s = 0; s < pool.size(); s += batch)
-    batches.emplace_back(pool.begin() + s, pool.begin() + std::min(pool.size(), s + batch));
-  return batches;
-}
-
 // A forward pass over some samples of one set: full network or cached features.
 struct Forward {
   PolicyNet net;
@@ -238,9 +228,10 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   if (s.mode != Mode::Full) forward.features = cache_features(net, set, c.device, c.cfg.train.batch);
 
   // Pools: train/val; fine-tuning balances human- and heuristic-controlled samples.
-  std::vector<size_t> train_a, train_b, val_a, val_b;
+  std::vector<size_t> train_a, train_b, val_a, val_b, train_pool;
   if (finetune) {
     const Split split = split_samples(set.size_n(), c.cfg.train.val_fraction, c.cfg.train.seed);
+    train_pool = split.train;
     for (size_t i : split.train) (set.human[i] ? train_a : train_b).push_back(i);
     for (size_t i : split.val) (set.human[i] ? val_a : val_b).push_back(i);
     if (train_a.empty()) throw TrainError("stage ft: D_human has no human-controlled samples");
@@ -277,13 +268,19 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
     if (s.mode != Mode::Full) net->eval();  // frozen encoders keep their statistics
     double loss_sum = 0;
     long seen = 0;
-    const auto batches = epoch_batches(train_a, batch, derive_seed(stage_seed, epoch));
-    const auto other = finetune ? epoch_batches(train_b, batch, derive_seed(stage_seed, 100000 + epoch))
-                                : std::vector<std::vector<size_t>>{};
+    std::vector<std::vector<size_t>> batches, other;
+    if (finetune) {
+      for (auto& step : balanced_epoch(set, train_pool, batch, derive_seed(stage_seed, epoch))) {
+        batches.push_back(std::move(step.human));
+        other.push_back(std::move(step.heuristic));
+      }
+    } else {
+      batches = epoch_batches(train_a, batch, derive_seed(stage_seed, epoch));
+    }
     for (size_t k = 0; k < batches.size(); ++k) {
       torch::Tensor loss = torch::mse_loss(forward(batches[k]), gather_targets(set, batches[k], s.target).to(c.device));
       if (finetune) {
-        const auto& b = other[k % other.size()];
+        const auto& b = other[k];
         loss = 0.5 * loss + 0.5 * torch::mse_loss(forward(b), gather_targets(set, b, s.target).to(c.device));
       }
       optimizer.zero_grad();
@@ -347,7 +344,7 @@ std::string train(const TrainRequest& r) {
   const Config& cfg = r.cfg;
   check_device(cfg.train.device);
   const bool ft_method = cfg.train.method == "il-ft" || cfg.train.method == "il-long-ft";
-  if (ft_method && !r.human) throw TrainError("method " + cfg.train.method + " fine-tunes on D_human: give --human");
+  if (ft_method && r.human.empty()) throw TrainError("method " + cfg.train.method + " fine-tunes on D_human: give --human");
   if (cfg.train.threads > 0) torch::set_num_threads(cfg.train.threads);
   else torch::set_num_threads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
 
@@ -368,7 +365,7 @@ std::string train(const TrainRequest& r) {
   write_text(r.out + "/overrides.yaml", overrides.empty() ? "[]\n" : overrides);
 
   Context c{r, cfg, torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU), RunFolder(r.out), {}, {}, {}, {}};
-  const auto stages = method_stages(cfg.train.method, r.human.has_value());
+  const auto stages = method_stages(cfg.train.method, !r.human.empty());
   bool needs_heuristic = false;
   for (const auto& s : stages) needs_heuristic |= s != "ft" && !fs::exists(c.run.stage_dir(s) + "/done") &&
                                                  !(r.from && fs::exists(*r.from + "/stages/" + s + "/done"));
@@ -379,8 +376,8 @@ std::string train(const TrainRequest& r) {
               std::to_string(c.heuristic_split.train.size()) + " train, " + std::to_string(c.heuristic_split.val.size()) +
               " val)");
   }
-  if (r.human && std::find(stages.begin(), stages.end(), "ft") != stages.end()) {
-    c.human = load_samples({*r.human}, cfg, {1.0, false}, cfg.train.guidance_fraction);
+  if (!r.human.empty() && std::find(stages.begin(), stages.end(), "ft") != stages.end()) {
+    c.human = load_samples(r.human, cfg, {1.0, false}, cfg.train.guidance_fraction);
     size_t human = 0;
     for (uint8_t h : c.human.human) human += h;
     c.run.log("D_human: " + std::to_string(c.human.size_n()) + " samples, " + std::to_string(human) + " human-controlled");

@@ -58,4 +58,16 @@ struct Split {
 };
 Split split_samples(size_t n, double val_fraction, int seed);
 
+// One epoch's shuffled batches of a pool: a pure function of the seed.
+std::vector<std::vector<size_t>> epoch_batches(std::vector<size_t> pool, int batch, uint64_t seed);
+
+// Fine-tuning (learning.md): each step draws one batch of human-controlled samples
+// and one batch of heuristic-controlled samples of the same guided episodes; the
+// loss weighs them 0.5 / 0.5. An epoch is one pass over the human samples.
+struct BalancedStep {
+  std::vector<size_t> human, heuristic;
+};
+std::vector<BalancedStep> balanced_epoch(const SampleSet& set, const std::vector<size_t>& pool, int batch,
+                                         uint64_t seed);
+
 }  // namespace hns

@@ -26,7 +26,7 @@ struct TrainRequest {
   Config cfg;
   std::vector<std::string> overrides;   // stored in overrides.yaml
   std::vector<std::string> heuristic;   // D_heuristic files
-  std::optional<std::string> human;     // D_human file
+  std::vector<std::string> human;       // D_human file(s)
   std::string out;                      // run folder
   std::optional<std::string> from;      // reuse finished stages of another run
   bool resume = false;

@@ -1,0 +1,23 @@
+# The CI smoke test of the whole pipeline (collect, guide, train every method,
+# evaluate a mixed team) in a few minutes: tiny maps, 20 s episodes, 1 epoch.
+sim:
+  time:
+    episode_seconds: 20
+observation:
+  size: 32
+collect:
+  settings: 2v1,3v3
+  episodes: 3
+guide:
+  setting: 3v3
+  episodes: 2
+  operator: scripted
+train:
+  epochs: 1
+  finetune_epochs: 1
+  batch: 32
+  subset: 0.3
+eval:
+  setting: 3v3
+  seeds: 1
+  episodes: 2
