@@ -6,9 +6,22 @@ add_executable(hns_tests
   data/dataset_test.cpp
   cli/cli_test.cpp
   render/render_test.cpp
+  guide/guide_test.cpp
 )
-target_link_libraries(hns_tests PRIVATE hns_render GTest::gtest GTest::gtest_main ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
+target_link_libraries(hns_tests PRIVATE hns_guide GTest::gtest GTest::gtest_main ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(hns_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 add_dependencies(hns_tests hns)
 target_compile_definitions(hns_tests PRIVATE HNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HNS_BINARY="$<TARGET_FILE:hns>")
 gtest_discover_tests(hns_tests DISCOVERY_TIMEOUT 60)
+
+if(HNS_WITH_TORCH)
+  # LibTorch tests in their own binary: the others build without torch headers.
+  add_executable(hns_learn_tests learn/learn_test.cpp)
+  target_link_libraries(hns_learn_tests PRIVATE hns_learn hns_guide GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(hns_learn_tests DISCOVERY_TIMEOUT 120)
+  # The whole pipeline on the smoke profile: collect, guide, train every method, evaluate a mixed team.
+  add_test(NAME smoke_pipeline
+    COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/smoke' && bash '${PROJECT_SOURCE_DIR}/scripts/pipeline' smoke '${CMAKE_BINARY_DIR}/smoke'"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(smoke_pipeline PROPERTIES TIMEOUT 900)
+endif()

@@ -1,0 +1,86 @@
+// The scripted operator: deterministic, one seeker at a time, clicks spaced.
+#include <gtest/gtest.h>
+
+#include "hns/guide/scripted_operator.hpp"
+
+namespace hns {
+namespace {
+
+struct Trace {
+  std::vector<uint8_t> controller;
+  std::vector<double> click_times;
+  uint64_t hash = 0;
+};
+
+Trace run(uint64_t seed, const GuideConfig& cfg) {
+  const SimConfig sim;
+  Episode episode(sim, {3, 3}, seed);
+  ScriptedOperator op(episode, cfg);
+  Trace trace;
+  int clicks = 0;
+  while (!episode.done()) {
+    episode.begin_decision_step();
+    op.decide(episode);
+    if (op.session().interventions() != clicks) {
+      clicks = op.session().interventions();
+      trace.click_times.push_back(episode.world().time());
+    }
+    // Never two seekers under human control at once.
+    int human = 0;
+    for (const auto& slot : episode.team().slots()) human += slot.kind == ControllerKind::Human;
+    EXPECT_LE(human, 1);
+    episode.run_decision_step();
+  }
+  const EpisodeRecord r = episode.finish();
+  trace.controller = r.controller;
+  trace.hash = episode.world().state_hash();
+  return trace;
+}
+
+TEST(ScriptedOperator, DeterministicForASeed) {
+  const GuideConfig cfg;
+  const Trace a = run(11, cfg), b = run(11, cfg);
+  EXPECT_EQ(a.controller, b.controller);
+  EXPECT_EQ(a.click_times, b.click_times);
+  EXPECT_EQ(a.hash, b.hash);
+}
+
+TEST(ScriptedOperator, KeepsItsLimits) {
+  GuideConfig cfg;
+  cfg.min_click_interval = 1.4;
+  int total_clicks = 0;
+  for (uint64_t seed = 0; seed < 6; ++seed) {
+    const Trace t = run(seed, cfg);
+    total_clicks += static_cast<int>(t.click_times.size());
+    for (size_t i = 1; i < t.click_times.size(); ++i)
+      EXPECT_GE(t.click_times[i] - t.click_times[i - 1], 1.4 - 1e-9);
+    for (size_t k = 0; k < t.controller.size(); k += 3) {
+      int human = 0;
+      for (int s = 0; s < 3; ++s) human += t.controller[k + s] == 1;
+      EXPECT_LE(human, 1);
+    }
+  }
+  EXPECT_GT(total_clicks, 5);  // it does intervene
+}
+
+TEST(GuideSession, LeftClickThenArrivalThenOwnPolicy) {
+  const SimConfig sim;
+  Episode episode(sim, make_layout({}, sim), {{{0, 0}, 0}, {{5, 5}, 0}}, {{{-20, -20}, 0}});
+  GuideSession session(episode);
+  session.select(1);
+  session.click({5, -3});
+  EXPECT_TRUE(session.human_controlled(1));
+  EXPECT_FALSE(session.human_controlled(0));
+  session.select(0);
+  session.click({-3, 0});  // one at a time: seeker 1 goes back to its own policy
+  EXPECT_FALSE(session.human_controlled(1));
+  for (int t = 0; t < 20 && session.human_controlled(0); ++t) episode.step();
+  EXPECT_FALSE(session.human_controlled(0));
+  session.click({4, 0});
+  session.hand_back();  // right click: hand back and select the next
+  EXPECT_FALSE(session.human_controlled(0));
+  EXPECT_EQ(session.selected(), 1);
+}
+
+}  // namespace
+}  // namespace hns

@@ -1,0 +1,217 @@
+// Learning: targets, subsets, splits, balanced fine-tuning batches, network
+// shapes, overfitting a tiny batch, checkpoints, and a fine-tuning run.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <set>
+
+#include "../../src/learn/checkpoint.hpp"
+#include "hns/data/dataset.hpp"
+#include "hns/eval/collect.hpp"
+#include "hns/guide/record.hpp"
+#include "hns/learn/model.hpp"
+#include "hns/learn/policy.hpp"
+#include "hns/learn/samples.hpp"
+#include "hns/learn/train.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hns {
+namespace {
+
+std::string scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("hns_learn_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+// 3 seekers moving along x at known speeds: seeker s is at x = s * 10 + t * (s + 1).
+EpisodeRecord hand_made_episode(int steps) {
+  EpisodeRecord r;
+  r.setting = {3, 1};
+  r.num_steps = steps;
+  for (int t = 0; t <= steps; ++t) {
+    for (int s = 0; s < 3; ++s)
+      for (float v : {float(s * 10 + t * (s + 1)), float(-s), 0.f}) r.seekers_pose.push_back(v);
+    for (float v : {20.f, 20.f, 0.f}) r.hiders_pose.push_back(v);
+    r.hiders_alive.push_back(1);
+  }
+  r.controller.assign(static_cast<size_t>(steps) * 3, 0);
+  r.waypoint.assign(static_cast<size_t>(steps) * 6, std::nanf(""));
+  return r;
+}
+
+TEST(Targets, HorizonsSortingAndPadding) {
+  const EpisodeRecord r = hand_made_episode(20);
+  const TrainConfig cfg;
+  const SampleTargets t = make_targets(r, 3, 1, cfg);
+  EXPECT_FLOAT_EQ(t.own_il[0], 10 + 4 * 2);   // t + 1
+  EXPECT_FLOAT_EQ(t.own_long[0], 10 + 8 * 2); // t + 5
+  EXPECT_FLOAT_EQ(t.own_long[1], -1);
+  // At t + 5 = 8: seeker 0 at x 8, seeker 1 at 26, seeker 2 at 44: from seeker 1, itself first,
+  // then seeker 2 (18 m) and seeker 0 (18 m + ...) by distance.
+  EXPECT_FLOAT_EQ(t.team[0], 26);
+  EXPECT_FLOAT_EQ(t.team[2], 8);   // |26-8| = 18 vs |44-26| = 18 (+ y): seeker 0 at dy 1, seeker 2 at dy 1 -> stable order
+  EXPECT_FLOAT_EQ(t.team[4], 44);
+  EXPECT_FLOAT_EQ(t.team[6], -30);  // padded to 4 seekers
+  EXPECT_FLOAT_EQ(t.team[7], -30);
+  for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(t.mates[k], t.team[k + 2]);
+  // Near the end the horizon stops at the last recorded step.
+  EXPECT_FLOAT_EQ(make_targets(r, 18, 0, cfg).own_long[0], 20);
+}
+
+TEST(Samples, SubsetIsSeededAndAboutTheFraction) {
+  int kept = 0;
+  for (int t = 0; t < 20000; ++t) kept += in_subset(77, t, t % 3, 0.2, 42);
+  EXPECT_NEAR(kept / 20000.0, 0.2, 0.01);
+  EXPECT_EQ(in_subset(77, 5, 1, 0.2, 42), in_subset(77, 5, 1, 0.2, 42));
+  int differ = 0;
+  for (int t = 0; t < 1000; ++t) differ += in_subset(77, t, 0, 0.2, 42) != in_subset(77, t, 0, 0.2, 43);
+  EXPECT_GT(differ, 50);
+}
+
+TEST(Samples, SplitIsDisjointNinetyTen) {
+  const Split s = split_samples(1000, 0.1, 42);
+  EXPECT_EQ(s.val.size(), 100u);
+  EXPECT_EQ(s.train.size(), 900u);
+  std::set<size_t> all(s.train.begin(), s.train.end());
+  for (size_t v : s.val) EXPECT_TRUE(all.insert(v).second);
+  EXPECT_EQ(split_samples(1000, 0.1, 42).val, s.val);
+  EXPECT_NE(split_samples(1000, 0.1, 43).val, s.val);
+}
+
+TEST(Samples, FineTuningBatchesAreHalfHumanHalfHeuristic) {
+  SampleSet set;
+  for (int i = 0; i < 300; ++i) set.human.push_back(i % 5 == 0);  // 60 human, 240 heuristic
+  set.targets.resize(300);
+  std::vector<size_t> pool(300);
+  std::iota(pool.begin(), pool.end(), 0);
+  const auto steps = balanced_epoch(set, pool, 16, 9);
+  EXPECT_EQ(steps.size(), 4u);  // ceil(60 / 16)
+  size_t human_total = 0;
+  for (const auto& step : steps) {
+    EXPECT_EQ(step.human.size(), step.heuristic.size());
+    for (size_t i : step.human) EXPECT_TRUE(set.human[i]);
+    for (size_t i : step.heuristic) EXPECT_FALSE(set.human[i]);
+    human_total += step.human.size();
+  }
+  EXPECT_EQ(human_total, 60u);
+}
+
+TEST(Network, ShapesOfEveryMethod) {
+  torch::manual_seed(0);
+  const torch::Tensor x = torch::rand({3, 20, 32, 32});
+  PolicyNet team(NetKind::Single, 20, 8), pen(NetKind::PeN, 20, 2), peh(NetKind::PeH, 20, 2);
+  team->eval(), pen->eval(), peh->eval();
+  EXPECT_EQ(team->forward(x).sizes(), (std::vector<int64_t>{3, 8}));
+  EXPECT_EQ(team->features(x).size(1), 512);
+  EXPECT_EQ(pen->forward(x).sizes(), (std::vector<int64_t>{3, 2}));
+  EXPECT_EQ(pen->features(x).size(1), 518);  // B's 512 image features + A's 6 predictions
+  EXPECT_EQ(peh->forward(x).sizes(), (std::vector<int64_t>{3, 2}));
+  EXPECT_EQ(peh->features(x).size(1), 1024);
+  EXPECT_EQ(pen->pen_head->pred->weight.sizes(), (std::vector<int64_t>{128, 6}));
+  EXPECT_EQ(peh->head->fc1->weight.sizes(), (std::vector<int64_t>{256, 1024}));
+  EXPECT_EQ(team->encoder->conv1->weight.sizes(), (std::vector<int64_t>{64, 20, 7, 7}));
+}
+
+TEST(Network, LossFallsWhenOverfittingATinyBatch) {
+  torch::manual_seed(1);
+  PolicyNet net(NetKind::Single, 20, 2);
+  const torch::Tensor x = torch::rand({8, 20, 32, 32}), y = torch::randn({8, 2}) * 5;
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(1e-3));
+  double first = 0, last = 0;
+  for (int i = 0; i < 60; ++i) {
+    const torch::Tensor loss = torch::mse_loss(net->forward(x), y);
+    if (i == 0) first = loss.item<double>();
+    last = loss.item<double>();
+    opt.zero_grad();
+    loss.backward();
+    opt.step();
+  }
+  EXPECT_LT(last, 0.2 * first) << first << " -> " << last;
+}
+
+TEST(Checkpoint, RoundTripsToIdenticalOutputs) {
+  torch::manual_seed(2);
+  PolicyNet net(NetKind::PeH, 20, 2);
+  net->eval();
+  const torch::Tensor x = torch::rand({2, 20, 32, 32});
+  CheckpointMeta meta;
+  meta.method = "pe-h";
+  meta.stage = "pe-h-head";
+  meta.kind = NetKind::PeH;
+  meta.size = 32;
+  const std::string path = scratch("roundtrip.pt");
+  save_checkpoint(path, net, meta);
+  CheckpointMeta back_meta;
+  PolicyNet back = load_checkpoint(path, &back_meta);
+  back->eval();
+  EXPECT_TRUE(torch::equal(net->forward(x), back->forward(x)));
+  EXPECT_EQ(back_meta.method, "pe-h");
+  EXPECT_EQ(back_meta.size, 32);
+}
+
+TEST(Checkpoint, MismatchedInputSpecIsAClearError) {
+  PolicyNet net(NetKind::Single, 20, 2);
+  CheckpointMeta meta;
+  meta.method = "il-long";
+  meta.stage = "il-long";
+  meta.size = 32;
+  const std::string path = scratch("spec.pt");
+  save_checkpoint(path, net, meta);
+  Config cfg;  // observation.size 156
+  try {
+    LearnedPolicy::load(path, cfg);
+    FAIL();
+  } catch (const TrainError& e) {
+    EXPECT_NE(std::string(e.what()).find("trained on 5 frames of 32x32"), std::string::npos) << e.what();
+  }
+  cfg.observation.size = 32;
+  EXPECT_NO_THROW(LearnedPolicy::load(path, cfg));
+  std::ofstream(scratch("junk.pt")) << "junk";
+  EXPECT_THROW(LearnedPolicy::load(scratch("junk.pt"), cfg), TrainError);
+}
+
+TEST(Training, FineTuningChangesTheHeadOnly) {
+  Config cfg;
+  cfg.sim.time.episode_seconds = 12;
+  cfg.observation.size = 32;
+  cfg.collect.settings = "3v3";
+  cfg.collect.episodes = 2;
+  cfg.train.epochs = 1;
+  cfg.train.finetune_epochs = 2;
+  cfg.train.batch = 16;
+  cfg.train.subset = 0.5;
+  cfg.guide.operator_kind = "scripted";
+  cfg.guide.episodes = 2;
+  cfg.guide.setting = "3v3";
+  const std::string heuristic = scratch("ft_h.h5"), human = scratch("ft_g.h5");
+  collect(cfg, heuristic, false);
+  record_guidance(cfg, human, false);
+  TrainRequest req;
+  req.cfg = cfg;
+  req.cfg.train.method = "il-long-ft";
+  req.heuristic = {heuristic};
+  req.human = {human};
+  req.out = scratch("run_ft");
+  train(req);
+  PolicyNet before = load_checkpoint(req.out + "/stages/il-long/best.pt");
+  PolicyNet after = load_checkpoint(req.out + "/policy.pt");
+  auto a = after->named_parameters(), b = before->named_parameters();
+  bool head_changed = false;
+  for (const auto& p : a) {
+    const bool same = torch::equal(p.value(), b[p.key()]);
+    if (p.key().rfind("encoder.", 0) == 0) EXPECT_TRUE(same) << p.key();
+    if (p.key().rfind("head.", 0) == 0) head_changed |= !same;
+  }
+  EXPECT_TRUE(head_changed);
+  auto ab = after->named_buffers(), bb = before->named_buffers();
+  for (const auto& p : ab) EXPECT_TRUE(torch::equal(p.value(), bb[p.key()])) << p.key();  // BN statistics too
+  // A finished run refuses to be overwritten without --resume.
+  EXPECT_THROW(train(req), TrainError);
+}
+
+}  // namespace
+}  // namespace hns
