@@ -81,7 +81,7 @@ struct TrainOptions {
 struct BenchTrainOptions {
   CommonOptions common;
   std::optional<std::string> data;
-  std::vector<long> sizes{156, 64};
+  std::vector<long> sizes{156, 40};
   long steps = 5;
   long episodes = 4;
   std::optional<long> threads;
