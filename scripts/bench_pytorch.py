@@ -47,7 +47,7 @@ class Policy(nn.Module):
     def forward(self, x):
         y = torch.relu(self.bn1(self.conv1(x)))
         y = torch.max_pool2d(y, 3, 2, 1)
-        y = torch.flatten(torch.adaptive_avg_pool2d(self.layers(y), 1), 1)
+        y = torch.flatten(nn.functional.adaptive_avg_pool2d(self.layers(y), 1), 1)
         return self.head(y)
 
 

@@ -15,10 +15,10 @@ struct Run {
   std::string err;
 };
 
-// Runs hns with the arguments; captures stderr.
-Run hns(const std::string& args) {
+// Runs hns with the arguments (after an optional env prefix); captures stderr.
+Run hns_env(const std::string& prefix, const std::string& args) {
   const std::string err_file = (fs::temp_directory_path() / ("hns_cli_err_" + std::to_string(::getpid()))).string();
-  const std::string cmd = std::string(HNS_BINARY) + " " + args + " >/dev/null 2>" + err_file;
+  const std::string cmd = prefix + " " + std::string(HNS_BINARY) + " " + args + " >/dev/null 2>" + err_file;
   const int raw = std::system(cmd.c_str());
   Run r;
   r.status = WEXITSTATUS(raw);
@@ -28,6 +28,7 @@ Run hns(const std::string& args) {
   r.err = ss.str();
   return r;
 }
+Run hns(const std::string& args) { return hns_env("", args); }
 
 fs::path scratch() {
   const fs::path dir = fs::temp_directory_path() / ("hns_cli_" + std::to_string(::getpid()));
@@ -93,4 +94,16 @@ TEST(Cli, ResumeWithAnotherConfigIsRefused) {
                         "another config");
 }
 
+}  // namespace
+
+namespace {
+TEST(Cli, GuideWithoutADisplaySuggestsXvfb) {
+  const fs::path out = scratch() / "g.h5";
+  const Run r = hns_env("env -u DISPLAY -u WAYLAND_DISPLAY", "guide --setting 2v1 --episodes 1 --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("xvfb-run"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--operator scripted"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
 }  // namespace
