@@ -10,17 +10,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct CliRun {
   int status = 0;
   std::string err;
 };
 
 // Runs hns with the arguments (after an optional env prefix); captures stderr.
-Run hns_env(const std::string& prefix, const std::string& args) {
+CliRun hns_env(const std::string& prefix, const std::string& args) {
   const std::string err_file = (fs::temp_directory_path() / ("hns_cli_err_" + std::to_string(::getpid()))).string();
   const std::string cmd = prefix + " " + std::string(HNS_BINARY) + " " + args + " >/dev/null 2>" + err_file;
   const int raw = std::system(cmd.c_str());
-  Run r;
+  CliRun r;
   r.status = WEXITSTATUS(raw);
   std::ifstream in(err_file);
   std::stringstream ss;
@@ -28,7 +28,7 @@ Run hns_env(const std::string& prefix, const std::string& args) {
   r.err = ss.str();
   return r;
 }
-Run hns(const std::string& args) { return hns_env("", args); }
+CliRun hns(const std::string& args) { return hns_env("", args); }
 
 fs::path scratch() {
   const fs::path dir = fs::temp_directory_path() / ("hns_cli_" + std::to_string(::getpid()));
@@ -36,7 +36,7 @@ fs::path scratch() {
   return dir;
 }
 
-void expect_one_line_error(const Run& r, const std::string& fragment) {
+void expect_one_line_error(const CliRun& r, const std::string& fragment) {
   EXPECT_NE(r.status, 0);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
@@ -99,7 +99,7 @@ TEST(Cli, ResumeWithAnotherConfigIsRefused) {
 namespace {
 TEST(Cli, GuideWithoutADisplaySuggestsXvfb) {
   const fs::path out = scratch() / "g.h5";
-  const Run r = hns_env("env -u DISPLAY -u WAYLAND_DISPLAY", "guide --setting 2v1 --episodes 1 --out " + out.string());
+  const CliRun r = hns_env("env -u DISPLAY -u WAYLAND_DISPLAY", "guide --setting 2v1 --episodes 1 --out " + out.string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("xvfb-run"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--operator scripted"), std::string::npos) << r.err;
