@@ -28,4 +28,4 @@ endif()
 
 # The guide window in a real X server (Xvfb), driven by xdotool.
 add_test(NAME guide_window_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide/window_test.sh $<TARGET_FILE:hns>)
-set_tests_properties(guide_window_xvfb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(guide_window_xvfb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)

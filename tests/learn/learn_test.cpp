@@ -119,10 +119,10 @@ TEST(Network, ShapesOfEveryMethod) {
 TEST(Network, LossFallsWhenOverfittingATinyBatch) {
   torch::manual_seed(1);
   PolicyNet net(NetKind::Single, 20, 2);
-  const torch::Tensor x = torch::rand({8, 20, 32, 32}), y = torch::randn({8, 2}) * 5;
+  const torch::Tensor x = torch::rand({8, 20, 24, 24}), y = torch::randn({8, 2}) * 5;
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(1e-3));
   double first = 0, last = 0;
-  for (int i = 0; i < 60; ++i) {
+  for (int i = 0; i < 40; ++i) {
     const torch::Tensor loss = torch::mse_loss(net->forward(x), y);
     if (i == 0) first = loss.item<double>();
     last = loss.item<double>();
