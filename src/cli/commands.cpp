@@ -16,6 +16,7 @@
 #include "hns/guide/scripted_operator.hpp"
 #ifdef HNS_WITH_TORCH
 #include "hns/learn/bench.hpp"
+#include "hns/learn/gradcam.hpp"
 #include "hns/learn/policy.hpp"
 #include "hns/learn/train.hpp"
 #endif
@@ -364,6 +365,33 @@ int run_bench_train(const BenchTrainOptions& o) {
 #else
   (void)o;
   return fail("hns bench train needs a build with LibTorch (HNS_WITH_TORCH=ON)");
+#endif
+}
+
+int run_gradcam(const GradcamOptions& o) {
+#ifdef HNS_WITH_TORCH
+  try {
+    DatasetReader reader(o.data);
+    const Config cfg = dataset_config(reader, o.common);
+    if (o.every <= 0) return fail("--every must be positive");
+    check_writable(o.out + "/x.png");
+    GradcamRequest r{o.policy, o.data, static_cast<int>(o.episode), static_cast<int>(o.seeker), o.out,
+                     static_cast<int>(o.every)};
+    const int n = gradcam(r, cfg);
+    std::cout << "gradcam: " << n << " overlays -> " << o.out << "\n";
+    return 0;
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  } catch (const DatasetError& e) {
+    return fail(e.what());
+  } catch (const TrainError& e) {
+    return fail(e.what());
+  } catch (const RenderError& e) {
+    return fail(e.what());
+  }
+#else
+  (void)o;
+  return fail("hns analyze gradcam needs a build with LibTorch (HNS_WITH_TORCH=ON)");
 #endif
 }
 

@@ -87,6 +87,13 @@ struct BenchTrainOptions {
   std::optional<long> threads;
 };
 
+struct GradcamOptions {
+  CommonOptions common;
+  std::string policy, data, out;
+  long episode = 0, seeker = 0, every = 25;
+};
+
+int run_gradcam(const GradcamOptions& o);
 int run_collect(const CollectOptions& o);
 int run_guide(const GuideOptions& o);
 int run_train(const TrainOptions& o);

@@ -117,6 +117,18 @@ int main(int argc, char** argv) {
   bt->add_option("--episodes", bench_train.episodes, "episodes rendered per size");
   bt->add_option("--threads", bench_train.threads, "torch intra-op threads (0 = all cores)");
 
+  auto* analyze = app.add_subcommand("analyze", "the paper's analyses");
+  analyze->require_subcommand(1);
+  GradcamOptions gradcam;
+  auto* gc = analyze->add_subcommand("gradcam", "Grad-CAM overlays on a seeker's input (ResNet-18's last block)");
+  add_common(gc, gradcam.common);
+  gc->add_option("--policy", gradcam.policy, "run folder or checkpoint (IL, IL-Long, PE-T)")->required();
+  gc->add_option("--data", gradcam.data, "hns dataset")->required();
+  gc->add_option("--episode", gradcam.episode, "episode number in file order");
+  gc->add_option("--seeker", gradcam.seeker, "seeker index");
+  gc->add_option("--every", gradcam.every, "decision steps between overlays");
+  gc->add_option("--out", gradcam.out, "output folder of PNGs")->required();
+
   CommonOptions config;
   auto* cf = app.add_subcommand("config", "print the resolved config as YAML");
   add_common(cf, config);
@@ -124,7 +136,7 @@ int main(int argc, char** argv) {
   for (auto [cmd, common] : std::initializer_list<std::pair<CLI::App*, CommonOptions*>>{
            {c, &collect.common}, {e, &eval.common}, {bs, &bench_sim.common}, {br, &bench_render.common},
            {rp, &replay.common}, {ex, &exp.common}, {cf, &config}, {tr, &train.common},
-           {bt, &bench_train.common}, {gd, &guide.common}})
+           {bt, &bench_train.common}, {gd, &guide.common}, {gc, &gradcam.common}})
     add_overrides(cmd, *common);
 
   try {
@@ -146,6 +158,7 @@ int main(int argc, char** argv) {
   if (br->parsed()) return run_bench_render(bench_render);
   if (tr->parsed()) return run_train(train);
   if (gd->parsed()) return run_guide(guide);
+  if (gc->parsed()) return run_gradcam(gradcam);
   if (bt->parsed()) return run_bench_train(bench_train);
   if (rp->parsed()) return run_replay(replay);
   if (ex->parsed()) return run_export(exp);
