@@ -1,0 +1,52 @@
+"""Result JSONs -> results/<profile>/table.csv (paper_results.csv's schema, plus the
+per-seed rates) and table.md (ours beside the paper's), ablation.md and guidance.md."""
+import csv
+import json
+import pathlib
+import sys
+
+res, dest = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+dest.mkdir(parents=True, exist_ok=True)
+paper = {}
+with open("../shared/spec/paper_results.csv") as f:
+    rows = [l for l in f if not l.startswith("#")]
+for r in csv.DictReader(rows):
+    paper[(r["policy"], r["setting"], r["team"])] = (float(r["mean"]), float(r["std"]))
+
+def load(path):
+    j = json.load(open(path))
+    return 100 * j["success_mean"], 100 * j["success_std"], [100 * s["success_rate"] for s in j["seeds"]], j
+
+ours = []
+for (policy, setting, team), (pm, ps) in paper.items():
+    p = res / f"{policy}_{setting}_{team}.json"
+    if p.exists():
+        m, s, seeds, _ = load(p)
+        ours.append((policy, setting, team, m, s, seeds, pm, ps))
+with open(dest / "table.csv", "w") as f:
+    f.write("policy,setting,team,mean,std,seeds,paper_mean,paper_std\n")
+    for policy, setting, team, m, s, seeds, pm, ps in ours:
+        f.write(f"{policy},{setting},{team},{m:.1f},{s:.1f},{' '.join(f'{x:.1f}' for x in seeds)},{pm},{ps}\n")
+with open(dest / "table.md", "w") as f:
+    f.write("| policy | setting | team | hns (%) | paper (%) |\n|---|---|---|---|---|\n")
+    for policy, setting, team, m, s, seeds, pm, ps in ours:
+        f.write(f"| {policy} | {setting} | {team} | {m:.1f} ± {s:.1f} | {pm} ± {ps} |\n")
+
+lines = ["| team (1+1) | setting | with teammates (%) | without (%) |", "|---|---|---|---|"]
+for s in ["2v1", "2v2"]:
+    for x in ["pe-t", "il-long"]:
+        a, b = res / f"ablation_heuristic+{x}_{s}_teammates.json", res / f"ablation_heuristic+{x}_{s}_no_teammates.json"
+        if a.exists() and b.exists():
+            (ma, sa, *_), (mb, sb, *_) = load(a), load(b)
+            lines.append(f"| heuristic + {x} | {s} | {ma:.1f} ± {sa:.1f} | {mb:.1f} ± {sb:.1f} |")
+(dest / "ablation.md").write_text("\n".join(lines) + "\n")
+
+lines = ["| D_human used | 2v1 (%) | 2v2 (%) |", "|---|---|---|"]
+for g in ["0.25", "0.5", "1.0"]:
+    cells = []
+    for s in ["2v1", "2v2"]:
+        p = res / f"guidance_{g}_{s}.json"
+        cells.append(f"{load(p)[0]:.1f} ± {load(p)[1]:.1f}" if p.exists() else "-")
+    lines.append(f"| {float(g) * 100:.0f}% | " + " | ".join(cells) + " |")
+(dest / "guidance.md").write_text("\n".join(lines) + "\n")
+print((dest / "table.md").read_text())
