@@ -103,8 +103,6 @@ int run_guide(const GuideOptions& o) {
     if (o.seed) flags.push_back("guide.seed=" + std::to_string(*o.seed));
     if (o.op) flags.push_back("guide.operator=" + *o.op);
     if (o.time_scale) flags.push_back("guide.time_scale=" + std::to_string(*o.time_scale));
-    if (o.policy && *o.policy != "heuristic")
-      return fail("--policy '" + *o.policy + "': guide runs the other seekers on their heuristic in this build");
     const Config cfg = resolve(o.common, flags);
     try {
       parse_setting(cfg.guide.setting);
@@ -115,8 +113,16 @@ int run_guide(const GuideOptions& o) {
       const std::string problem = display_problem();
       if (!problem.empty()) return fail(problem);
     }
+    DeciderFactory teammates;
+    if (o.policy && *o.policy != "heuristic") {
+#ifdef HNS_WITH_TORCH
+      teammates = learned_teammates(cfg, parse_team(*o.policy, "", parse_setting(cfg.guide.setting), cfg));
+#else
+      return fail("--policy: learned teammates need a build with LibTorch (HNS_WITH_TORCH=ON)");
+#endif
+    }
     check_writable(o.out);
-    const GuideSummary s = record_guidance(cfg, o.out, o.resume);
+    const GuideSummary s = record_guidance(cfg, o.out, o.resume, teammates);
     write_atomically(o.out + ".config.yaml", to_yaml(cfg));
     std::printf("guide: wrote %d episodes (%d kept from before), %d successful, %d interventions, %.0f s under human "
                 "control%s -> %s\n",
@@ -129,6 +135,10 @@ int run_guide(const GuideOptions& o) {
     return fail(e.what());
   } catch (const RenderError& e) {
     return fail(e.what());
+#ifdef HNS_WITH_TORCH
+  } catch (const TrainError& e) {
+    return fail(e.what());
+#endif
   }
 }
 

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   gd->add_option("--episodes", guide.episodes, "episodes to record");
   gd->add_option("--seed", guide.seed, "run seed");
   gd->add_option("--operator", guide.op, "human (the window) or scripted (headless)");
-  gd->add_option("--policy", guide.policy, "the other seekers' policy (heuristic)");
+  gd->add_option("--policy", guide.policy, "the other seekers' policy: heuristic (default) or a run folder");
   gd->add_option("--time-scale", guide.time_scale, "window speed, 1 = real time");
   gd->add_option("--out", guide.out, "output .h5")->required();
   gd->add_flag("--resume", guide.resume, "complete an interrupted recording");

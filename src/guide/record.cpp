@@ -36,7 +36,8 @@ void add_guidance(EpisodeRecord& r, int interventions, double time_scale, double
 
 }  // namespace
 
-GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume) {
+GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume,
+                             const DeciderFactory& teammates) {
   const Setting setting = parse_setting(cfg.guide.setting);
   const bool scripted = cfg.guide.operator_kind == "scripted";
   const std::string config_yaml = to_yaml(cfg);
@@ -55,17 +56,19 @@ GuideSummary record_guidance(const Config& cfg, const std::string& out, bool res
     }
     Episode episode(cfg.sim, setting, episode_seed(SeedPurpose::Human, run_seed, i), i);
     int interventions = 0;
+    std::unique_ptr<Decider> mates = teammates ? teammates(episode) : nullptr;
     if (scripted) {
       ScriptedOperator op(episode, cfg.guide);
       while (!episode.done()) {
         episode.begin_decision_step();
         op.decide(episode);
+        if (mates) mates->decide(episode);
         episode.run_decision_step();
       }
       interventions = op.session().interventions();
     } else {
       GuideSession session(episode);
-      if (!window->run_episode(episode, session)) {
+      if (!window->run_episode(episode, session, mates.get())) {
         summary.stopped = true;
         break;
       }

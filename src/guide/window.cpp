@@ -104,7 +104,7 @@ GuideWindow::GuideWindow(const Config& cfg, const std::string& title) : impl_(st
 
 GuideWindow::~GuideWindow() { cv::destroyAllWindows(); }
 
-bool GuideWindow::run_episode(Episode& episode, GuideSession& session) {
+bool GuideWindow::run_episode(Episode& episode, GuideSession& session, Decider* teammates) {
   using Clock = std::chrono::steady_clock;
   Impl& w = *impl_;
   w.maps->begin_episode(episode.world().map().obstacles, static_cast<int>(episode.world().seekers().size()));
@@ -121,6 +121,7 @@ bool GuideWindow::run_episode(Episode& episode, GuideSession& session) {
       const int key = cv::waitKey(10);
       if (!w.handle_input(session, key)) return false;
     } while (Clock::now() < deadline || w.paused);
+    if (teammates) teammates->decide(episode);
     episode.run_decision_step();
   }
   return true;

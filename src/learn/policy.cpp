@@ -120,6 +120,45 @@ struct Outcome {
 
 }  // namespace
 
+namespace {
+
+class LearnedTeammates : public Decider {
+ public:
+  LearnedTeammates(const Config& cfg, const TeamSpec& team, Episode& episode)
+      : cfg_(cfg), team_(team), renderer_(cfg.sim, cfg.observation.size), maps_(cfg.sim, cfg.observation, renderer_) {
+    const int S = static_cast<int>(episode.world().seekers().size());
+    maps_.begin_episode(episode.world().map().obstacles, S);
+    histories_.assign(S, FrameHistory(cfg.observation.frames, cfg.observation.frame_spacing, cfg.observation.size));
+    stack_.resize(histories_[0].stack_bytes());
+  }
+  void decide(Episode& episode) override {
+    maps_.update(state_of(episode.world()));
+    for (size_t s = 0; s < histories_.size(); ++s) {
+      histories_[s].push(maps_.observation(static_cast<int>(s)));
+      if (!team_.per_seeker[s] || episode.team().slots()[s].kind == ControllerKind::Human) continue;
+      histories_[s].stack(stack_.data());
+      const Vec2 target = team_.per_seeker[s]->predict(stack_.data(), 1)[0];
+      episode.team().command(episode.world(), static_cast<int>(s), target, ControllerKind::Learned);
+    }
+  }
+
+ private:
+  Config cfg_;
+  TeamSpec team_;
+  SceneRenderer renderer_;
+  SeekerMaps maps_;
+  std::vector<FrameHistory> histories_;
+  std::vector<uint8_t> stack_;
+};
+
+}  // namespace
+
+DeciderFactory learned_teammates(const Config& cfg, const TeamSpec& team) {
+  return [cfg, team](Episode& episode) -> std::unique_ptr<Decider> {
+    return std::make_unique<LearnedTeammates>(cfg, team, episode);
+  };
+}
+
 EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider,
                          LearnedEvalStats* stats) {
   if (cfg.train.threads > 0) torch::set_num_threads(cfg.train.threads);

@@ -215,3 +215,41 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
 
 }  // namespace
 }  // namespace hns
+
+namespace hns {
+namespace {
+
+TEST(Guidance, LearnedTeammatesDriveTheSeekersTheOperatorDoesNot) {
+  Config cfg;
+  cfg.sim.time.episode_seconds = 10;
+  cfg.observation.size = 32;
+  cfg.guide.operator_kind = "scripted";
+  cfg.guide.setting = "3v3";
+  cfg.guide.episodes = 1;
+  PolicyNet net(NetKind::Single, 20, 2);
+  CheckpointMeta meta;
+  meta.method = "il-long";
+  meta.stage = "il-long";
+  meta.size = 32;
+  const std::string policy = scratch("mates.pt"), out = scratch("guided_learned.h5");
+  save_checkpoint(policy, net, meta);
+  const TeamSpec team = parse_team(policy, "", {3, 3}, cfg);
+  record_guidance(cfg, out, false, learned_teammates(cfg, team));
+  const EpisodeRecord r = DatasetReader(out).read(0);
+  int human = 0, learned = 0, own = 0;
+  for (int t = 0; t < r.num_steps; ++t) {
+    int human_now = 0;
+    for (int s = 0; s < 3; ++s) {
+      const uint8_t c = r.controller_at(t, s);
+      human += c == 1, learned += c == 2, own += c == 0;
+      human_now += c == 1;
+    }
+    EXPECT_LE(human_now, 1);
+  }
+  EXPECT_GT(human, 0);
+  EXPECT_GT(learned, 0);
+  EXPECT_EQ(own, 0);  // every seeker is either guided or driven by the policy
+}
+
+}  // namespace
+}  // namespace hns

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "hns/config/config.hpp"
+#include "hns/eval/evaluate.hpp"
 
 namespace hns {
 
@@ -15,7 +16,10 @@ struct GuideSummary {
 };
 
 // Episodes of cfg.guide.{setting, episodes, seed} in the human-guidance seed stream.
-GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume);
+// `teammates` (may be empty) makes the decider that drives the seekers the
+// operator does not control (a learned policy); empty: their heuristic.
+GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume,
+                             const DeciderFactory& teammates = {});
 
 // One line when no display is reachable for the window, empty when one is.
 std::string display_problem();

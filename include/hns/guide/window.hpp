@@ -8,6 +8,7 @@
 // and selects the next, space pauses, Esc or q stops after saving every finished
 // episode.
 #include "hns/config/config.hpp"
+#include "hns/eval/evaluate.hpp"
 #include "hns/guide/session.hpp"
 
 namespace hns {
@@ -16,9 +17,10 @@ class GuideWindow {
  public:
   GuideWindow(const Config& cfg, const std::string& title);
   ~GuideWindow();
-  // Runs one episode in real time; returns false when the operator quit (the
+  // Runs one episode in real time; `teammates` (may be null) drives the seekers
+  // the operator does not control. Returns false when the operator quit (the
   // episode is then unfinished and not saved).
-  bool run_episode(Episode& episode, GuideSession& session);
+  bool run_episode(Episode& episode, GuideSession& session, Decider* teammates = nullptr);
 
  private:
   struct Impl;

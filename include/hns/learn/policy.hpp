@@ -40,6 +40,10 @@ struct TeamSpec {
 // "name=RUN,name=RUN" (or heuristic in place of a RUN) split by --team k+m.
 TeamSpec parse_team(const std::string& policy, const std::string& team, const Setting& setting, const Config& cfg);
 
+// A Decider that drives the seekers a policy owns (per_seeker non-null) and that
+// a human does not control at this step: for guidance with learned teammates.
+DeciderFactory learned_teammates(const Config& cfg, const TeamSpec& team);
+
 struct LearnedEvalStats {
   long decisions = 0;  // learned seeker decisions
   double seconds = 0;
