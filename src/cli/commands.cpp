@@ -10,6 +10,8 @@
 #include "hns/eval/bench.hpp"
 #include "hns/eval/collect.hpp"
 #include "hns/eval/evaluate.hpp"
+#include "hns/util/files.hpp"
+#include "hns/util/parallel.hpp"
 #include "hns/render/gl_context.hpp"
 #include "hns/render/views.hpp"
 #include "hns/guide/record.hpp"
@@ -55,21 +57,34 @@ void check_writable(const std::string& out) {
   if (fs::is_directory(out)) throw DatasetError(out + ": is a folder, expected a file path");
 }
 
-// Writes text to path via a temporary file and a rename: never half-written.
 void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << text;
-    if (!f) throw DatasetError(path + ": cannot write");
+  if (!write_file_atomically(path, text)) throw DatasetError(path + ": cannot write");
+}
+
+// Runs a command body; every hns error becomes one line and exit status 2.
+template <class Body>
+int guarded(Body&& body) {
+  try {
+    return body();
+  } catch (const ConfigError& e) {
+    return fail(e.what());
+  } catch (const DatasetError& e) {
+    return fail(e.what());
+  } catch (const RenderError& e) {
+    return fail(e.what());
+#ifdef HNS_WITH_TORCH
+  } catch (const TrainError& e) {
+    return fail(e.what());
+#endif
+  } catch (const std::invalid_argument& e) {
+    return fail(e.what());
   }
-  fs::rename(tmp, path);
 }
 
 }  // namespace
 
 int run_collect(const CollectOptions& o) {
-  try {
+  return guarded([&]() -> int {
     std::vector<std::string> flags;
     if (o.setting && o.settings) return fail("give --setting or --settings, not both");
     if (o.setting) flags.push_back("collect.settings=" + *o.setting);
@@ -88,15 +103,11 @@ int run_collect(const CollectOptions& o) {
     std::cout << "collect: wrote " << s.written << " episodes (" << s.skipped << " kept from before), "
               << s.successes << " successful, to " << o.out << "\n";
     return 0;
-  } catch (const ConfigError& e) {
-    return fail(e.what());
-  } catch (const DatasetError& e) {
-    return fail(e.what());
-  }
+  });
 }
 
 int run_guide(const GuideOptions& o) {
-  try {
+  return guarded([&]() -> int {
     std::vector<std::string> flags;
     if (o.setting) flags.push_back("guide.setting=" + *o.setting);
     if (o.episodes) flags.push_back("guide.episodes=" + std::to_string(*o.episodes));
@@ -129,21 +140,11 @@ int run_guide(const GuideOptions& o) {
                 s.written, s.skipped, s.successes, s.interventions, s.human_seconds,
                 s.stopped ? " (stopped early; --resume continues)" : "", o.out.c_str());
     return 0;
-  } catch (const ConfigError& e) {
-    return fail(e.what());
-  } catch (const DatasetError& e) {
-    return fail(e.what());
-  } catch (const RenderError& e) {
-    return fail(e.what());
-#ifdef HNS_WITH_TORCH
-  } catch (const TrainError& e) {
-    return fail(e.what());
-#endif
-  }
+  });
 }
 
 int run_eval(const EvalOptions& o) {
-  try {
+  return guarded([&]() -> int {
     std::vector<std::string> flags;
     if (o.setting) flags.push_back("eval.setting=" + *o.setting);
     if (o.seeds) flags.push_back("eval.seeds=" + std::to_string(*o.seeds));
@@ -185,21 +186,11 @@ int run_eval(const EvalOptions& o) {
     }
     if (o.out) write_atomically(*o.out, to_json(result, to_yaml(cfg)));
     return 0;
-  } catch (const ConfigError& e) {
-    return fail(e.what());
-  } catch (const DatasetError& e) {
-    return fail(e.what());
-  } catch (const RenderError& e) {
-    return fail(e.what());
-#ifdef HNS_WITH_TORCH
-  } catch (const TrainError& e) {
-    return fail(e.what());
-#endif
-  }
+  });
 }
 
 int run_bench_sim(const BenchSimOptions& o) {
-  try {
+  return guarded([&]() -> int {
     const Config cfg = resolve(o.common, {});
     if (o.episodes <= 0) return fail("--episodes must be positive");
     try {
@@ -213,9 +204,7 @@ int run_bench_sim(const BenchSimOptions& o) {
                 r.simulated_seconds);
     std::printf("steps_per_s=%.0f\nrealtime_factor=%.1f\n", r.steps_per_second(), r.realtime_factor());
     return 0;
-  } catch (const ConfigError& e) {
-    return fail(e.what());
-  }
+  });
 }
 
 // A dataset's own config, then the command's --config and overrides on top.
@@ -226,7 +215,7 @@ Config dataset_config(const DatasetReader& reader, const CommonOptions& common) 
 }
 
 int run_replay(const ReplayCliOptions& o) {
-  try {
+  return guarded([&]() -> int {
     DatasetReader reader(o.data);
     if (o.episode < 0 || o.episode >= static_cast<long>(reader.episodes().size()))
       return fail(o.data + ": --episode " + std::to_string(o.episode) + " out of range (the file has " +
@@ -244,17 +233,11 @@ int run_replay(const ReplayCliOptions& o) {
     replay_episode(reader.read(static_cast<size_t>(o.episode)), cfg, options);
     std::cout << "replay: " << reader.episodes()[o.episode] << " -> " << (o.video ? *o.video : *o.frames) << "\n";
     return 0;
-  } catch (const ConfigError& e) {
-    return fail(e.what());
-  } catch (const DatasetError& e) {
-    return fail(e.what());
-  } catch (const RenderError& e) {
-    return fail(e.what());
-  }
+  });
 }
 
 int run_export(const ExportOptions& o) {
-  try {
+  return guarded([&]() -> int {
     DatasetReader reader(o.data);
     if (o.size < 32 || o.size > 2048) return fail("--size must be in [32, 2048]");
     const Config cfg = dataset_config(reader, o.common);
@@ -262,20 +245,18 @@ int run_export(const ExportOptions& o) {
     export_observations(o.data, o.out, cfg, static_cast<int>(o.size));
     std::cout << "export: " << reader.episodes().size() << " episodes with obs/seeker_map -> " << o.out << "\n";
     return 0;
-  } catch (const ConfigError& e) {
-    return fail(e.what());
-  } catch (const DatasetError& e) {
-    return fail(e.what());
-  } catch (const RenderError& e) {
-    return fail(e.what());
-  }
+  });
 }
 
 int run_bench_render(const BenchRenderOptions& o) {
-  try {
+  return guarded([&]() -> int {
     const Config cfg = resolve(o.common, {"observation.size=" + std::to_string(o.size)});
     if (o.episodes <= 0) return fail("--episodes must be positive");
-    parse_setting(o.setting);
+    try {
+      parse_setting(o.setting);
+    } catch (const std::invalid_argument& e) {
+      return fail(std::string("--setting: ") + e.what());
+    }
     const RenderBenchResult r = bench_render(cfg, o.setting, static_cast<int>(o.episodes));
     const double total = r.sim_seconds + r.render_seconds;
     std::printf("bench render: setting %s, %ld episodes, %ldx%ld maps, %d-frame stacks, 1 thread\n", o.setting.c_str(),
@@ -284,18 +265,12 @@ int run_bench_render(const BenchRenderOptions& o) {
                 r.sim_seconds, 100 * r.sim_seconds / total, r.render_seconds, 100 * r.render_seconds / total);
     std::printf("render_only_obs_per_s=%.0f\nobs_per_s=%.0f\n", r.render_only_per_second(), r.obs_per_second());
     return 0;
-  } catch (const ConfigError& e) {
-    return fail(e.what());
-  } catch (const std::invalid_argument& e) {
-    return fail(std::string("--setting: ") + e.what());
-  } catch (const RenderError& e) {
-    return fail(e.what());
-  }
+  });
 }
 
 int run_train(const TrainOptions& o) {
 #ifdef HNS_WITH_TORCH
-  try {
+  return guarded([&]() -> int {
     std::vector<std::string> flags;
     if (o.method) flags.push_back("train.method=" + *o.method);
     if (o.device) flags.push_back("train.device=" + *o.device);
@@ -321,15 +296,7 @@ int run_train(const TrainOptions& o) {
     const std::string policy = train(request);
     std::cout << "train: " << request.cfg.train.method << " -> " << policy << "\n";
     return 0;
-  } catch (const ConfigError& e) {
-    return fail(e.what());
-  } catch (const DatasetError& e) {
-    return fail(e.what());
-  } catch (const TrainError& e) {
-    return fail(e.what());
-  } catch (const RenderError& e) {
-    return fail(e.what());
-  }
+  });
 #else
   (void)o;
   return fail("hns train needs a build with LibTorch (HNS_WITH_TORCH=ON)");
@@ -338,7 +305,7 @@ int run_train(const TrainOptions& o) {
 
 int run_bench_train(const BenchTrainOptions& o) {
 #ifdef HNS_WITH_TORCH
-  try {
+  return guarded([&]() -> int {
     std::vector<std::string> flags;
     if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
     const Config cfg = resolve(o.common, flags);
@@ -351,7 +318,7 @@ int run_bench_train(const BenchTrainOptions& o) {
       c.collect.episodes = static_cast<int>(o.episodes);
       collect(c, data, false);
     }
-    const int threads = cfg.train.threads > 0 ? cfg.train.threads : static_cast<int>(std::thread::hardware_concurrency());
+    const int threads = resolve_jobs(cfg.train.threads);
     std::printf("bench train: ResNet-18 (20-channel input), batch %d, %d threads, IL-Long target\n", cfg.train.batch,
                 threads);
     for (long size : o.sizes) {
@@ -365,13 +332,7 @@ int run_bench_train(const BenchTrainOptions& o) {
     }
     if (!o.data) fs::remove(data);
     return 0;
-  } catch (const ConfigError& e) {
-    return fail(e.what());
-  } catch (const DatasetError& e) {
-    return fail(e.what());
-  } catch (const RenderError& e) {
-    return fail(e.what());
-  }
+  });
 #else
   (void)o;
   return fail("hns bench train needs a build with LibTorch (HNS_WITH_TORCH=ON)");
@@ -380,7 +341,7 @@ int run_bench_train(const BenchTrainOptions& o) {
 
 int run_gradcam(const GradcamOptions& o) {
 #ifdef HNS_WITH_TORCH
-  try {
+  return guarded([&]() -> int {
     DatasetReader reader(o.data);
     const Config cfg = dataset_config(reader, o.common);
     if (o.every <= 0) return fail("--every must be positive");
@@ -390,15 +351,7 @@ int run_gradcam(const GradcamOptions& o) {
     const int n = gradcam(r, cfg);
     std::cout << "gradcam: " << n << " overlays -> " << o.out << "\n";
     return 0;
-  } catch (const ConfigError& e) {
-    return fail(e.what());
-  } catch (const DatasetError& e) {
-    return fail(e.what());
-  } catch (const TrainError& e) {
-    return fail(e.what());
-  } catch (const RenderError& e) {
-    return fail(e.what());
-  }
+  });
 #else
   (void)o;
   return fail("hns analyze gradcam needs a build with LibTorch (HNS_WITH_TORCH=ON)");
@@ -406,12 +359,10 @@ int run_gradcam(const GradcamOptions& o) {
 }
 
 int run_config(const CommonOptions& o) {
-  try {
+  return guarded([&]() -> int {
     std::cout << to_yaml(resolve(o, {}));
     return 0;
-  } catch (const ConfigError& e) {
-    return fail(e.what());
-  }
+  });
 }
 
 }  // namespace hns::cli

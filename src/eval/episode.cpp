@@ -60,10 +60,18 @@ EpisodeRecord Episode::finish() {
   return std::move(record_);
 }
 
+EpisodeRecord play(Episode& episode, Decider* decider) {
+  while (!episode.done()) {
+    episode.begin_decision_step();
+    if (decider) decider->decide(episode);
+    episode.run_decision_step();
+  }
+  return episode.finish();
+}
+
 EpisodeRecord run_heuristic_episode(const SimConfig& cfg, Setting setting, uint64_t seed, int index) {
   Episode episode(cfg, setting, seed, index);
-  while (!episode.done()) episode.step();
-  return episode.finish();
+  return play(episode);
 }
 
 }  // namespace hns

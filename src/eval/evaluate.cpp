@@ -10,33 +10,17 @@
 
 namespace hns {
 
-EpisodeRecord run_episode(const SimConfig& cfg, Setting setting, uint64_t seed, int index, Decider* decider) {
-  Episode episode(cfg, setting, seed, index);
-  while (!episode.done()) {
-    episode.begin_decision_step();
-    if (decider) decider->decide(episode);
-    episode.run_decision_step();
-  }
-  return episode.finish();
+EpisodeOutcome outcome_of(const EpisodeRecord& rec) {
+  EpisodeOutcome o{rec.success, rec.last_capture_s, 0, rec.controller.size()};
+  for (uint8_t c : rec.controller) o.human_steps += c == 1 ? 1 : 0;
+  return o;
 }
 
-double human_share(const EpisodeRecord& record) {
-  if (record.controller.empty()) return 0.0;
-  size_t human = 0;
-  for (uint8_t c : record.controller) human += c == 1 ? 1 : 0;
-  return static_cast<double>(human) / record.controller.size();
+uint64_t eval_episode_seed(int seed, const Setting& setting, int i) {
+  return episode_seed(SeedPurpose::Eval, setting_run_seed(seed, setting), i);
 }
 
-namespace {
-
-// Per-episode summary kept from a record.
-struct EpisodeOutcome {
-  bool success = false;
-  double last_capture_s = -1.0;
-  size_t human_steps = 0, seeker_steps = 0;
-};
-
-SeedResult summarise(int seed, const std::vector<EpisodeOutcome>& outcomes) {
+SeedResult summarise_seed(int seed, const std::vector<EpisodeOutcome>& outcomes) {
   SeedResult r;
   r.seed = seed;
   r.episodes = static_cast<int>(outcomes.size());
@@ -55,7 +39,13 @@ SeedResult summarise(int seed, const std::vector<EpisodeOutcome>& outcomes) {
   return r;
 }
 
-}  // namespace
+void summarise_seeds(EvalResult& result) {
+  double sum = 0.0, sq = 0.0;
+  for (const auto& s : result.seeds) sum += s.success_rate;
+  result.success_mean = sum / result.seeds.size();
+  for (const auto& s : result.seeds) sq += (s.success_rate - result.success_mean) * (s.success_rate - result.success_mean);
+  result.success_std = std::sqrt(sq / result.seeds.size());
+}
 
 EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const std::string& policy_name) {
   EvalResult result;
@@ -72,30 +62,18 @@ EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const
     parallel_ordered<EpisodeOutcome>(
         items, cfg.run.jobs,
         [&](int i) {
-          Episode episode(cfg.sim, result.setting, episode_seed(SeedPurpose::Eval, setting_run_seed(seed, result.setting), i), i);
+          Episode episode(cfg.sim, result.setting, eval_episode_seed(seed, result.setting, i), i);
           std::unique_ptr<Decider> decider = make_decider ? make_decider(episode) : nullptr;
-          while (!episode.done()) {
-            episode.begin_decision_step();
-            if (decider) decider->decide(episode);
-            episode.run_decision_step();
-          }
-          const EpisodeRecord rec = episode.finish();
-          EpisodeOutcome o{rec.success, rec.last_capture_s, 0, rec.controller.size()};
-          for (uint8_t c : rec.controller) o.human_steps += c == 1 ? 1 : 0;
-          return o;
+          return outcome_of(play(episode, decider.get()));
         },
         [&](int, EpisodeOutcome& o) {
           outcomes.push_back(o);
           progress.tick();
         });
-    result.seeds.push_back(summarise(seed, outcomes));
+    result.seeds.push_back(summarise_seed(seed, outcomes));
   }
   progress.finish();
-  double sum = 0.0, sq = 0.0;
-  for (const auto& s : result.seeds) sum += s.success_rate;
-  result.success_mean = sum / result.seeds.size();
-  for (const auto& s : result.seeds) sq += (s.success_rate - result.success_mean) * (s.success_rate - result.success_mean);
-  result.success_std = std::sqrt(sq / result.seeds.size());
+  summarise_seeds(result);
   return result;
 }
 

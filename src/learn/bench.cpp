@@ -13,8 +13,7 @@ TrainBenchResult bench_train(const Config& base, const std::string& data, int si
   using Clock = std::chrono::steady_clock;
   Config cfg = base;
   cfg.observation.size = size;
-  if (cfg.train.threads > 0) torch::set_num_threads(cfg.train.threads);
-  else torch::set_num_threads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  set_torch_threads(cfg.train.threads);
   TrainBenchResult r;
   r.size = size;
 

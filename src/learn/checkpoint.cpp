@@ -77,6 +77,18 @@ PolicyNet load_checkpoint(const std::string& path, CheckpointMeta* meta_out) {
   return net;
 }
 
+std::string policy_file(const std::string& where) {
+  return std::filesystem::is_directory(where) ? where + "/policy.pt" : where;
+}
+
+void check_input_spec(const CheckpointMeta& m, const ObservationConfig& obs, const std::string& file) {
+  if (m.size == obs.size && m.frames == obs.frames && m.frame_spacing == obs.frame_spacing) return;
+  throw TrainError(file + ": trained on " + std::to_string(m.frames) + " frames of " + std::to_string(m.size) + "x" +
+                   std::to_string(m.size) + " (spacing " + std::to_string(m.frame_spacing) +
+                   "), but the config gives observation.frames=" + std::to_string(obs.frames) +
+                   " size=" + std::to_string(obs.size) + " frame_spacing=" + std::to_string(obs.frame_spacing));
+}
+
 void copy_parameters(torch::nn::Module& dst, const torch::nn::Module& src) {
   torch::NoGradGuard no_grad;
   auto src_params = src.named_parameters(true);

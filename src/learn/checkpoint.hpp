@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "hns/config/config.hpp"
 #include "hns/learn/model.hpp"
 
 namespace hns {
@@ -24,6 +25,11 @@ void save_checkpoint(const std::string& path, PolicyNet& net, const CheckpointMe
 CheckpointMeta read_checkpoint_meta(const std::string& path);
 // Builds the network the header describes and loads its parameters.
 PolicyNet load_checkpoint(const std::string& path, CheckpointMeta* meta_out = nullptr);
+
+// A run folder's final policy (its policy.pt), or the checkpoint file itself.
+std::string policy_file(const std::string& run_or_checkpoint);
+// Throws TrainError unless the checkpoint was trained on this observation spec.
+void check_input_spec(const CheckpointMeta& meta, const ObservationConfig& obs, const std::string& file);
 
 // Copies parameters and buffers of src into dst (same structure).
 void copy_parameters(torch::nn::Module& dst, const torch::nn::Module& src);

@@ -51,14 +51,12 @@ cv::Mat overlay(const torch::Tensor& cam, const uint8_t* stack, int frames, int 
 }  // namespace
 
 int gradcam(const GradcamRequest& r, const Config& cfg) {
-  const std::string file = fs::is_directory(r.policy) ? r.policy + "/policy.pt" : r.policy;
+  const std::string file = policy_file(r.policy);
   CheckpointMeta meta;
   PolicyNet net = load_checkpoint(file, &meta);
   if (meta.kind != NetKind::Single || meta.outputs != 2)
     throw TrainError(file + ": Grad-CAM needs a single-encoder position policy (IL, IL-Long, PE-T), not " + meta.stage);
-  if (meta.size != cfg.observation.size || meta.frames != cfg.observation.frames)
-    throw TrainError(file + ": trained on " + std::to_string(meta.size) + "x" + std::to_string(meta.size) +
-                     " maps; set observation.size=" + std::to_string(meta.size));
+  check_input_spec(meta, cfg.observation, file);
   net->eval();
   DatasetReader reader(r.data);
   if (r.episode < 0 || r.episode >= static_cast<int>(reader.episodes().size()))

@@ -1,5 +1,7 @@
 #include "hns/learn/model.hpp"
 
+#include "hns/util/parallel.hpp"
+
 namespace hns {
 
 namespace nn = torch::nn;
@@ -120,6 +122,8 @@ void PolicyNetImpl::freeze_encoders() {
   if (mates_head)
     for (auto& p : mates_head->parameters()) p.set_requires_grad(false);
 }
+
+void set_torch_threads(int n) { torch::set_num_threads(resolve_jobs(n)); }
 
 torch::Tensor to_input(const uint8_t* stacks, int64_t batch, int64_t channels, int64_t size, const torch::Device& device) {
   torch::Tensor t = torch::from_blob(const_cast<uint8_t*>(stacks), {batch, channels, size, size}, torch::kUInt8);

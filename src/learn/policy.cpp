@@ -28,19 +28,13 @@ const std::string& LearnedPolicy::path() const { return impl_->path; }
 const std::string& LearnedPolicy::method() const { return impl_->meta.method; }
 
 std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, const Config& cfg) {
-  const std::string file = fs::is_directory(where) ? where + "/policy.pt" : where;
+  const std::string file = policy_file(where);
   check_device(cfg.train.device);
   auto impl = std::make_unique<Impl>();
   impl->path = where;
   impl->net = load_checkpoint(file, &impl->meta);
   const auto& m = impl->meta;
-  if (m.size != cfg.observation.size || m.frames != cfg.observation.frames ||
-      m.frame_spacing != cfg.observation.frame_spacing)
-    throw TrainError(file + ": trained on " + std::to_string(m.frames) + " frames of " + std::to_string(m.size) + "x" +
-                     std::to_string(m.size) + " (spacing " + std::to_string(m.frame_spacing) +
-                     "), but the config gives observation.frames=" + std::to_string(cfg.observation.frames) +
-                     " size=" + std::to_string(cfg.observation.size) +
-                     " frame_spacing=" + std::to_string(cfg.observation.frame_spacing));
+  check_input_spec(m, cfg.observation, file);
   if (m.outputs != 2) throw TrainError(file + ": stage '" + m.stage + "' predicts " + std::to_string(m.outputs) +
                                        " values, not a position: use the run's policy.pt");
   impl->device = torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU);
@@ -112,11 +106,6 @@ struct Slot {
   std::unique_ptr<Decider> decider;
 };
 
-struct Outcome {
-  bool success = false;
-  double last_capture = -1;
-  size_t human = 0, steps = 0;
-};
 
 }  // namespace
 
@@ -161,8 +150,7 @@ DeciderFactory learned_teammates(const Config& cfg, const TeamSpec& team) {
 
 EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider,
                          LearnedEvalStats* stats) {
-  if (cfg.train.threads > 0) torch::set_num_threads(cfg.train.threads);
-  else torch::set_num_threads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  set_torch_threads(cfg.train.threads);
   EvalResult result;
   result.setting = parse_setting(cfg.eval.setting);
   result.policy = team.label;
@@ -171,8 +159,15 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
   if (static_cast<int>(team.per_seeker.size()) != S) throw TrainError("team size does not match the setting");
   // The distinct policies, each decided in one batch.
   std::vector<std::shared_ptr<LearnedPolicy>> policies;
-  for (const auto& p : team.per_seeker)
-    if (p && std::find(policies.begin(), policies.end(), p) == policies.end()) policies.push_back(p);
+  // Each seeker's policy group, found once: -1 for its own heuristic.
+  std::vector<int> group(S, -1);
+  for (int s = 0; s < S; ++s) {
+    const auto& p = team.per_seeker[s];
+    if (!p) continue;
+    auto it = std::find(policies.begin(), policies.end(), p);
+    if (it == policies.end()) it = policies.insert(policies.end(), p);
+    group[s] = static_cast<int>(it - policies.begin());
+  }
 
   const int lanes = 16;
   const size_t stack_bytes = static_cast<size_t>(cfg.observation.frames) * 4 * cfg.observation.size * cfg.observation.size;
@@ -181,7 +176,7 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
   long decisions = 0;
   for (int k = 0; k < cfg.eval.seeds; ++k) {
     const int seed = cfg.eval.first_seed + k;
-    std::vector<Outcome> outcomes(cfg.eval.episodes);
+    std::vector<EpisodeOutcome> outcomes(cfg.eval.episodes);
     std::vector<Slot> slots(std::min(lanes, cfg.eval.episodes));
     int next = 0;
     auto start = [&](Slot& slot) {
@@ -190,9 +185,8 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
         return;
       }
       slot.index = next++;
-      slot.episode = std::make_unique<Episode>(
-          cfg.sim, result.setting, episode_seed(SeedPurpose::Eval, setting_run_seed(seed, result.setting), slot.index),
-          slot.index);
+      slot.episode =
+          std::make_unique<Episode>(cfg.sim, result.setting, eval_episode_seed(seed, result.setting, slot.index), slot.index);
       if (!slot.renderer) {
         slot.renderer = std::make_unique<SceneRenderer>(cfg.sim, cfg.observation.size);
         slot.maps = std::make_unique<SeekerMaps>(cfg.sim, cfg.observation, *slot.renderer);
@@ -215,9 +209,7 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
         slot.maps->update(state_of(slot.episode->world()));
         for (int s = 0; s < S; ++s) {
           slot.histories[s].push(slot.maps->observation(s));
-          if (!team.per_seeker[s]) continue;
-          const size_t g = std::find(policies.begin(), policies.end(), team.per_seeker[s]) - policies.begin();
-          requests[g].emplace_back(&slot, s);
+          if (group[s] >= 0) requests[group[s]].emplace_back(&slot, s);
         }
       }
       if (!any) break;
@@ -239,39 +231,15 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
         if (slot.decider) slot.decider->decide(*slot.episode);
         slot.episode->run_decision_step();
         if (!slot.episode->done()) continue;
-        const EpisodeRecord rec = slot.episode->finish();
-        Outcome& o = outcomes[slot.index];
-        o.success = rec.success;
-        o.last_capture = rec.last_capture_s;
-        o.steps = rec.controller.size();
-        for (uint8_t c : rec.controller) o.human += c == 1 ? 1 : 0;
+        outcomes[slot.index] = outcome_of(slot.episode->finish());
         progress.tick();
         start(slot);
       }
     }
-    SeedResult sr;
-    sr.seed = seed;
-    sr.episodes = cfg.eval.episodes;
-    int wins = 0;
-    double capture = 0;
-    size_t human = 0, steps = 0;
-    for (const auto& o : outcomes) {
-      wins += o.success;
-      if (o.success) capture += o.last_capture;
-      human += o.human;
-      steps += o.steps;
-    }
-    sr.success_rate = static_cast<double>(wins) / sr.episodes;
-    sr.mean_last_capture_s = wins ? capture / wins : -1;
-    sr.human_share = steps ? static_cast<double>(human) / steps : 0;
-    result.seeds.push_back(sr);
+    result.seeds.push_back(summarise_seed(seed, outcomes));
   }
   progress.finish();
-  double sum = 0, sq = 0;
-  for (const auto& s : result.seeds) sum += s.success_rate;
-  result.success_mean = sum / result.seeds.size();
-  for (const auto& s : result.seeds) sq += (s.success_rate - result.success_mean) * (s.success_rate - result.success_mean);
-  result.success_std = std::sqrt(sq / result.seeds.size());
+  summarise_seeds(result);
   if (stats) {
     stats->decisions = decisions;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -110,7 +110,7 @@ Split split_samples(size_t n, double val_fraction, int seed) {
   std::vector<size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
   Rng rng(derive_seed(static_cast<uint64_t>(seed), 0x5117));
-  for (size_t i = n; i > 1; --i) std::swap(order[i - 1], order[static_cast<size_t>(rng.uniform() * i)]);
+  shuffle(order, rng);
   const size_t n_val = static_cast<size_t>(n * val_fraction + 0.5);
   Split split;
   split.val.assign(order.begin(), order.begin() + std::min(n_val, n));
@@ -122,7 +122,7 @@ Split split_samples(size_t n, double val_fraction, int seed) {
 
 std::vector<std::vector<size_t>> epoch_batches(std::vector<size_t> pool, int batch, uint64_t seed) {
   Rng rng(seed);
-  for (size_t i = pool.size(); i > 1; --i) std::swap(pool[i - 1], pool[static_cast<size_t>(rng.uniform() * i)]);
+  shuffle(pool, rng);
   std::vector<std::vector<size_t>> batches;
   for (size_t s = 0; s < pool.size(); s += batch)
     batches.emplace_back(pool.begin() + s, pool.begin() + std::min(pool.size(), s + batch));

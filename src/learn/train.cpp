@@ -12,6 +12,7 @@
 #include "hns/learn/model.hpp"
 #include "hns/learn/samples.hpp"
 #include "hns/sim/rng.hpp"
+#include "hns/util/files.hpp"
 #include "hns/util/progress.hpp"
 
 namespace fs = std::filesystem;
@@ -89,6 +90,7 @@ struct Context {
   SampleSet heuristic, human;
   Split heuristic_split;
   std::map<std::string, PolicyNet> finished;  // stage name -> its best network
+  std::string last_stage;                     // the stage finished most recently
   int channels() const { return cfg.observation.frames * 4; }
 };
 
@@ -186,15 +188,8 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
     copy_parameters(*net->mates_encoder, *need("mates")->encoder);
     net->freeze_encoders();
   } else if (s.name == "ft") {
-    // The previous stage's network, its encoders frozen.
-    const std::string previous = c.finished.rbegin()->first;
-    PolicyNet& before = c.finished.count("pe-t-head")  ? c.finished.at("pe-t-head")
-                        : c.finished.count("pe-h-head") ? c.finished.at("pe-h-head")
-                        : c.finished.count("pe-n")      ? c.finished.at("pe-n")
-                        : c.finished.count("il-long")   ? c.finished.at("il-long")
-                                                        : need("il");
-    (void)previous;
-    copy_parameters(*net, *before);
+    // The stage before it in the method's order, its encoders frozen.
+    copy_parameters(*net, *need(c.last_stage));
     net->freeze_encoders();
   }
   net->to(c.device);
@@ -210,10 +205,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   if (fs::exists(dir + "/done")) return load_checkpoint(best);
   if (c.request.from && fs::exists(*c.request.from + "/stages/" + s.name + "/done")) {
     const std::string source = *c.request.from + "/stages/" + s.name + "/best.pt";
-    const CheckpointMeta m = read_checkpoint_meta(source);
-    if (m.size != c.cfg.observation.size || m.frames != c.cfg.observation.frames)
-      throw TrainError(source + ": input spec " + std::to_string(m.frames) + "x" + std::to_string(m.size) +
-                       " does not match this config's");
+    check_input_spec(read_checkpoint_meta(source), c.cfg.observation, source);
     fs::copy_file(source, best, fs::copy_options::overwrite_existing);
     std::ofstream(dir + "/done") << "from " << source << "\n";
     c.run.log("stage " + s.name + ": reused from " + source);
@@ -314,10 +306,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
 }
 
 void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path + ".tmp");
-  out << text;
-  out.close();
-  fs::rename(path + ".tmp", path);
+  if (!write_file_atomically(path, text)) throw TrainError(path + ": cannot write");
 }
 
 }  // namespace
@@ -345,8 +334,7 @@ std::string train(const TrainRequest& r) {
   check_device(cfg.train.device);
   const bool ft_method = cfg.train.method == "il-ft" || cfg.train.method == "il-long-ft";
   if (ft_method && r.human.empty()) throw TrainError("method " + cfg.train.method + " fine-tunes on D_human: give --human");
-  if (cfg.train.threads > 0) torch::set_num_threads(cfg.train.threads);
-  else torch::set_num_threads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  set_torch_threads(cfg.train.threads);
 
   // A run folder holds one config: resuming with another is an error.
   const std::string config_yaml = to_yaml(cfg);
@@ -385,6 +373,7 @@ std::string train(const TrainRequest& r) {
   for (const auto& name : stages) {
     c.run.log("stage " + name);
     c.finished.insert_or_assign(name, run_stage(c, stage_def(name, cfg.train.method)));
+    c.last_stage = name;
   }
   const std::string final_stage = stages.back();
   const std::string policy = r.out + "/policy.pt";

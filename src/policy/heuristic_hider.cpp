@@ -36,6 +36,11 @@ struct BinCircle {
   double normal(int bin) const { return wall_normal[wrap(bin)]; }
 };
 
+// Whether direction d moves, along `axis`, toward a boundary wall closer than margin.
+bool heads_into_wall(const Vec2& position, const Vec2& d, int axis, double half_size, double margin) {
+  return (half_size - position[axis] < margin && d[axis] > 0) || (half_size + position[axis] < margin && d[axis] < 0);
+}
+
 }  // namespace
 
 EscapeArc widest_escape_arc(const std::vector<Blocker>& seekers, const std::vector<WallArc>& walls) {
@@ -75,12 +80,9 @@ double slide_along_walls(const Vec2& position, double heading, double half_size,
   Vec2 d = unit(heading);
   bool changed = false;
   for (int axis = 0; axis < 2; ++axis) {
-    const double gap_pos = half_size - position[axis];   // to the +wall on this axis
-    const double gap_neg = half_size + position[axis];   // to the -wall
-    if ((gap_pos < margin && d[axis] > 0) || (gap_neg < margin && d[axis] < 0)) {
-      d[axis] = 0.0;
-      changed = true;
-    }
+    if (!heads_into_wall(position, d, axis, half_size, margin)) continue;
+    d[axis] = 0.0;
+    changed = true;
   }
   if (!changed) return heading;
   // Cornered with nothing left: leave along the corner's diagonal.
@@ -90,10 +92,8 @@ double slide_along_walls(const Vec2& position, double heading, double half_size,
 
 double turn_away_from_walls(const Vec2& position, double heading, double half_size, double margin) {
   Vec2 d = unit(heading);
-  for (int axis = 0; axis < 2; ++axis) {
-    if ((half_size - position[axis] < margin && d[axis] > 0) || (half_size + position[axis] < margin && d[axis] < 0))
-      d[axis] = -d[axis];
-  }
+  for (int axis = 0; axis < 2; ++axis)
+    if (heads_into_wall(position, d, axis, half_size, margin)) d[axis] = -d[axis];
   return heading_of(d);
 }
 

@@ -50,14 +50,19 @@ HeuristicSeeker::HeuristicSeeker(int index, uint64_t seed) : index_(index) {
   explore_direction_ = rng.below(2) == 0 ? 1 : -1;
 }
 
+std::optional<Vec2> HeuristicSeeker::remember(const World& world) {
+  const std::optional<Vec2> goal = target(world);
+  // Seekers exploring that bump into each other turn back (once per bump).
+  const bool bumping = world.seeker_contacts(index_).seeker;
+  if (!goal && bumping && !was_bumping_) explore_direction_ = -explore_direction_;
+  was_bumping_ = bumping;
+  return goal;
+}
+
 double HeuristicSeeker::heading(const World& world) {
   const Agent& me = world.seekers()[index_];
   const Contacts& contacts = world.seeker_contacts(index_);
-  const std::optional<Vec2> goal = target(world);
-
-  // Seekers exploring that bump into each other turn back (once per bump).
-  if (!goal && contacts.seeker && !was_bumping_) explore_direction_ = -explore_direction_;
-  was_bumping_ = contacts.seeker;
+  const std::optional<Vec2> goal = remember(world);
 
   double desired = goal ? heading_of(*goal - me.pose.position) : explore_heading(world);
   // On hitting a wall, reflect the part of the heading that points into it.

@@ -14,15 +14,15 @@ void TeamController::headings(const World& world, std::vector<double>& seekers, 
   seekers.resize(seekers_.size());
   hiders.resize(hiders_.size());
   for (size_t i = 0; i < seekers_.size(); ++i) {
-    // The heuristic runs every step so its memory stays current while a waypoint drives.
-    seekers[i] = seekers_[i].heading(world);
     SeekerSlot& slot = slots_[i];
-    if (!slot.waypoint) continue;
     const Vec2& p = world.seekers()[i].pose.position;
-    if (navigator_arrived(p, *slot.waypoint, nav)) {
-      release(static_cast<int>(i));
+    if (slot.waypoint && navigator_arrived(p, *slot.waypoint, nav)) release(static_cast<int>(i));
+    if (!slot.waypoint) {
+      seekers[i] = seekers_[i].heading(world);
       continue;
     }
+    // A waypoint drives: only the heuristic's memory is kept current, its rays are not cast.
+    seekers_[i].observe(world);
     seekers[i] = navigator_heading(world.scene(), p, *slot.waypoint, nav);
   }
   for (size_t i = 0; i < hiders_.size(); ++i) hiders[i] = hiders_[i].heading(world);

@@ -36,12 +36,21 @@ struct Scene {
   }
 };
 
+// A renderer and the maps of the scene after its first decision step.
+struct Drawn {
+  SceneRenderer renderer;
+  SeekerMaps maps;
+  explicit Drawn(const Scene& s) : renderer(s.sim, s.obs.size), maps(s.sim, s.obs, renderer) {
+    maps.begin_episode(s.obstacles, 3);
+    maps.update(s.state);
+  }
+};
+
 TEST(Render, GoldenSeekerMapOfAFixedScene) {
   Scene s;
-  SceneRenderer renderer(s.sim, s.obs.size);
-  SeekerMaps maps(s.sim, s.obs, renderer);
-  maps.begin_episode(s.obstacles, 3);
-  maps.update(s.state);
+  Drawn d(s);
+  SceneRenderer& renderer = d.renderer;
+  SeekerMaps& maps = d.maps;
   StepState later = s.state;
   later.seekers[0].position = {-5, -18};
   maps.update(later);
@@ -68,10 +77,9 @@ TEST(Render, GoldenSeekerMapOfAFixedScene) {
 
 TEST(Render, NeverSeenAreaIsBlackAndTheSquareIsRevealed) {
   Scene s;
-  SceneRenderer renderer(s.sim, s.obs.size);
-  SeekerMaps maps(s.sim, s.obs, renderer);
-  maps.begin_episode(s.obstacles, 3);
-  maps.update(s.state);
+  Drawn d(s);
+  SceneRenderer& renderer = d.renderer;
+  SeekerMaps& maps = d.maps;
   const PixelMap& pm = renderer.pixels();
   EXPECT_TRUE(same(pixel_at(maps.memory(0), 3, pm, {10, 0}), kUnseenColour));  // beyond 14.5 m in x
   EXPECT_TRUE(same(pixel_at(maps.memory(0), 3, pm, {-8, -8}), kFloorColour));  // inside the square
@@ -81,10 +89,9 @@ TEST(Render, NeverSeenAreaIsBlackAndTheSquareIsRevealed) {
 
 TEST(Render, AGhostStaysWhereAHiderWasLastSeen) {
   Scene s;
-  SceneRenderer renderer(s.sim, s.obs.size);
-  SeekerMaps maps(s.sim, s.obs, renderer);
-  maps.begin_episode(s.obstacles, 3);
-  maps.update(s.state);
+  Drawn d(s);
+  SceneRenderer& renderer = d.renderer;
+  SeekerMaps& maps = d.maps;
   StepState later = s.state;
   later.hiders[0].position = {-20, 5};
   later.seekers[0].position = {-18, 18};  // the old hider spot is now outside the square
@@ -96,10 +103,9 @@ TEST(Render, AGhostStaysWhereAHiderWasLastSeen) {
 
 TEST(Render, SelfMaskMarksOnlyTheOwnDiscAndTeammatesShowEverywhere) {
   Scene s;
-  SceneRenderer renderer(s.sim, s.obs.size);
-  SeekerMaps maps(s.sim, s.obs, renderer);
-  maps.begin_episode(s.obstacles, 3);
-  maps.update(s.state);
+  Drawn d(s);
+  SceneRenderer& renderer = d.renderer;
+  SeekerMaps& maps = d.maps;
   const PixelMap& pm = renderer.pixels();
   const auto& obs = maps.observation(0);
   int mask = 0, own_red = 0;
@@ -123,10 +129,9 @@ TEST(Render, SelfMaskMarksOnlyTheOwnDiscAndTeammatesShowEverywhere) {
 TEST(Render, TeammateAblationHidesTheOthers) {
   Scene s;
   s.obs.teammates = false;
-  SceneRenderer renderer(s.sim, s.obs.size);
-  SeekerMaps maps(s.sim, s.obs, renderer);
-  maps.begin_episode(s.obstacles, 3);
-  maps.update(s.state);
+  Drawn d(s);
+  SceneRenderer& renderer = d.renderer;
+  SeekerMaps& maps = d.maps;
   EXPECT_FALSE(same(pixel_at(maps.observation(0), 4, renderer.pixels(), {18, 18}), kSeekerColour));
   EXPECT_TRUE(same(pixel_at(maps.observation(0), 4, renderer.pixels(), {-18, -18}), kSeekerColour));
 }

@@ -4,6 +4,7 @@
 // A decision step (0.2 s) is: record the state, let a decider (learned policy,
 // human, scripted operator) give seekers waypoints, record the controls, then run
 // its physics steps: decide headings, move, collide, capture.
+#include <functional>
 #include <memory>
 
 #include "hns/policy/team.hpp"
@@ -46,6 +47,18 @@ class Episode {
   bool state_recorded_ = false;
   std::vector<double> seeker_headings_, hider_headings_;
 };
+
+// Gives seekers waypoints at each decision step (a learned policy, an operator).
+class Decider {
+ public:
+  virtual ~Decider() = default;
+  virtual void decide(Episode& episode) = 0;
+};
+// Makes the decider of one episode (nullptr: the heuristic team alone).
+using DeciderFactory = std::function<std::unique_ptr<Decider>(Episode&)>;
+
+// Plays an episode to the end, the decider (if any) acting at every decision step.
+EpisodeRecord play(Episode& episode, Decider* decider = nullptr);
 
 // Runs a heuristic-team episode to the end.
 EpisodeRecord run_heuristic_episode(const SimConfig& cfg, Setting setting, uint64_t seed, int index = 0);

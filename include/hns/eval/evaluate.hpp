@@ -10,15 +10,6 @@
 
 namespace hns {
 
-// Gives seekers waypoints at each decision step (a learned policy, an operator).
-class Decider {
- public:
-  virtual ~Decider() = default;
-  virtual void decide(Episode& episode) = 0;
-};
-// Makes the decider of one episode (nullptr: the heuristic team alone).
-using DeciderFactory = std::function<std::unique_ptr<Decider>(Episode&)>;
-
 struct SeedResult {
   int seed = 0;
   int episodes = 0;
@@ -37,8 +28,20 @@ struct EvalResult {
   bool guided = false;
 };
 
-// Runs one episode with an optional decider.
-EpisodeRecord run_episode(const SimConfig& cfg, Setting setting, uint64_t seed, int index, Decider* decider);
+// What evaluation keeps of one finished episode.
+struct EpisodeOutcome {
+  bool success = false;
+  double last_capture_s = -1.0;
+  size_t human_steps = 0, seeker_steps = 0;
+};
+EpisodeOutcome outcome_of(const EpisodeRecord& record);
+
+// One seed's rates from its episodes, and the mean and std over seeds.
+SeedResult summarise_seed(int seed, const std::vector<EpisodeOutcome>& outcomes);
+void summarise_seeds(EvalResult& result);
+
+// Episode i of evaluation seed `seed` (the eval seed stream).
+uint64_t eval_episode_seed(int seed, const Setting& setting, int i);
 
 // Evaluates cfg.eval.{setting, seeds, first_seed, episodes} with `jobs` threads.
 EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const std::string& policy_name);
@@ -46,8 +49,5 @@ EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const
 std::string to_json(const EvalResult& result, const std::string& config_yaml);
 // A human-readable table of one or more results.
 std::string format_table(const std::vector<EvalResult>& results);
-
-// Fraction of seeker-steps under human control in a record.
-double human_share(const EpisodeRecord& record);
 
 }  // namespace hns

@@ -72,6 +72,9 @@ struct PolicyNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(PolicyNet);
 
+// Intra-op threads: n, or all cores for 0 (Debian's LibTorch starts with one).
+void set_torch_threads(int n);
+
 // uint8 stacks [B, C, H, W] -> float in [0, 1] on the device.
 torch::Tensor to_input(const uint8_t* stacks, int64_t batch, int64_t channels, int64_t size, const torch::Device& device);
 

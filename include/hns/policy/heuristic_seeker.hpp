@@ -16,6 +16,9 @@ class HeuristicSeeker {
 
   // Desired heading (rad) for this physics step; updates the seeker's memory.
   double heading(const World& world);
+  // Updates the memory only (last-seen hider, bump state), as heading() does:
+  // for steps when a waypoint drives the seeker and its own steering is unused.
+  void observe(const World& world) { remember(world); }
 
   const std::optional<Vec2>& last_seen() const { return last_seen_; }
   int explore_direction() const { return explore_direction_; }
@@ -23,6 +26,8 @@ class HeuristicSeeker {
  private:
   std::optional<Vec2> detect(const World& world) const;
   std::optional<Vec2> target(const World& world);
+  // The memory updates of one step; returns the goal (a hider or its last-seen spot).
+  std::optional<Vec2> remember(const World& world);
   double explore_heading(const World& world);
   double avoid_obstacles(const World& world, double desired, double range) const;
 

@@ -5,6 +5,8 @@
 // standard libraries): xoshiro256** seeded through SplitMix64, with our own
 // uniform mapping, gives the same numbers on every platform.
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 namespace hns {
 
@@ -54,5 +56,11 @@ class Rng {
   static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   uint64_t s_[4];
 };
+
+// Fisher-Yates with our own uniform mapping (std::shuffle differs between libraries).
+template <class T>
+void shuffle(std::vector<T>& items, Rng& rng) {
+  for (size_t i = items.size(); i > 1; --i) std::swap(items[i - 1], items[static_cast<size_t>(rng.uniform() * i)]);
+}
 
 }  // namespace hns
