@@ -96,6 +96,8 @@ train:  # hns train (learning.md)
   horizon_long: 5  # decision steps ahead for IL-Long and team targets
   pad_sentinel: -30  # m, padding of absent seekers in team targets
   max_seekers: 4  # team targets padded to this many seekers
+  targets: world  # world positions (paper), or offsets from the seeker's position
+  mask_padding: false  # leave padded team pairs out of the loss (paper: false)
   guidance_fraction: 1  # share of D_human episodes for fine-tuning
   device: cpu  # torch device
   threads: 0  # intra-op threads, 0 = all cores

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "hns/config/config.hpp"
@@ -34,6 +35,15 @@ constexpr int kBadInput = 2;
 int fail(const std::string& message, int status = kBadInput) {
   std::cerr << "hns: error: " << message << "\n";
   return status;
+}
+
+// "a,b,c" -> {a, b, c}, empty items dropped.
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
 }
 
 // Flags are overrides of config keys, applied after the file and before trailing ones.
@@ -283,7 +293,7 @@ int run_train(const TrainOptions& o) {
     request.heuristic = o.data;
     request.human = o.human;
     request.out = o.out;
-    request.from = o.from;
+    if (o.from) request.from = split_list(*o.from);
     request.resume = o.resume;
     check_device(request.cfg.train.device);
     // Every input is checked before any work.
@@ -291,7 +301,8 @@ int run_train(const TrainOptions& o) {
     if (needs_heuristic && o.data.empty()) return fail("--data: give the D_heuristic dataset(s)");
     for (const auto& path : o.data) DatasetReader check(path);
     for (const auto& path : o.human) DatasetReader check(path);
-    if (o.from && !fs::is_directory(*o.from)) return fail("--from " + *o.from + ": no such run folder");
+    for (const auto& run : request.from)
+      if (!fs::is_directory(run)) return fail("--from " + run + ": no such run folder");
     check_writable(o.out + "/config.yaml");
     const std::string policy = train(request);
     std::cout << "train: " << request.cfg.train.method << " -> " << policy << "\n";

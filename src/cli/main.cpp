@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   tr->add_option("--data", train.data, "D_heuristic dataset(s)")->delimiter(',');
   tr->add_option("--human", train.human, "D_human dataset(s) (fine-tuning)")->delimiter(',');
   tr->add_option("--out", train.out, "run folder")->required();
-  tr->add_option("--from", train.from, "reuse finished stages of another run folder");
+  tr->add_option("--from", train.from, "reuse finished stages of other run folders (comma-separated, first match wins)");
   tr->add_flag("--resume", train.resume, "continue a killed run");
   tr->add_option("--device", train.device, "cpu or cuda");
   tr->add_option("--threads", train.threads, "torch intra-op threads (0 = all cores)");

@@ -19,7 +19,7 @@ NetKind kind_of(const std::string& s) {
 nlohmann::json CheckpointMeta::to_json() const {
   return {{"format", "hns-checkpoint"}, {"method", method}, {"stage", stage},   {"kind", kind_name(kind)},
           {"outputs", outputs},         {"frames", frames}, {"size", size},     {"channels", channels},
-          {"frame_spacing", frame_spacing}, {"epoch", epoch}, {"best_val", best_val}};
+          {"frame_spacing", frame_spacing}, {"targets", targets}, {"epoch", epoch}, {"best_val", best_val}};
 }
 
 CheckpointMeta CheckpointMeta::from_json(const nlohmann::json& j) {
@@ -33,6 +33,7 @@ CheckpointMeta CheckpointMeta::from_json(const nlohmann::json& j) {
   m.size = j.at("size");
   m.channels = j.at("channels");
   m.frame_spacing = j.value("frame_spacing", 5);
+  m.targets = j.value("targets", "world");
   m.epoch = j.value("epoch", 0);
   m.best_val = j.value("best_val", 0.0);
   return m;

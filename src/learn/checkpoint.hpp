@@ -14,6 +14,7 @@ struct CheckpointMeta {
   NetKind kind = NetKind::Single;
   int outputs = 2;
   int frames = 5, size = 64, channels = 20, frame_spacing = 5;
+  std::string targets = "world";  // world positions, or offsets from the seeker (relative)
   int epoch = 0;
   double best_val = 0.0;
   nlohmann::json to_json() const;

@@ -43,14 +43,16 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   return std::shared_ptr<LearnedPolicy>(new LearnedPolicy(std::move(impl)));
 }
 
-std::vector<Vec2> LearnedPolicy::predict(const uint8_t* stacks, int n) {
+std::vector<Vec2> LearnedPolicy::predict(const uint8_t* stacks, const std::vector<Vec2>& positions) {
   torch::NoGradGuard no_grad;
   const auto& m = impl_->meta;
+  const int n = static_cast<int>(positions.size());
   const torch::Tensor out = impl_->net->forward(to_input(stacks, n, m.channels, m.size, impl_->device)).to(torch::kCPU);
-  std::vector<Vec2> positions(n);
+  const bool relative = m.targets == "relative";
+  std::vector<Vec2> targets(n);
   const float* p = out.data_ptr<float>();
-  for (int i = 0; i < n; ++i) positions[i] = Vec2(p[2 * i], p[2 * i + 1]);
-  return positions;
+  for (int i = 0; i < n; ++i) targets[i] = Vec2(p[2 * i], p[2 * i + 1]) + (relative ? positions[i] : Vec2::Zero());
+  return targets;
 }
 
 TeamSpec parse_team(const std::string& policy, const std::string& team, const Setting& setting, const Config& cfg) {
@@ -126,7 +128,8 @@ class LearnedTeammates : public Decider {
       histories_[s].push(maps_.observation(static_cast<int>(s)));
       if (!team_.per_seeker[s] || episode.team().slots()[s].kind == ControllerKind::Human) continue;
       histories_[s].stack(stack_.data());
-      const Vec2 target = team_.per_seeker[s]->predict(stack_.data(), 1)[0];
+      const Vec2 now = episode.world().seekers()[s].pose.position;
+      const Vec2 target = team_.per_seeker[s]->predict(stack_.data(), {now})[0];
       episode.team().command(episode.world(), static_cast<int>(s), target, ControllerKind::Learned);
     }
   }
@@ -169,7 +172,8 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
     group[s] = static_cast<int>(it - policies.begin());
   }
 
-  const int lanes = 16;
+  // Enough episodes in lockstep for batches the network runs efficiently.
+  const int lanes = 64;
   const size_t stack_bytes = static_cast<size_t>(cfg.observation.frames) * 4 * cfg.observation.size * cfg.observation.size;
   Progress progress("eval " + result.setting.name(), static_cast<long>(cfg.eval.episodes) * cfg.eval.seeds);
   const auto t0 = std::chrono::steady_clock::now();
@@ -216,9 +220,13 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
       for (size_t g = 0; g < policies.size(); ++g) {
         if (requests[g].empty()) continue;
         batch.resize(requests[g].size() * stack_bytes);
-        for (size_t i = 0; i < requests[g].size(); ++i)
-          requests[g][i].first->histories[requests[g][i].second].stack(batch.data() + i * stack_bytes);
-        const auto targets = policies[g]->predict(batch.data(), static_cast<int>(requests[g].size()));
+        std::vector<Vec2> positions;
+        for (size_t i = 0; i < requests[g].size(); ++i) {
+          const auto [slot, s] = requests[g][i];
+          slot->histories[s].stack(batch.data() + i * stack_bytes);
+          positions.push_back(slot->episode->world().seekers()[s].pose.position);
+        }
+        const auto targets = policies[g]->predict(batch.data(), positions);
         for (size_t i = 0; i < requests[g].size(); ++i) {
           Slot& slot = *requests[g][i].first;
           slot.episode->team().command(slot.episode->world(), requests[g][i].second, targets[i], ControllerKind::Learned);

@@ -30,6 +30,15 @@ SampleTargets make_targets(const EpisodeRecord& r, int t, int s, const TrainConf
     const Vec2 p = present ? r.seeker_pose(t_long, order[k]).position : Vec2(pad, pad);
     out.team[2 * k] = present ? float(p.x()) : pad;
     out.team[2 * k + 1] = present ? float(p.y()) : pad;
+    out.present[k] = present ? 1 : 0;
+  }
+  // Relative targets: offsets from where the seeker is now; padding stays the sentinel.
+  if (cfg.targets == "relative") {
+    const Vec2 now = r.seeker_pose(t, s).position;
+    const auto shift = [&](float* xy) { xy[0] -= float(now.x()), xy[1] -= float(now.y()); };
+    shift(out.own_il), shift(out.own_long);
+    for (int k = 0; k < 4; ++k)
+      if (out.present[k]) shift(out.team + 2 * k);
   }
   std::memcpy(out.mates, out.team + 2, sizeof out.mates);
   return out;

@@ -104,6 +104,7 @@ CheckpointMeta meta_for(const Context& c, const StageDef& s) {
   m.size = c.cfg.observation.size;
   m.channels = c.channels();
   m.frame_spacing = c.cfg.observation.frame_spacing;
+  m.targets = c.cfg.train.targets;
   return m;
 }
 
@@ -113,6 +114,33 @@ torch::Tensor gather_targets(const SampleSet& set, const std::vector<size_t>& id
   float* p = out.data_ptr<float>();
   for (size_t i = 0; i < idx.size(); ++i) std::memcpy(p + i * dim, target_ptr(set.targets[idx[i]], t), dim * sizeof(float));
   return out;
+}
+
+// Summed squared errors of a batch and how many values they cover. With
+// train.mask_padding, the padded pairs of team targets count for nothing.
+struct SquaredError {
+  torch::Tensor sum;
+  double count = 0;
+};
+SquaredError squared_error(const torch::Tensor& pred, const SampleSet& set, const std::vector<size_t>& idx, Target t,
+                           bool mask_padding) {
+  const torch::Tensor target = gather_targets(set, idx, t).to(pred.device());
+  const int dim = target_dim(t);
+  if (!mask_padding || (t != Target::Team && t != Target::Mates))
+    return {torch::mse_loss(pred, target, torch::Reduction::Sum), double(idx.size() * dim)};
+  torch::Tensor weight = torch::empty({static_cast<int64_t>(idx.size()), dim});
+  float* w = weight.data_ptr<float>();
+  const int first_pair = t == Target::Team ? 0 : 1;
+  double count = 0;
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int j = 0; j < dim; ++j) count += w[i * dim + j] = set.targets[idx[i]].present[first_pair + j / 2];
+  weight = weight.to(pred.device());
+  return {(weight * (pred - target).square()).sum(), count};
+}
+torch::Tensor mean_squared_error(const torch::Tensor& pred, const SampleSet& set, const std::vector<size_t>& idx,
+                                 Target t, bool mask_padding) {
+  SquaredError e = squared_error(pred, set, idx, t, mask_padding);
+  return e.sum / std::max(1.0, e.count);
 }
 
 torch::Tensor gather_input(const SampleSet& set, const std::vector<size_t>& idx, const torch::Device& device,
@@ -154,16 +182,18 @@ struct Forward {
   }
 };
 
-double mean_loss(Forward& f, const std::vector<size_t>& pool, Target t, int batch) {
+double mean_loss(Forward& f, const std::vector<size_t>& pool, Target t, int batch, bool mask_padding) {
   if (pool.empty()) return std::nan("");
   torch::NoGradGuard no_grad;
   f.net->eval();
-  double sum = 0;
+  double sum = 0, count = 0;
   for (size_t s = 0; s < pool.size(); s += batch) {
     std::vector<size_t> idx(pool.begin() + s, pool.begin() + std::min(pool.size(), s + batch));
-    sum += torch::mse_loss(f(idx), gather_targets(*f.set, idx, t).to(f.device), torch::Reduction::Sum).item<double>();
+    const SquaredError e = squared_error(f(idx), *f.set, idx, t, mask_padding);
+    sum += e.sum.item<double>();
+    count += e.count;
   }
-  return sum / (pool.size() * target_dim(t));
+  return sum / std::max(1.0, count);
 }
 
 // Builds a stage's network from the stages before it.
@@ -196,6 +226,13 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
   return net;
 }
 
+// The stage folder of the first --from run that finished this stage.
+std::optional<std::string> finished_elsewhere(const TrainRequest& r, const std::string& stage) {
+  for (const auto& run : r.from)
+    if (fs::exists(run + "/stages/" + stage + "/done")) return run + "/stages/" + stage;
+  return std::nullopt;
+}
+
 // Trains one stage, resuming from its last checkpoint; returns its best network.
 PolicyNet run_stage(Context& c, const StageDef& s) {
   const std::string dir = c.run.stage_dir(s.name);
@@ -203,9 +240,13 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   const std::string best = dir + "/best.pt", last = dir + "/last.pt", optim_path = dir + "/last_optim.pt";
   // A finished stage of this run or of --from is reused as it is.
   if (fs::exists(dir + "/done")) return load_checkpoint(best);
-  if (c.request.from && fs::exists(*c.request.from + "/stages/" + s.name + "/done")) {
-    const std::string source = *c.request.from + "/stages/" + s.name + "/best.pt";
-    check_input_spec(read_checkpoint_meta(source), c.cfg.observation, source);
+  if (const auto reusable = finished_elsewhere(c.request, s.name)) {
+    const std::string source = *reusable + "/best.pt";
+    const CheckpointMeta reused = read_checkpoint_meta(source);
+    check_input_spec(reused, c.cfg.observation, source);
+    if (reused.targets != c.cfg.train.targets)
+      throw TrainError(source + ": trained on " + reused.targets + " targets, but the config gives train.targets=" +
+                       c.cfg.train.targets);
     fs::copy_file(source, best, fs::copy_options::overwrite_existing);
     std::ofstream(dir + "/done") << "from " << source << "\n";
     c.run.log("stage " + s.name + ": reused from " + source);
@@ -252,6 +293,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
 
   const int epochs = finetune ? c.cfg.train.finetune_epochs : c.cfg.train.epochs;
   const int batch = c.cfg.train.batch;
+  const bool mask = c.cfg.train.mask_padding;
   const uint64_t stage_seed = derive_seed(static_cast<uint64_t>(c.cfg.train.seed), std::hash<std::string>{}(s.name));
   Progress progress("train " + s.name, static_cast<long>(epochs - start_epoch), "epochs");
   for (int epoch = start_epoch; epoch < epochs; ++epoch) {
@@ -270,10 +312,10 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
       batches = epoch_batches(train_a, batch, derive_seed(stage_seed, epoch));
     }
     for (size_t k = 0; k < batches.size(); ++k) {
-      torch::Tensor loss = torch::mse_loss(forward(batches[k]), gather_targets(set, batches[k], s.target).to(c.device));
+      torch::Tensor loss = mean_squared_error(forward(batches[k]), set, batches[k], s.target, mask);
       if (finetune) {
         const auto& b = other[k];
-        loss = 0.5 * loss + 0.5 * torch::mse_loss(forward(b), gather_targets(set, b, s.target).to(c.device));
+        loss = 0.5 * loss + 0.5 * mean_squared_error(forward(b), set, b, s.target, mask);
       }
       optimizer.zero_grad();
       loss.backward();
@@ -282,8 +324,9 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
       seen += static_cast<long>(batches[k].size() * (finetune ? 2 : 1));
     }
     const double train_loss = loss_sum / std::max<size_t>(1, train_a.size());
-    double val = finetune ? 0.5 * mean_loss(forward, val_a, s.target, batch) + 0.5 * mean_loss(forward, val_b, s.target, batch)
-                          : mean_loss(forward, val_a, s.target, batch);
+    double val = finetune ? 0.5 * mean_loss(forward, val_a, s.target, batch, mask) +
+                                0.5 * mean_loss(forward, val_b, s.target, batch, mask)
+                          : mean_loss(forward, val_a, s.target, batch, mask);
     if (std::isnan(val)) val = train_loss;  // too few samples to hold any out
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     meta.epoch = epoch;
@@ -356,7 +399,7 @@ std::string train(const TrainRequest& r) {
   const auto stages = method_stages(cfg.train.method, !r.human.empty());
   bool needs_heuristic = false;
   for (const auto& s : stages) needs_heuristic |= s != "ft" && !fs::exists(c.run.stage_dir(s) + "/done") &&
-                                                 !(r.from && fs::exists(*r.from + "/stages/" + s + "/done"));
+                                                 !finished_elsewhere(r, s);
   if (needs_heuristic) {
     c.heuristic = load_samples(r.heuristic, cfg, {cfg.train.subset, false});
     c.heuristic_split = split_samples(c.heuristic.size_n(), cfg.train.val_fraction, cfg.train.seed);

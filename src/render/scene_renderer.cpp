@@ -100,13 +100,21 @@ void SceneRenderer::for_disc_pixels(const Vec2& c, double radius, Paint&& paint)
   const int col1 = std::min(map_.size - 1, int(std::floor((c.x() + radius + map_.extent) / px - 0.5)));
   const int row0 = std::max(0, int(std::ceil((map_.extent - (c.y() + radius)) / px - 0.5)));
   const int row1 = std::min(map_.size - 1, int(std::floor((map_.extent - (c.y() - radius)) / px - 0.5)));
+  bool painted = false;
   for (int row = row0; row <= row1; ++row) {
     const double dy = map_.row_y(row) - c.y();
     for (int col = col0; col <= col1; ++col) {
       const double dx = map_.column_x(col) - c.x();
-      if (dx * dx + dy * dy <= radius * radius) paint(static_cast<size_t>(row) * map_.size + col);
+      if (dx * dx + dy * dy > radius * radius) continue;
+      paint(static_cast<size_t>(row) * map_.size + col);
+      painted = true;
     }
   }
+  // On small maps (radius under ~0.7 px) a disc may cover no pixel centre: it
+  // still paints the pixel it stands in, so no agent ever vanishes.
+  if (painted) return;
+  const int col = int(std::floor((c.x() + map_.extent) / px)), row = int(std::floor((map_.extent - c.y()) / px));
+  if (col >= 0 && col < map_.size && row >= 0 && row < map_.size) paint(static_cast<size_t>(row) * map_.size + col);
 }
 
 const std::vector<uint8_t>& SceneRenderer::draw_live(const StepState& state) {

@@ -62,6 +62,22 @@ TEST(Targets, HorizonsSortingAndPadding) {
   EXPECT_FLOAT_EQ(make_targets(r, 18, 0, cfg).own_long[0], 20);
 }
 
+TEST(Targets, RelativeTargetsAreOffsetsFromNowAndKeepThePadding) {
+  const EpisodeRecord r = hand_made_episode(20);
+  TrainConfig cfg;
+  cfg.targets = "relative";
+  const SampleTargets t = make_targets(r, 3, 1, cfg);  // seeker 1 is at (16, -1) at t = 3
+  EXPECT_FLOAT_EQ(t.own_il[0], 2 * 1);   // one step at 2 m per step
+  EXPECT_FLOAT_EQ(t.own_long[0], 2 * 5);
+  EXPECT_FLOAT_EQ(t.own_long[1], 0);
+  EXPECT_FLOAT_EQ(t.team[2], 8 - 16);    // seeker 0 at x 8, seen from x 16
+  EXPECT_FLOAT_EQ(t.team[3], 0 - -1);
+  EXPECT_FLOAT_EQ(t.team[6], -30);       // padding is the sentinel in either frame
+  EXPECT_EQ(t.present[2], 1);
+  EXPECT_EQ(t.present[3], 0);
+  for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(t.mates[k], t.team[k + 2]);
+}
+
 TEST(Samples, SubsetIsSeededAndAboutTheFraction) {
   int kept = 0;
   for (int t = 0; t < 20000; ++t) kept += in_subset(77, t, t % 3, 0.2, 42);

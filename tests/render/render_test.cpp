@@ -136,6 +136,22 @@ TEST(Render, TeammateAblationHidesTheOthers) {
   EXPECT_TRUE(same(pixel_at(maps.observation(0), 4, renderer.pixels(), {-18, -18}), kSeekerColour));
 }
 
+TEST(Render, OnASmallMapEveryDiscPaintsAtLeastThePixelItStandsIn) {
+  // At 32 px a pixel is ~1.6 m and a disc (radius 0.75 m) can miss every pixel
+  // centre: put the hider at a pixel corner, where it would.
+  Scene s;
+  s.obs.size = 32;
+  Drawn d(s);
+  const PixelMap& pm = d.renderer.pixels();
+  const Vec2 corner(pm.column_x(20) + pm.pixel() / 2 - 1e-3, pm.row_y(10) - pm.pixel() / 2 + 1e-3);
+  s.state.hiders = {{corner, 0.0}, {{5, 5}, 0.0}};
+  const auto& live = d.renderer.draw_live(s.state);
+  int green = 0;
+  for (size_t p = 0; p < live.size() / 4; ++p) green += same({live[p * 4], live[p * 4 + 1], live[p * 4 + 2]}, kHiderColour);
+  EXPECT_GE(green, 2);  // both hiders drawn
+  EXPECT_TRUE(same(pixel_at(live, 4, pm, corner), kHiderColour));
+}
+
 TEST(Render, LineOfSightHidesWhatIsBehindAnObstacle) {
   Scene s;
   s.obstacles = {{ObstacleType::Wall, {-14, -18}, kPi / 2}};  // a wall across x = -14

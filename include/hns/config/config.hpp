@@ -263,6 +263,10 @@ struct TrainConfig {
   int horizon_long = 5;        // IL-Long and the team targets
   double pad_sentinel = -30.0; // m, the (x, y) of missing seekers in team targets
   int max_seekers = 4;         // team targets are padded to this many seekers
+  // world: targets are world positions (paper); relative: the same positions minus
+  // the seeker's own position at t (world axes), added back when acting.
+  std::string targets = "world";
+  bool mask_padding = false;   // leave padded team pairs out of the loss (paper: false)
   double guidance_fraction = 1.0;  // share of D_human episodes used for fine-tuning
   std::string device = "cpu";
   int threads = 0;             // intra-op threads, 0 = all cores
@@ -280,6 +284,8 @@ struct TrainConfig {
     v.number("horizon_long", horizon_long, 1, 100, "decision steps ahead for IL-Long and team targets");
     v.number("pad_sentinel", pad_sentinel, -1000.0, 1000.0, "m, padding of absent seekers in team targets");
     v.number("max_seekers", max_seekers, 1, 8, "team targets padded to this many seekers");
+    v.choice("targets", targets, {"world", "relative"}, "world positions (paper), or offsets from the seeker's position");
+    v.flag("mask_padding", mask_padding, "leave padded team pairs out of the loss (paper: false)");
     v.number("guidance_fraction", guidance_fraction, 0.01, 1.0, "share of D_human episodes for fine-tuning");
     v.choice("device", device, {"cpu", "cuda"}, "torch device");
     v.number("threads", threads, 0, 1024, "intra-op threads, 0 = all cores");

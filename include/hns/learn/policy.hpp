@@ -20,8 +20,9 @@ class LearnedPolicy {
 
   const std::string& path() const;
   const std::string& method() const;
-  // n stacks (uint8 [n, frames*4, size, size]) -> n world positions.
-  std::vector<Vec2> predict(const uint8_t* stacks, int n);
+  // n stacks (uint8 [n, frames*4, size, size]) of seekers now at `positions`
+  // -> n world positions (a policy trained on relative targets adds them back).
+  std::vector<Vec2> predict(const uint8_t* stacks, const std::vector<Vec2>& positions);
 
  private:
   struct Impl;

@@ -28,7 +28,7 @@ struct TrainRequest {
   std::vector<std::string> heuristic;   // D_heuristic files
   std::vector<std::string> human;       // D_human file(s)
   std::string out;                      // run folder
-  std::optional<std::string> from;      // reuse finished stages of another run
+  std::vector<std::string> from;        // reuse finished stages of these runs (first match wins)
   bool resume = false;
 };
 
