@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "checkpoint.hpp"
+#include "loss.hpp"
 #include "hns/learn/model.hpp"
 #include "hns/learn/samples.hpp"
 #include "hns/sim/rng.hpp"
@@ -21,7 +22,6 @@ namespace hns {
 
 namespace {
 
-enum class Target { OwnIl, OwnLong, Team, Mates };
 enum class Mode { Full, Head, FineTune };
 
 struct StageDef {
@@ -31,17 +31,6 @@ struct StageDef {
   Target target = Target::OwnLong;
   Mode mode = Mode::Full;
 };
-
-int target_dim(Target t) { return t == Target::Team ? 8 : t == Target::Mates ? 6 : 2; }
-const float* target_ptr(const SampleTargets& s, Target t) {
-  switch (t) {
-    case Target::OwnIl: return s.own_il;
-    case Target::OwnLong: return s.own_long;
-    case Target::Team: return s.team;
-    case Target::Mates: return s.mates;
-  }
-  return s.own_long;
-}
 
 // The network kind each method's final policy has.
 NetKind final_kind(const std::string& method) {
@@ -106,41 +95,6 @@ CheckpointMeta meta_for(const Context& c, const StageDef& s) {
   m.frame_spacing = c.cfg.observation.frame_spacing;
   m.targets = c.cfg.train.targets;
   return m;
-}
-
-torch::Tensor gather_targets(const SampleSet& set, const std::vector<size_t>& idx, Target t) {
-  const int dim = target_dim(t);
-  torch::Tensor out = torch::empty({static_cast<int64_t>(idx.size()), dim});
-  float* p = out.data_ptr<float>();
-  for (size_t i = 0; i < idx.size(); ++i) std::memcpy(p + i * dim, target_ptr(set.targets[idx[i]], t), dim * sizeof(float));
-  return out;
-}
-
-// Summed squared errors of a batch and how many values they cover. With
-// train.mask_padding, the padded pairs of team targets count for nothing.
-struct SquaredError {
-  torch::Tensor sum;
-  double count = 0;
-};
-SquaredError squared_error(const torch::Tensor& pred, const SampleSet& set, const std::vector<size_t>& idx, Target t,
-                           bool mask_padding) {
-  const torch::Tensor target = gather_targets(set, idx, t).to(pred.device());
-  const int dim = target_dim(t);
-  if (!mask_padding || (t != Target::Team && t != Target::Mates))
-    return {torch::mse_loss(pred, target, torch::Reduction::Sum), double(idx.size() * dim)};
-  torch::Tensor weight = torch::empty({static_cast<int64_t>(idx.size()), dim});
-  float* w = weight.data_ptr<float>();
-  const int first_pair = t == Target::Team ? 0 : 1;
-  double count = 0;
-  for (size_t i = 0; i < idx.size(); ++i)
-    for (int j = 0; j < dim; ++j) count += w[i * dim + j] = set.targets[idx[i]].present[first_pair + j / 2];
-  weight = weight.to(pred.device());
-  return {(weight * (pred - target).square()).sum(), count};
-}
-torch::Tensor mean_squared_error(const torch::Tensor& pred, const SampleSet& set, const std::vector<size_t>& idx,
-                                 Target t, bool mask_padding) {
-  SquaredError e = squared_error(pred, set, idx, t, mask_padding);
-  return e.sum / std::max(1.0, e.count);
 }
 
 torch::Tensor gather_input(const SampleSet& set, const std::vector<size_t>& idx, const torch::Device& device,
@@ -226,10 +180,16 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
   return net;
 }
 
-// The stage folder of the first --from run that finished this stage.
+// The stage folder of the first --from run that finished this stage. Every
+// method has its own fine-tuning stage, so "ft" is only taken from a run of the
+// same method.
 std::optional<std::string> finished_elsewhere(const TrainRequest& r, const std::string& stage) {
-  for (const auto& run : r.from)
-    if (fs::exists(run + "/stages/" + stage + "/done")) return run + "/stages/" + stage;
+  for (const auto& run : r.from) {
+    const std::string dir = run + "/stages/" + stage;
+    if (!fs::exists(dir + "/done")) continue;
+    if (stage == "ft" && read_checkpoint_meta(dir + "/best.pt").method != r.cfg.train.method) continue;
+    return dir;
+  }
   return std::nullopt;
 }
 
@@ -407,7 +367,10 @@ std::string train(const TrainRequest& r) {
               std::to_string(c.heuristic_split.train.size()) + " train, " + std::to_string(c.heuristic_split.val.size()) +
               " val)");
   }
-  if (!r.human.empty() && std::find(stages.begin(), stages.end(), "ft") != stages.end()) {
+  // D_human only when a fine-tuning stage is still to train.
+  const bool needs_human = std::find(stages.begin(), stages.end(), "ft") != stages.end() &&
+                           !fs::exists(c.run.stage_dir("ft") + "/done") && !finished_elsewhere(r, "ft");
+  if (!r.human.empty() && needs_human) {
     c.human = load_samples(r.human, cfg, {1.0, false}, cfg.train.guidance_fraction);
     size_t human = 0;
     for (uint8_t h : c.human.human) human += h;

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "../../src/learn/checkpoint.hpp"
+#include "../../src/learn/loss.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
 #include "hns/guide/record.hpp"
@@ -76,6 +77,28 @@ TEST(Targets, RelativeTargetsAreOffsetsFromNowAndKeepThePadding) {
   EXPECT_EQ(t.present[2], 1);
   EXPECT_EQ(t.present[3], 0);
   for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(t.mates[k], t.team[k + 2]);
+}
+
+TEST(Loss, MaskingLeavesPaddedTeamPairsOut) {
+  // Seeker 1 of a 3-seeker episode: team pairs 0-2 are real, pair 3 is padding.
+  SampleSet set;
+  set.targets.push_back(make_targets(hand_made_episode(20), 3, 1, TrainConfig{}));
+  const std::vector<size_t> idx{0};
+  torch::Tensor pred = gather_targets(set, idx, Target::Team).clone();
+  pred[0][6] = pred[0][7] = 0.f;  // wrong only on the padded pair: 30 m off in x and y
+  const SquaredError plain = squared_error(pred, set, idx, Target::Team, false);
+  const SquaredError masked = squared_error(pred, set, idx, Target::Team, true);
+  EXPECT_FLOAT_EQ(plain.sum.item<float>(), 2 * 30.f * 30.f);
+  EXPECT_EQ(plain.count, 8);
+  EXPECT_FLOAT_EQ(masked.sum.item<float>(), 0.f);
+  EXPECT_EQ(masked.count, 6);
+  // The teammates-only variant drops the own pair: two real pairs remain.
+  torch::Tensor mates = gather_targets(set, idx, Target::Mates).clone();
+  mates[0][0] += 2.f;  // 2 m off on a real teammate
+  EXPECT_EQ(squared_error(mates, set, idx, Target::Mates, true).count, 4);
+  EXPECT_FLOAT_EQ(mean_squared_error(mates, set, idx, Target::Mates, true).item<float>(), 4.f / 4);
+  // Own-position targets are never masked.
+  EXPECT_EQ(squared_error(torch::zeros({1, 2}), set, idx, Target::OwnLong, true).count, 2);
 }
 
 TEST(Samples, SubsetIsSeededAndAboutTheFraction) {
