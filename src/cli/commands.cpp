@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <thread>
 
 #include "hns/config/config.hpp"
@@ -12,6 +11,7 @@
 #include "hns/eval/collect.hpp"
 #include "hns/eval/evaluate.hpp"
 #include "hns/util/files.hpp"
+#include "hns/util/text.hpp"
 #include "hns/util/parallel.hpp"
 #include "hns/render/gl_context.hpp"
 #include "hns/render/views.hpp"
@@ -35,15 +35,6 @@ constexpr int kBadInput = 2;
 int fail(const std::string& message, int status = kBadInput) {
   std::cerr << "hns: error: " << message << "\n";
   return status;
-}
-
-// "a,b,c" -> {a, b, c}, empty items dropped.
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) items.push_back(item);
-  return items;
 }
 
 // Flags are overrides of config keys, applied after the file and before trailing ones.

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <filesystem>
-#include <sstream>
 #include <thread>
 
 #include "checkpoint.hpp"
@@ -10,6 +9,7 @@
 #include "hns/learn/train.hpp"
 #include "hns/render/seeker_maps.hpp"
 #include "hns/util/progress.hpp"
+#include "hns/util/text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -57,8 +57,7 @@ std::vector<Vec2> LearnedPolicy::predict(const uint8_t* stacks, const std::vecto
 
 TeamSpec parse_team(const std::string& policy, const std::string& team, const Setting& setting, const Config& cfg) {
   std::vector<std::pair<std::string, std::string>> parts;  // label, path
-  std::stringstream ss(policy);
-  for (std::string item; std::getline(ss, item, ',');) {
+  for (const std::string& item : split_list(policy)) {
     const auto eq = item.find('=');
     const std::string path = eq == std::string::npos ? item : item.substr(eq + 1);
     std::string label = eq == std::string::npos ? fs::path(path).filename().string() : item.substr(0, eq);
@@ -72,9 +71,8 @@ TeamSpec parse_team(const std::string& policy, const std::string& team, const Se
     counts = {setting.seekers};
     spec.team = "single";
   } else {
-    std::stringstream ts(team);
     int total = 0;
-    for (std::string k; std::getline(ts, k, '+');) {
+    for (const std::string& k : split_list(team, '+')) {
       if (k.empty() || k.find_first_not_of("0123456789") != std::string::npos)
         throw TrainError("--team '" + team + "': expected k+m such as 2+1");
       counts.push_back(std::stoi(k));

@@ -1,6 +1,7 @@
 #include "hns/sim/setting.hpp"
 
-#include <sstream>
+#include "hns/util/text.hpp"
+
 #include <stdexcept>
 
 namespace hns {
@@ -30,8 +31,7 @@ std::vector<Setting> parse_settings(const std::string& text) {
       for (int m = 1; m <= n; ++m) settings.push_back({n, m});
     return settings;
   }
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) settings.push_back(parse_setting(item));
+  for (const std::string& item : split_list(text)) settings.push_back(parse_setting(item));
   if (settings.empty()) throw std::invalid_argument("no setting given");
   return settings;
 }
