@@ -1,5 +1,6 @@
 #include "hns/learn/policy.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -118,17 +119,30 @@ class LearnedTeammates : public Decider {
     const int S = static_cast<int>(episode.world().seekers().size());
     maps_.begin_episode(episode.world().map().obstacles, S);
     histories_.assign(S, FrameHistory(cfg.observation.frames, cfg.observation.frame_spacing, cfg.observation.size));
-    stack_.resize(histories_[0].stack_bytes());
   }
   void decide(Episode& episode) override {
     maps_.update(state_of(episode.world()));
-    for (size_t s = 0; s < histories_.size(); ++s) {
-      histories_[s].push(maps_.observation(static_cast<int>(s)));
-      if (!team_.per_seeker[s] || episode.team().slots()[s].kind == ControllerKind::Human) continue;
-      histories_[s].stack(stack_.data());
-      const Vec2 now = episode.world().seekers()[s].pose.position;
-      const Vec2 target = team_.per_seeker[s]->predict(stack_.data(), {now})[0];
-      episode.team().command(episode.world(), static_cast<int>(s), target, ControllerKind::Learned);
+    for (size_t s = 0; s < histories_.size(); ++s) histories_[s].push(maps_.observation(static_cast<int>(s)));
+    // One forward pass per policy for all the seekers it drives at this step.
+    std::vector<LearnedPolicy*> done;
+    for (size_t first = 0; first < histories_.size(); ++first) {
+      LearnedPolicy* policy = team_.per_seeker[first].get();
+      if (!policy || std::find(done.begin(), done.end(), policy) != done.end()) continue;
+      done.push_back(policy);
+      std::vector<int> seekers;
+      std::vector<Vec2> positions;
+      for (size_t s = first; s < histories_.size(); ++s) {
+        if (team_.per_seeker[s].get() != policy || episode.team().slots()[s].kind == ControllerKind::Human) continue;
+        seekers.push_back(static_cast<int>(s));
+        positions.push_back(episode.world().seekers()[s].pose.position);
+      }
+      if (seekers.empty()) continue;
+      const size_t bytes = histories_[0].stack_bytes();
+      stacks_.resize(seekers.size() * bytes);
+      for (size_t i = 0; i < seekers.size(); ++i) histories_[seekers[i]].stack(stacks_.data() + i * bytes);
+      const std::vector<Vec2> targets = policy->predict(stacks_.data(), positions);
+      for (size_t i = 0; i < seekers.size(); ++i)
+        episode.team().command(episode.world(), seekers[i], targets[i], ControllerKind::Learned);
     }
   }
 
@@ -138,7 +152,7 @@ class LearnedTeammates : public Decider {
   SceneRenderer renderer_;
   SeekerMaps maps_;
   std::vector<FrameHistory> histories_;
-  std::vector<uint8_t> stack_;
+  std::vector<uint8_t> stacks_;
 };
 
 }  // namespace
