@@ -83,6 +83,7 @@ eval:  # hns eval
   episodes: 150  # episodes per seed
   policy: "heuristic"  # heuristic, a run folder, or name=path,... for a mixed team
   team: ""  # k+m split of a mixed team, empty for a single policy
+  precision: fp32  # learned policies' arithmetic when they act (bf16: cpu only)
 train:  # hns train (learning.md)
   method: pe-t  # the method
   epochs: 150  # epochs of each stage on D_heuristic

@@ -341,6 +341,29 @@ int run_bench_train(const BenchTrainOptions& o) {
 #endif
 }
 
+int run_bench_infer(const BenchInferOptions& o) {
+#ifdef HNS_WITH_TORCH
+  return guarded([&]() -> int {
+    std::vector<std::string> flags;
+    if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
+    const Config cfg = resolve(o.common, flags);
+    if (o.batch < 1) return fail("--batch must be at least 1");
+    const InferBenchResult r =
+        bench_infer(cfg, o.policy, o.data, static_cast<int>(o.batch), static_cast<int>(o.episodes));
+    if (r.samples == 0) return fail(o.data + ": no samples in the first " + std::to_string(o.episodes) + " episodes");
+    std::printf("bench infer: %s on %ld stacks of %s, batch %d, %d threads\n", o.policy.c_str(), r.samples,
+                o.data.c_str(), r.batch, resolve_jobs(cfg.train.threads));
+    std::printf("fp32_per_s=%.1f\nbf16_per_s=%.1f\nbf16_speedup=%.2f\n", r.fp32_per_s, r.bf16_per_s,
+                r.bf16_per_s / r.fp32_per_s);
+    std::printf("target_gap_mean_m=%.4f\ntarget_gap_max_m=%.4f\n", r.mean_gap_m, r.max_gap_m);
+    return 0;
+  });
+#else
+  (void)o;
+  return fail("hns bench infer needs a build with LibTorch (HNS_WITH_TORCH=ON)");
+#endif
+}
+
 int run_gradcam(const GradcamOptions& o) {
 #ifdef HNS_WITH_TORCH
   return guarded([&]() -> int {

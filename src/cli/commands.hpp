@@ -87,6 +87,14 @@ struct BenchTrainOptions {
   std::optional<long> threads;
 };
 
+struct BenchInferOptions {
+  CommonOptions common;
+  std::string policy, data;
+  long batch = 128;
+  long episodes = 4;
+  std::optional<long> threads;
+};
+
 struct GradcamOptions {
   CommonOptions common;
   std::string policy, data, out;
@@ -98,6 +106,7 @@ int run_collect(const CollectOptions& o);
 int run_guide(const GuideOptions& o);
 int run_train(const TrainOptions& o);
 int run_bench_train(const BenchTrainOptions& o);
+int run_bench_infer(const BenchInferOptions& o);
 int run_replay(const ReplayCliOptions& o);
 int run_export(const ExportOptions& o);
 int run_bench_render(const BenchRenderOptions& o);

@@ -117,6 +117,15 @@ int main(int argc, char** argv) {
   bt->add_option("--episodes", bench_train.episodes, "episodes rendered per size");
   bt->add_option("--threads", bench_train.threads, "torch intra-op threads (0 = all cores)");
 
+  BenchInferOptions bench_infer;
+  auto* bi = bench->add_subcommand("infer", "a trained policy's decisions/s in fp32 and bf16, and their target gap");
+  add_common(bi, bench_infer.common);
+  bi->add_option("--policy", bench_infer.policy, "run folder or checkpoint")->required();
+  bi->add_option("--data", bench_infer.data, "dataset whose frame stacks it acts on")->required();
+  bi->add_option("--batch", bench_infer.batch, "stacks per forward pass");
+  bi->add_option("--episodes", bench_infer.episodes, "episodes of the dataset used");
+  bi->add_option("--threads", bench_infer.threads, "torch intra-op threads (0 = all cores)");
+
   auto* analyze = app.add_subcommand("analyze", "the paper's analyses");
   analyze->require_subcommand(1);
   GradcamOptions gradcam;
@@ -136,7 +145,7 @@ int main(int argc, char** argv) {
   for (auto [cmd, common] : std::initializer_list<std::pair<CLI::App*, CommonOptions*>>{
            {c, &collect.common}, {e, &eval.common}, {bs, &bench_sim.common}, {br, &bench_render.common},
            {rp, &replay.common}, {ex, &exp.common}, {cf, &config}, {tr, &train.common},
-           {bt, &bench_train.common}, {gd, &guide.common}, {gc, &gradcam.common}})
+           {bt, &bench_train.common}, {bi, &bench_infer.common}, {gd, &guide.common}, {gc, &gradcam.common}})
     add_overrides(cmd, *common);
 
   try {
@@ -160,6 +169,7 @@ int main(int argc, char** argv) {
   if (gd->parsed()) return run_guide(guide);
   if (gc->parsed()) return run_gradcam(gradcam);
   if (bt->parsed()) return run_bench_train(bench_train);
+  if (bi->parsed()) return run_bench_infer(bench_infer);
   if (rp->parsed()) return run_replay(replay);
   if (ex->parsed()) return run_export(exp);
   return 2;

@@ -5,6 +5,7 @@
 
 #include "hns/data/dataset.hpp"
 #include "hns/learn/model.hpp"
+#include "hns/learn/policy.hpp"
 #include "hns/learn/samples.hpp"
 
 namespace hns {
@@ -62,6 +63,54 @@ TrainBenchResult bench_train(const Config& base, const std::string& data, int si
   for (int step = 0; step < steps; ++step) net->forward(fill(step));
   r.infer_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   r.inferred = static_cast<long>(steps) * batch;
+  return r;
+}
+
+namespace {
+
+// Every stack of the set through the policy in batches: the targets and the seconds.
+std::pair<std::vector<Vec2>, double> act_on(LearnedPolicy& policy, const SampleSet& set, int batch) {
+  std::vector<Vec2> targets;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (size_t first = 0; first < set.size_n(); first += batch) {
+    const size_t n = std::min(set.size_n() - first, static_cast<size_t>(batch));
+    const std::vector<Vec2> at(n, Vec2::Zero());
+    const std::vector<Vec2> out = policy.predict(set.stack(first), at);
+    targets.insert(targets.end(), out.begin(), out.end());
+  }
+  return {targets, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+}
+
+}  // namespace
+
+InferBenchResult bench_infer(const Config& base, const std::string& policy, const std::string& data, int batch,
+                             int max_episodes) {
+  set_torch_threads(base.train.threads);
+  DatasetReader reader(data);
+  std::vector<EpisodeRecord> records;
+  for (size_t i = 0; i < reader.episodes().size() && static_cast<int>(i) < max_episodes; ++i) records.push_back(reader.read(i));
+  const SampleSet set = samples_from_records(records, base, 1.0);
+  InferBenchResult r;
+  r.samples = static_cast<long>(set.size_n());
+  r.batch = batch;
+  if (set.size_n() == 0) return r;
+  Config fp32 = base, bf16 = base;
+  fp32.eval.precision = "fp32";
+  bf16.eval.precision = "bf16";
+  auto exact = LearnedPolicy::load(policy, fp32);
+  auto fast = LearnedPolicy::load(policy, bf16);
+  // Warm-up: oneDNN builds its kernels on the first passes.
+  act_on(*exact, set, batch);
+  act_on(*fast, set, batch);
+  const auto [ref, fp32_s] = act_on(*exact, set, batch);
+  const auto [got, bf16_s] = act_on(*fast, set, batch);
+  r.fp32_per_s = r.samples / fp32_s;
+  r.bf16_per_s = r.samples / bf16_s;
+  for (size_t i = 0; i < ref.size(); ++i) {
+    const double gap = (got[i] - ref[i]).norm();
+    r.mean_gap_m += gap / ref.size();
+    r.max_gap_m = std::max(r.max_gap_m, gap);
+  }
   return r;
 }
 

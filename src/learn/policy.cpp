@@ -1,5 +1,7 @@
 #include "hns/learn/policy.hpp"
 
+#include <ATen/autocast_mode.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -21,7 +23,37 @@ struct LearnedPolicy::Impl {
   CheckpointMeta meta;
   PolicyNet net{nullptr};
   torch::Device device{torch::kCPU};
+  bool bf16 = false;
 };
+
+namespace {
+
+// CPU autocast to bfloat16 for one forward pass, restoring the thread's previous state.
+class CpuBf16Autocast {
+ public:
+  explicit CpuBf16Autocast(bool on) : on_(on) {
+    if (!on_) return;
+    was_enabled_ = at::autocast::is_cpu_enabled();
+    was_dtype_ = at::autocast::get_autocast_cpu_dtype();
+    at::autocast::set_cpu_enabled(true);
+    at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
+  }
+  ~CpuBf16Autocast() {
+    if (!on_) return;
+    at::autocast::set_cpu_enabled(was_enabled_);
+    at::autocast::set_autocast_cpu_dtype(was_dtype_);
+    at::autocast::clear_cache();
+  }
+  CpuBf16Autocast(const CpuBf16Autocast&) = delete;
+  CpuBf16Autocast& operator=(const CpuBf16Autocast&) = delete;
+
+ private:
+  bool on_;
+  bool was_enabled_ = false;
+  at::ScalarType was_dtype_ = at::kBFloat16;
+};
+
+}  // namespace
 
 LearnedPolicy::LearnedPolicy(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 LearnedPolicy::~LearnedPolicy() = default;
@@ -39,16 +71,27 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   if (m.outputs != 2) throw TrainError(file + ": stage '" + m.stage + "' predicts " + std::to_string(m.outputs) +
                                        " values, not a position: use the run's policy.pt");
   impl->device = torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  impl->bf16 = cfg.eval.precision == "bf16";
+  if (impl->bf16 && impl->device.is_cuda())
+    throw TrainError("eval.precision=bf16 runs on the cpu only; use fp32 with train.device=cuda");
   impl->net->to(impl->device);
   impl->net->eval();
   return std::shared_ptr<LearnedPolicy>(new LearnedPolicy(std::move(impl)));
 }
 
 std::vector<Vec2> LearnedPolicy::predict(const uint8_t* stacks, const std::vector<Vec2>& positions) {
-  torch::NoGradGuard no_grad;
+  torch::InferenceMode inference;
   const auto& m = impl_->meta;
   const int n = static_cast<int>(positions.size());
-  const torch::Tensor out = impl_->net->forward(to_input(stacks, n, m.channels, m.size, impl_->device)).to(torch::kCPU);
+  // Channels-last input: oneDNN's convolutions run ~1.2x faster on it (hns bench infer).
+  const torch::Tensor input =
+      to_input(stacks, n, m.channels, m.size, impl_->device).contiguous(torch::MemoryFormat::ChannelsLast);
+  torch::Tensor out;
+  {
+    CpuBf16Autocast autocast(impl_->bf16);
+    out = impl_->net->forward(input);
+  }
+  out = out.to(torch::kCPU, torch::kFloat32).contiguous();
   const bool relative = m.targets == "relative";
   std::vector<Vec2> targets(n);
   const float* p = out.data_ptr<float>();
@@ -184,79 +227,84 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
     group[s] = static_cast<int>(it - policies.begin());
   }
 
-  // Enough episodes in lockstep for batches the network runs efficiently.
-  const int lanes = 64;
+  // Enough episodes in lockstep for batches the network runs efficiently: the episodes
+  // of every seed share one pool, so batches stay full until the last episodes.
+  const int lanes = 128;
   const size_t stack_bytes = static_cast<size_t>(cfg.observation.frames) * 4 * cfg.observation.size * cfg.observation.size;
-  Progress progress("eval " + result.setting.name(), static_cast<long>(cfg.eval.episodes) * cfg.eval.seeds);
+  const int per_seed = cfg.eval.episodes;
+  const int total = per_seed * cfg.eval.seeds;
+  Progress progress("eval " + result.setting.name(), total);
   const auto t0 = std::chrono::steady_clock::now();
   long decisions = 0;
-  for (int k = 0; k < cfg.eval.seeds; ++k) {
-    const int seed = cfg.eval.first_seed + k;
-    std::vector<EpisodeOutcome> outcomes(cfg.eval.episodes);
-    std::vector<Slot> slots(std::min(lanes, cfg.eval.episodes));
-    int next = 0;
-    auto start = [&](Slot& slot) {
-      if (next >= cfg.eval.episodes) {
-        slot.index = -1;
-        return;
-      }
-      slot.index = next++;
-      slot.episode =
-          std::make_unique<Episode>(cfg.sim, result.setting, eval_episode_seed(seed, result.setting, slot.index), slot.index);
-      if (!slot.renderer) {
-        slot.renderer = std::make_unique<SceneRenderer>(cfg.sim, cfg.observation.size);
-        slot.maps = std::make_unique<SeekerMaps>(cfg.sim, cfg.observation, *slot.renderer);
-        slot.histories.assign(S, FrameHistory(cfg.observation.frames, cfg.observation.frame_spacing, cfg.observation.size));
-      }
-      slot.maps->begin_episode(slot.episode->world().map().obstacles, S);
-      for (auto& h : slot.histories) h.clear();
-      slot.decider = make_decider ? make_decider(*slot.episode) : nullptr;
-    };
-    for (auto& slot : slots) start(slot);
-    std::vector<uint8_t> batch;
-    for (;;) {
-      bool any = false;
-      // Observe: every active episode's maps, then one forward pass per policy.
-      std::vector<std::vector<std::pair<Slot*, int>>> requests(policies.size());
-      for (auto& slot : slots) {
-        if (slot.index < 0) continue;
-        any = true;
-        slot.episode->begin_decision_step();
-        slot.maps->update(state_of(slot.episode->world()));
-        for (int s = 0; s < S; ++s) {
-          slot.histories[s].push(slot.maps->observation(s));
-          if (group[s] >= 0) requests[group[s]].emplace_back(&slot, s);
-        }
-      }
-      if (!any) break;
-      for (size_t g = 0; g < policies.size(); ++g) {
-        if (requests[g].empty()) continue;
-        batch.resize(requests[g].size() * stack_bytes);
-        std::vector<Vec2> positions;
-        for (size_t i = 0; i < requests[g].size(); ++i) {
-          const auto [slot, s] = requests[g][i];
-          slot->histories[s].stack(batch.data() + i * stack_bytes);
-          positions.push_back(slot->episode->world().seekers()[s].pose.position);
-        }
-        const auto targets = policies[g]->predict(batch.data(), positions);
-        for (size_t i = 0; i < requests[g].size(); ++i) {
-          Slot& slot = *requests[g][i].first;
-          slot.episode->team().command(slot.episode->world(), requests[g][i].second, targets[i], ControllerKind::Learned);
-        }
-        decisions += static_cast<long>(requests[g].size());
-      }
-      // Act: an operator may take over, then the physics steps run.
-      for (auto& slot : slots) {
-        if (slot.index < 0) continue;
-        if (slot.decider) slot.decider->decide(*slot.episode);
-        slot.episode->run_decision_step();
-        if (!slot.episode->done()) continue;
-        outcomes[slot.index] = outcome_of(slot.episode->finish());
-        progress.tick();
-        start(slot);
+  // Episode j is episode j % per_seed of seed first_seed + j / per_seed.
+  std::vector<EpisodeOutcome> outcomes(total);
+  std::vector<Slot> slots(std::min(lanes, total));
+  int next = 0;
+  auto start = [&](Slot& slot) {
+    if (next >= total) {
+      slot.index = -1;
+      return;
+    }
+    slot.index = next++;
+    const int seed = cfg.eval.first_seed + slot.index / per_seed, episode = slot.index % per_seed;
+    slot.episode =
+        std::make_unique<Episode>(cfg.sim, result.setting, eval_episode_seed(seed, result.setting, episode), episode);
+    if (!slot.renderer) {
+      slot.renderer = std::make_unique<SceneRenderer>(cfg.sim, cfg.observation.size);
+      slot.maps = std::make_unique<SeekerMaps>(cfg.sim, cfg.observation, *slot.renderer);
+      slot.histories.assign(S, FrameHistory(cfg.observation.frames, cfg.observation.frame_spacing, cfg.observation.size));
+    }
+    slot.maps->begin_episode(slot.episode->world().map().obstacles, S);
+    for (auto& h : slot.histories) h.clear();
+    slot.decider = make_decider ? make_decider(*slot.episode) : nullptr;
+  };
+  for (auto& slot : slots) start(slot);
+  std::vector<uint8_t> batch;
+  for (;;) {
+    bool any = false;
+    // Observe: every active episode's maps, then one forward pass per policy.
+    std::vector<std::vector<std::pair<Slot*, int>>> requests(policies.size());
+    for (auto& slot : slots) {
+      if (slot.index < 0) continue;
+      any = true;
+      slot.episode->begin_decision_step();
+      slot.maps->update(state_of(slot.episode->world()));
+      for (int s = 0; s < S; ++s) {
+        slot.histories[s].push(slot.maps->observation(s));
+        if (group[s] >= 0) requests[group[s]].emplace_back(&slot, s);
       }
     }
-    result.seeds.push_back(summarise_seed(seed, outcomes));
+    if (!any) break;
+    for (size_t g = 0; g < policies.size(); ++g) {
+      if (requests[g].empty()) continue;
+      batch.resize(requests[g].size() * stack_bytes);
+      std::vector<Vec2> positions;
+      for (size_t i = 0; i < requests[g].size(); ++i) {
+        const auto [slot, s] = requests[g][i];
+        slot->histories[s].stack(batch.data() + i * stack_bytes);
+        positions.push_back(slot->episode->world().seekers()[s].pose.position);
+      }
+      const auto targets = policies[g]->predict(batch.data(), positions);
+      for (size_t i = 0; i < requests[g].size(); ++i) {
+        Slot& slot = *requests[g][i].first;
+        slot.episode->team().command(slot.episode->world(), requests[g][i].second, targets[i], ControllerKind::Learned);
+      }
+      decisions += static_cast<long>(requests[g].size());
+    }
+    // Act: an operator may take over, then the physics steps run.
+    for (auto& slot : slots) {
+      if (slot.index < 0) continue;
+      if (slot.decider) slot.decider->decide(*slot.episode);
+      slot.episode->run_decision_step();
+      if (!slot.episode->done()) continue;
+      outcomes[slot.index] = outcome_of(slot.episode->finish());
+      progress.tick();
+      start(slot);
+    }
+  }
+  for (int k = 0; k < cfg.eval.seeds; ++k) {
+    const std::vector<EpisodeOutcome> seed_outcomes(outcomes.begin() + k * per_seed, outcomes.begin() + (k + 1) * per_seed);
+    result.seeds.push_back(summarise_seed(cfg.eval.first_seed + k, seed_outcomes));
   }
   progress.finish();
   summarise_seeds(result);

@@ -1,5 +1,6 @@
 // Learning: targets, subsets, splits, balanced fine-tuning batches, network
 // shapes, overfitting a tiny batch, checkpoints, and a fine-tuning run.
+#include <ATen/autocast_mode.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -211,6 +212,39 @@ TEST(Checkpoint, MismatchedInputSpecIsAClearError) {
   EXPECT_NO_THROW(LearnedPolicy::load(path, cfg));
   std::ofstream(scratch("junk.pt")) << "junk";
   EXPECT_THROW(LearnedPolicy::load(scratch("junk.pt"), cfg), TrainError);
+}
+
+// bf16 acting must engage (targets differ from fp32), stay close (well under the
+// map's 0.94 m pixel at 32 x 32), and leave the thread's autocast state as it was.
+TEST(Policy, Bf16ActsCloseToFp32AndFp32MatchesTheNetwork) {
+  torch::manual_seed(5);
+  PolicyNet net(NetKind::Single, 20, 2);
+  net->eval();
+  CheckpointMeta meta;
+  meta.method = "il-long";
+  meta.stage = "il-long";
+  meta.size = 32;
+  const std::string path = scratch("precision.pt");
+  save_checkpoint(path, net, meta);
+  const int n = 8;
+  const torch::Tensor pixels = torch::randint(0, 256, {n, 20, 32, 32}, torch::kUInt8);
+  const std::vector<Vec2> at(n, Vec2(1.0, -2.0));
+  Config cfg;
+  cfg.observation.size = 32;
+  const auto exact = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
+  cfg.eval.precision = "bf16";
+  const auto fast = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
+  torch::NoGradGuard no_grad;
+  const torch::Tensor direct = net->forward(pixels.to(torch::kFloat32).div(255.0f));
+  double max_gap = 0.0;
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(exact[i].x(), direct[i][0].item<float>(), 1e-4);
+    EXPECT_NEAR(exact[i].y(), direct[i][1].item<float>(), 1e-4);
+    max_gap = std::max(max_gap, (fast[i] - exact[i]).norm());
+  }
+  EXPECT_GT(max_gap, 0.0);
+  EXPECT_LT(max_gap, 0.05);
+  EXPECT_FALSE(at::autocast::is_cpu_enabled());
 }
 
 TEST(Training, FineTuningChangesTheHeadOnly) {

@@ -238,6 +238,9 @@ struct EvalConfig {
   int episodes = 150;     // per seed
   std::string policy = "heuristic";
   std::string team = "";  // "2+1" for a mixed team; empty = single policy
+  // Arithmetic of learned policies when they act (evaluation, guidance teammates):
+  // fp32 (as trained), or bf16 on the CPU (oneDNN; about 1.9x faster with AMX).
+  std::string precision = "fp32";
   template <class V>
   void visit(V& v) {
     v.text("setting", setting, "NvM: N seekers against M hiders");
@@ -246,6 +249,7 @@ struct EvalConfig {
     v.number("episodes", episodes, 1, 100000000, "episodes per seed");
     v.text("policy", policy, "heuristic, a run folder, or name=path,... for a mixed team");
     v.text("team", team, "k+m split of a mixed team, empty for a single policy");
+    v.choice("precision", precision, {"fp32", "bf16"}, "learned policies' arithmetic when they act (bf16: cpu only)");
   }
 };
 

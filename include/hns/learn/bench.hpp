@@ -25,4 +25,16 @@ struct TrainBenchResult {
 
 TrainBenchResult bench_train(const Config& cfg, const std::string& data, int size, int steps, int max_episodes);
 
+// `hns bench infer`: a trained policy acting on a dataset's frame stacks, in fp32
+// and in bf16 (eval.precision), and how far apart the two put their targets.
+struct InferBenchResult {
+  long samples = 0;           // stacks fed to each precision, batch by batch
+  int batch = 0;
+  double fp32_per_s = 0, bf16_per_s = 0;
+  double mean_gap_m = 0, max_gap_m = 0;  // |target_bf16 - target_fp32|
+};
+
+InferBenchResult bench_infer(const Config& cfg, const std::string& policy, const std::string& data, int batch,
+                             int max_episodes);
+
 }  // namespace hns
