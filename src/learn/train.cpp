@@ -180,14 +180,23 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
   return net;
 }
 
+// A whole text file, or "" when it cannot be read.
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 // The stage folder of the first --from run that finished this stage. Every
-// method has its own fine-tuning stage, so "ft" is only taken from a run of the
-// same method.
+// method has its own fine-tuning stage, and its result depends on the fine-tuning
+// settings (guidance_fraction, finetune_epochs, ...): "ft" is only taken from a run
+// made with the same resolved config, hence the same method.
 std::optional<std::string> finished_elsewhere(const TrainRequest& r, const std::string& stage) {
   for (const auto& run : r.from) {
     const std::string dir = run + "/stages/" + stage;
     if (!fs::exists(dir + "/done")) continue;
-    if (stage == "ft" && read_checkpoint_meta(dir + "/best.pt").method != r.cfg.train.method) continue;
+    if (stage == "ft" && text_of(run + "/config.yaml") != to_yaml(r.cfg)) continue;
     return dir;
   }
   return std::nullopt;

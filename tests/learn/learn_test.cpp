@@ -284,6 +284,27 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   for (const auto& p : ab) EXPECT_TRUE(torch::equal(p.value(), bb[p.key()])) << p.key();  // BN statistics too
   // A finished run refuses to be overwritten without --resume.
   EXPECT_THROW(train(req), TrainError);
+
+  // --from: the D_heuristic stage is reused, but fine-tuning with other settings is
+  // trained again; with the same config it is reused too.
+  auto done_note = [](const std::string& run, const std::string& stage) {
+    std::ifstream in(run + "/stages/" + stage + "/done");
+    std::string word;
+    in >> word;
+    return word;
+  };
+  TrainRequest other = req;
+  other.cfg.train.finetune_epochs = 1;
+  other.from = {req.out};
+  other.out = scratch("run_ft_other");
+  train(other);
+  EXPECT_EQ(done_note(other.out, "il-long"), "from");
+  EXPECT_NE(done_note(other.out, "ft"), "from");
+  TrainRequest same = req;
+  same.from = {req.out};
+  same.out = scratch("run_ft_same");
+  train(same);
+  EXPECT_EQ(done_note(same.out, "ft"), "from");
 }
 
 }  // namespace

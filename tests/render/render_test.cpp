@@ -49,7 +49,6 @@ struct Drawn {
 TEST(Render, GoldenSeekerMapOfAFixedScene) {
   Scene s;
   Drawn d(s);
-  SceneRenderer& renderer = d.renderer;
   SeekerMaps& maps = d.maps;
   StepState later = s.state;
   later.seekers[0].position = {-5, -18};
