@@ -4,9 +4,9 @@
 # 3% subset, 4 epochs on D_heuristic and 10 of fine-tuning, evaluation on 3 seeds x
 # 50 episodes (2v1 and 3v3). Targets are offsets from the seeker's own position and
 # padded team pairs are left out of the loss (both options; the paper profile keeps
-# world positions). Learned policies act in bf16 (oneDNN on AMX, ~1.4x faster
-# evaluation; targets within millimetres of fp32: hns bench infer). Arena, agents,
-# timing and network are the paper's.
+# world positions). Learned policies act in bf16 (oneDNN on AMX: ~1.4x faster
+# evaluation; targets 4-8 cm from fp32's on average, at most 0.5 m, a map pixel
+# being 0.91 m: hns bench infer). Arena, agents, timing and network are the paper's.
 observation:
   size: 32
 collect:
