@@ -83,7 +83,7 @@ std::vector<Vec2> LearnedPolicy::predict(const uint8_t* stacks, const std::vecto
   torch::InferenceMode inference;
   const auto& m = impl_->meta;
   const int n = static_cast<int>(positions.size());
-  // Channels-last input: oneDNN's convolutions run ~1.2x faster on it (hns bench infer).
+  // Channels-last input: oneDNN's convolutions ran ~1.2x faster on it (fp32, 32 x 32, batch 128).
   const torch::Tensor input =
       to_input(stacks, n, m.channels, m.size, impl_->device).contiguous(torch::MemoryFormat::ChannelsLast);
   torch::Tensor out;
