@@ -352,7 +352,7 @@ int run_bench_infer(const BenchInferOptions& o) {
         bench_infer(cfg, o.policy, o.data, static_cast<int>(o.batch), static_cast<int>(o.episodes));
     if (r.samples == 0) return fail(o.data + ": no samples in the first " + std::to_string(o.episodes) + " episodes");
     std::printf("bench infer: %s on %ld stacks of %s, batch %d, %d threads\n", o.policy.c_str(), r.samples,
-                o.data.c_str(), r.batch, resolve_jobs(cfg.train.threads));
+                o.data.c_str(), static_cast<int>(o.batch), resolve_jobs(cfg.train.threads));
     std::printf("fp32_per_s=%.1f\nbf16_per_s=%.1f\nbf16_speedup=%.2f\n", r.fp32_per_s, r.bf16_per_s,
                 r.bf16_per_s / r.fp32_per_s);
     std::printf("target_gap_mean_m=%.4f\ntarget_gap_max_m=%.4f\n", r.mean_gap_m, r.max_gap_m);

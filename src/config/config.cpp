@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "hns/config/yaml_io.hpp"
+#include "hns/util/files.hpp"
 
 namespace hns {
 
@@ -11,11 +12,9 @@ namespace {
 
 // Reads the whole file or throws a one-line ConfigError.
 std::string read_text_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open config file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  const std::optional<std::string> text = read_file(path);
+  if (!text) throw ConfigError(path + ": cannot open config file");
+  return *text;
 }
 
 // "a.b.c=value" -> {a: {b: {c: value}}}, the value parsed as YAML so types work.

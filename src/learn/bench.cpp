@@ -10,6 +10,18 @@
 
 namespace hns {
 
+namespace {
+
+// The first max_episodes episodes of a dataset.
+std::vector<EpisodeRecord> first_episodes(const std::string& data, int max_episodes) {
+  DatasetReader reader(data);
+  std::vector<EpisodeRecord> records;
+  for (size_t i = 0; i < reader.episodes().size() && static_cast<int>(i) < max_episodes; ++i) records.push_back(reader.read(i));
+  return records;
+}
+
+}  // namespace
+
 TrainBenchResult bench_train(const Config& base, const std::string& data, int size, int steps, int max_episodes) {
   using Clock = std::chrono::steady_clock;
   Config cfg = base;
@@ -19,9 +31,7 @@ TrainBenchResult bench_train(const Config& base, const std::string& data, int si
   r.size = size;
 
   // Dataset on disk -> frame stacks in memory.
-  DatasetReader reader(data);
-  std::vector<EpisodeRecord> records;
-  for (size_t i = 0; i < reader.episodes().size() && static_cast<int>(i) < max_episodes; ++i) records.push_back(reader.read(i));
+  const std::vector<EpisodeRecord> records = first_episodes(data, max_episodes);
   auto t0 = Clock::now();
   const SampleSet set = samples_from_records(records, cfg, cfg.train.subset);
   r.render_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -86,13 +96,9 @@ std::pair<std::vector<Vec2>, double> act_on(LearnedPolicy& policy, const SampleS
 InferBenchResult bench_infer(const Config& base, const std::string& policy, const std::string& data, int batch,
                              int max_episodes) {
   set_torch_threads(base.train.threads);
-  DatasetReader reader(data);
-  std::vector<EpisodeRecord> records;
-  for (size_t i = 0; i < reader.episodes().size() && static_cast<int>(i) < max_episodes; ++i) records.push_back(reader.read(i));
-  const SampleSet set = samples_from_records(records, base, 1.0);
+  const SampleSet set = samples_from_records(first_episodes(data, max_episodes), base, 1.0);
   InferBenchResult r;
   r.samples = static_cast<long>(set.size_n());
-  r.batch = batch;
   if (set.size_n() == 0) return r;
   Config fp32 = base, bf16 = base;
   fp32.eval.precision = "fp32";

@@ -5,7 +5,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <thread>
 
 #include "checkpoint.hpp"
@@ -180,14 +179,6 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
   return net;
 }
 
-// A whole text file, or "" when it cannot be read.
-std::string text_of(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // The stage folder of the first --from run that finished this stage. Every
 // method has its own fine-tuning stage, and its result depends on the fine-tuning
 // settings (guidance_fraction, finetune_epochs, ...): "ft" is only taken from a run
@@ -196,7 +187,7 @@ std::optional<std::string> finished_elsewhere(const TrainRequest& r, const std::
   for (const auto& run : r.from) {
     const std::string dir = run + "/stages/" + stage;
     if (!fs::exists(dir + "/done")) continue;
-    if (stage == "ft" && text_of(run + "/config.yaml") != to_yaml(r.cfg)) continue;
+    if (stage == "ft" && read_file(run + "/config.yaml") != to_yaml(r.cfg)) continue;
     return dir;
   }
   return std::nullopt;
@@ -353,11 +344,8 @@ std::string train(const TrainRequest& r) {
   fs::create_directories(r.out);
   const std::string config_path = r.out + "/config.yaml";
   if (fs::exists(config_path)) {
-    std::ifstream in(config_path);
-    std::stringstream ss;
-    ss << in.rdbuf();
     if (!r.resume) throw TrainError(r.out + ": already holds a run; use --resume or another --out");
-    if (ss.str() != config_yaml) throw TrainError(r.out + ": made with another config; --resume needs the same one");
+    if (read_file(config_path) != config_yaml) throw TrainError(r.out + ": made with another config; --resume needs the same one");
   }
   write_text(config_path, config_yaml);
   std::string overrides;

@@ -29,6 +29,17 @@ std::string scratch(const std::string& name) {
   return (dir / name).string();
 }
 
+// net saved as an IL-Long checkpoint for 5 frames of 32 x 32; returns its path.
+std::string save_il_long_32(PolicyNet& net, const std::string& name) {
+  CheckpointMeta meta;
+  meta.method = "il-long";
+  meta.stage = "il-long";
+  meta.size = 32;
+  const std::string path = scratch(name);
+  save_checkpoint(path, net, meta);
+  return path;
+}
+
 // 3 seekers moving along x at known speeds: seeker s is at x = s * 10 + t * (s + 1).
 EpisodeRecord hand_made_episode(int steps) {
   EpisodeRecord r;
@@ -195,12 +206,7 @@ TEST(Checkpoint, RoundTripsToIdenticalOutputs) {
 
 TEST(Checkpoint, MismatchedInputSpecIsAClearError) {
   PolicyNet net(NetKind::Single, 20, 2);
-  CheckpointMeta meta;
-  meta.method = "il-long";
-  meta.stage = "il-long";
-  meta.size = 32;
-  const std::string path = scratch("spec.pt");
-  save_checkpoint(path, net, meta);
+  const std::string path = save_il_long_32(net, "spec.pt");
   Config cfg;  // observation.size 156
   try {
     LearnedPolicy::load(path, cfg);
@@ -215,17 +221,12 @@ TEST(Checkpoint, MismatchedInputSpecIsAClearError) {
 }
 
 // bf16 acting must engage (targets differ from fp32), stay close (well under the
-// map's 0.94 m pixel at 32 x 32), and leave the thread's autocast state as it was.
+// map's 0.91 m pixel at 32 x 32), and leave the thread's autocast state as it was.
 TEST(Policy, Bf16ActsCloseToFp32AndFp32MatchesTheNetwork) {
   torch::manual_seed(5);
   PolicyNet net(NetKind::Single, 20, 2);
   net->eval();
-  CheckpointMeta meta;
-  meta.method = "il-long";
-  meta.stage = "il-long";
-  meta.size = 32;
-  const std::string path = scratch("precision.pt");
-  save_checkpoint(path, net, meta);
+  const std::string path = save_il_long_32(net, "precision.pt");
   const int n = 8;
   const torch::Tensor pixels = torch::randint(0, 256, {n, 20, 32, 32}, torch::kUInt8);
   const std::vector<Vec2> at(n, Vec2(1.0, -2.0));
@@ -321,12 +322,7 @@ TEST(Guidance, LearnedTeammatesDriveTheSeekersTheOperatorDoesNot) {
   cfg.guide.setting = "3v3";
   cfg.guide.episodes = 1;
   PolicyNet net(NetKind::Single, 20, 2);
-  CheckpointMeta meta;
-  meta.method = "il-long";
-  meta.stage = "il-long";
-  meta.size = 32;
-  const std::string policy = scratch("mates.pt"), out = scratch("guided_learned.h5");
-  save_checkpoint(policy, net, meta);
+  const std::string policy = save_il_long_32(net, "mates.pt"), out = scratch("guided_learned.h5");
   const TeamSpec team = parse_team(policy, "", {3, 3}, cfg);
   record_guidance(cfg, out, false, learned_teammates(cfg, team));
   const EpisodeRecord r = DatasetReader(out).read(0);

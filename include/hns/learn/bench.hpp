@@ -29,7 +29,6 @@ TrainBenchResult bench_train(const Config& cfg, const std::string& data, int siz
 // and in bf16 (eval.precision), and how far apart the two put their targets.
 struct InferBenchResult {
   long samples = 0;           // stacks fed to each precision, batch by batch
-  int batch = 0;
   double fp32_per_s = 0, bf16_per_s = 0;
   double mean_gap_m = 0, max_gap_m = 0;  // |target_bf16 - target_fp32|
 };

@@ -3,9 +3,20 @@
 // disk never leaves half a file under the real name.
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <sstream>
 #include <string>
 
 namespace hns {
+
+// The whole file, or nothing when it cannot be opened.
+inline std::optional<std::string> read_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
 
 // Returns false (and leaves no file) when the text could not be written.
 inline bool write_file_atomically(const std::string& path, const std::string& text) {
