@@ -76,6 +76,14 @@ collect:  # hns collect
   settings: "all"  # 'all' (the 10 settings) or a comma list such as 2v1,3v3
   episodes: 800  # episodes per setting
   seed: 0  # run seed; episode seeds derive from it
+  perturb_prob: 0  # chance per seeker and decision step of a random heading (0: off)
+  perturb_steps: 5  # decision steps a perturbation lasts
+  perturb_angle_min: 45  # deg, smallest heading offset of a perturbation
+  perturb_angle_max: 180  # deg, largest heading offset of a perturbation
+  label: none  # none: recorded poses are the labels; rollout: also the heuristic team's rollout from every state
+  policy: "heuristic"  # who drives the seekers: heuristic, or a run folder (dataset aggregation)
+  aggregate_rounds: 0  # scripts/pipeline: rounds of dataset aggregation with IL-Long's policy (0: the paper's plain imitation)
+  aggregate_episodes: 60  # scripts/pipeline: episodes per setting per round
 eval:  # hns eval
   setting: "3v3"  # NvM: N seekers against M hiders
   seeds: 3  # number of evaluation seeds
@@ -98,7 +106,9 @@ train:  # hns train (learning.md)
   pad_sentinel: -30  # m, padding of absent seekers in team targets
   max_seekers: 4  # team targets padded to this many seekers
   targets: world  # world positions (paper), or offsets from the seeker's position
-  mask_padding: false  # leave padded team pairs out of the loss (paper: false)
+  mask_padding: true  # leave absent seekers' padded pairs out of the team losses
+  bn_recalibrate: 50  # training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)
+  lr_schedule: constant  # learning rate over a stage: constant (paper) or cosine to 0
   guidance_fraction: 1  # share of D_human episodes for fine-tuning
   device: cpu  # torch device
   threads: 0  # intra-op threads, 0 = all cores

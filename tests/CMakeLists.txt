@@ -3,6 +3,7 @@ add_executable(hns_tests
   config/config_test.cpp
   sim/sim_test.cpp
   policy/policy_test.cpp
+  policy/rollout_test.cpp
   data/dataset_test.cpp
   cli/cli_test.cpp
   render/render_test.cpp

@@ -1,5 +1,6 @@
 # The CI smoke test of the whole pipeline (collect, guide, train every method,
-# evaluate a mixed team) in a few minutes: tiny maps, 20 s episodes, 1 epoch.
+# evaluate a mixed team) in a few minutes: tiny maps, 20 s episodes, 1 epoch,
+# perturbed and rollout-labelled collection and one round of aggregation.
 sim:
   time:
     episode_seconds: 20
@@ -8,6 +9,10 @@ observation:
 collect:
   settings: 2v1,3v3
   episodes: 3
+  perturb_prob: 0.05
+  label: rollout
+  aggregate_rounds: 1
+  aggregate_episodes: 2
 guide:
   setting: 3v3
   episodes: 2

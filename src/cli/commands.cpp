@@ -10,6 +10,7 @@
 #include "hns/eval/bench.hpp"
 #include "hns/eval/collect.hpp"
 #include "hns/eval/evaluate.hpp"
+#include "hns/eval/teachers.hpp"
 #include "hns/util/files.hpp"
 #include "hns/util/text.hpp"
 #include "hns/util/parallel.hpp"
@@ -19,6 +20,7 @@
 #include "hns/guide/scripted_operator.hpp"
 #ifdef HNS_WITH_TORCH
 #include "hns/learn/bench.hpp"
+#include "hns/learn/analyze.hpp"
 #include "hns/learn/gradcam.hpp"
 #include "hns/learn/policy.hpp"
 #include "hns/learn/train.hpp"
@@ -92,6 +94,8 @@ int run_collect(const CollectOptions& o) {
     if (o.settings) flags.push_back("collect.settings=" + *o.settings);
     if (o.episodes) flags.push_back("collect.episodes=" + std::to_string(*o.episodes));
     if (o.seed) flags.push_back("collect.seed=" + std::to_string(*o.seed));
+    if (o.policy) flags.push_back("collect.policy=" + *o.policy);
+    if (o.label) flags.push_back("collect.label=" + *o.label);
     const Config cfg = resolve(o.common, flags);
     try {
       parse_settings(cfg.collect.settings);
@@ -99,7 +103,16 @@ int run_collect(const CollectOptions& o) {
       return fail(std::string("collect.settings: ") + e.what());
     }
     check_writable(o.out);
-    const CollectSummary s = collect(cfg, o.out, o.resume);
+    CollectSummary s;
+    if (cfg.collect.policy == "heuristic") {
+      s = collect(cfg, o.out, o.resume);
+    } else {
+#ifdef HNS_WITH_TORCH
+      s = collect_with_policy(cfg, o.out, o.resume);
+#else
+      return fail("collect.policy: learned seekers need a build with LibTorch (HNS_WITH_TORCH=ON)");
+#endif
+    }
     write_atomically(o.out + ".config.yaml", to_yaml(cfg));
     std::cout << "collect: wrote " << s.written << " episodes (" << s.skipped << " kept from before), "
               << s.successes << " successful, to " << o.out << "\n";
@@ -157,7 +170,13 @@ int run_eval(const EvalOptions& o) {
     if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
     if (o.op && *o.op != "scripted") return fail("--operator '" + *o.op + "': eval supports only scripted");
     const Config cfg = resolve(o.common, flags);
-    const DeciderFactory guided = o.op ? scripted_operator_factory(cfg.guide) : DeciderFactory{};
+    if (o.op && o.oracle) return fail("give --operator or --oracle, not both");
+    DeciderFactory guided = o.op ? scripted_operator_factory(cfg.guide) : DeciderFactory{};
+    // The oracle drives every seeker through the learned-control path: heuristic team only.
+    if (o.oracle) {
+      if (cfg.eval.policy != "heuristic" || !cfg.eval.team.empty()) return fail("--oracle drives every seeker: leave out --policy/--team");
+      guided = oracle_factory(*o.oracle);
+    }
     try {
       parse_setting(cfg.eval.setting);
     } catch (const std::invalid_argument& e) {
@@ -166,7 +185,7 @@ int run_eval(const EvalOptions& o) {
     if (o.out) check_writable(*o.out);
     EvalResult result;
     if (cfg.eval.policy == "heuristic" && cfg.eval.team.empty()) {
-      result = evaluate(cfg, guided, cfg.eval.policy);
+      result = evaluate(cfg, guided, o.oracle ? "oracle " + *o.oracle : cfg.eval.policy);
     } else {
 #ifdef HNS_WITH_TORCH
       const TeamSpec team = parse_team(cfg.eval.policy, cfg.eval.team, parse_setting(cfg.eval.setting), cfg);
@@ -380,6 +399,23 @@ int run_gradcam(const GradcamOptions& o) {
 #else
   (void)o;
   return fail("hns analyze gradcam needs a build with LibTorch (HNS_WITH_TORCH=ON)");
+#endif
+}
+
+int run_analyze_targets(const AnalyzeTargetsOptions& o) {
+#ifdef HNS_WITH_TORCH
+  return guarded([&]() -> int {
+    const Config cfg = resolve(o.common, {});
+    const TargetReport r = analyze_targets(o.policy, o.data, cfg, o.all_episodes);
+    std::printf("targets: %ld samples of %d %s episodes\n", r.samples, r.episodes, o.all_episodes ? "" : "held-out");
+    std::printf("error_m=%.3f mse_per_coordinate=%.3f cos_true=%.3f within_90deg=%.3f cos_past=%.3f "
+                "label_cos_past=%.3f\n",
+                r.error_m, r.mse_per_coordinate, r.cos_true, r.within_90deg, r.cos_past, r.cos_true_past);
+    return 0;
+  });
+#else
+  (void)o;
+  return fail("hns analyze targets needs a build with LibTorch (HNS_WITH_TORCH=ON)");
 #endif
 }
 

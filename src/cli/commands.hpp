@@ -15,7 +15,7 @@ struct CommonOptions {
 
 struct CollectOptions {
   CommonOptions common;
-  std::optional<std::string> setting, settings;
+  std::optional<std::string> setting, settings, policy, label;
   std::optional<long> episodes, seed;
   std::string out;
   bool resume = false;
@@ -32,7 +32,7 @@ struct GuideOptions {
 
 struct EvalOptions {
   CommonOptions common;
-  std::optional<std::string> setting, policy, team, device, op;
+  std::optional<std::string> setting, policy, team, device, op, oracle;
   std::optional<long> threads;
   std::optional<long> seeds, episodes, first_seed;
   std::optional<std::string> out;
@@ -101,7 +101,14 @@ struct GradcamOptions {
   long episode = 0, seeker = 0, every = 25;
 };
 
+struct AnalyzeTargetsOptions {
+  CommonOptions common;
+  std::string policy, data;
+  bool all_episodes = false;
+};
+
 int run_gradcam(const GradcamOptions& o);
+int run_analyze_targets(const AnalyzeTargetsOptions& o);
 int run_collect(const CollectOptions& o);
 int run_guide(const GuideOptions& o);
 int run_train(const TrainOptions& o);

@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   c->add_option("--seed", collect.seed, "run seed");
   c->add_option("--out", collect.out, "output .h5")->required();
   c->add_flag("--resume", collect.resume, "complete an interrupted dataset");
+  c->add_option("--policy", collect.policy, "heuristic, or a run folder whose policy drives every seeker (aggregation)");
+  c->add_option("--label", collect.label, "none, or rollout: store the heuristic team's rollout from every state");
 
   EvalOptions eval;
   auto* e = app.add_subcommand("eval", "success rates over evaluation seeds");
@@ -47,6 +49,8 @@ int main(int argc, char** argv) {
   e->add_option("--out", eval.out, "output .json");
   e->add_option("--device", eval.device, "cpu or cuda (learned policies)");
   e->add_option("--operator", eval.op, "scripted: guided teams (the scripted operator intervenes)");
+  e->add_option("--oracle", eval.oracle,
+                "rollout:K: every seeker is sent where the heuristic team would be K decision steps later");
 
   GuideOptions guide;
   auto* gd = app.add_subcommand("guide", "record single-human guidance (D_human) in a real-time window");
@@ -138,6 +142,13 @@ int main(int argc, char** argv) {
   gc->add_option("--every", gradcam.every, "decision steps between overlays");
   gc->add_option("--out", gradcam.out, "output folder of PNGs")->required();
 
+  AnalyzeTargetsOptions targets;
+  auto* at = analyze->add_subcommand("targets", "predicted targets against the labels on held-out episodes");
+  add_common(at, targets.common);
+  at->add_option("--policy", targets.policy, "run folder or checkpoint")->required();
+  at->add_option("--data", targets.data, "hns dataset (its validation episodes, split as hns train does)")->required();
+  at->add_flag("--all-episodes", targets.all_episodes, "every episode, not only the held-out ones");
+
   CommonOptions config;
   auto* cf = app.add_subcommand("config", "print the resolved config as YAML");
   add_common(cf, config);
@@ -145,7 +156,8 @@ int main(int argc, char** argv) {
   for (auto [cmd, common] : std::initializer_list<std::pair<CLI::App*, CommonOptions*>>{
            {c, &collect.common}, {e, &eval.common}, {bs, &bench_sim.common}, {br, &bench_render.common},
            {rp, &replay.common}, {ex, &exp.common}, {cf, &config}, {tr, &train.common},
-           {bt, &bench_train.common}, {bi, &bench_infer.common}, {gd, &guide.common}, {gc, &gradcam.common}})
+           {bt, &bench_train.common}, {bi, &bench_infer.common}, {gd, &guide.common}, {gc, &gradcam.common},
+           {at, &targets.common}})
     add_overrides(cmd, *common);
 
   try {
@@ -168,6 +180,7 @@ int main(int argc, char** argv) {
   if (tr->parsed()) return run_train(train);
   if (gd->parsed()) return run_guide(guide);
   if (gc->parsed()) return run_gradcam(gradcam);
+  if (at->parsed()) return run_analyze_targets(targets);
   if (bt->parsed()) return run_bench_train(bench_train);
   if (bi->parsed()) return run_bench_infer(bench_infer);
   if (rp->parsed()) return run_replay(replay);

@@ -192,6 +192,12 @@ void DatasetWriter::write(const EpisodeRecord& r, const std::vector<uint8_t>* ob
   write_array(g, "hiders_alive", r.hiders_alive, {T + 1, H});
   write_array(g, "controller", r.controller, {T, S});
   write_array(g, "waypoint", r.waypoint, {T, S, 2});
+  if (r.has_rollout()) {
+    const hsize_t K = r.rollout_horizons.size();
+    write_array(g, "rollout", r.rollout, {T, S, K, 2});
+    std::vector<int64_t> horizons(r.rollout_horizons.begin(), r.rollout_horizons.end());
+    write_array(g, "rollout_horizons", horizons, {K});
+  }
   std::vector<double> obstacles;
   for (const Obstacle& o : r.obstacles)
     for (double v : {double(o.type), o.position.x(), o.position.y(), o.yaw}) obstacles.push_back(v);
@@ -280,6 +286,12 @@ EpisodeRecord DatasetReader::read(const std::string& name) const {
     r.hiders_alive = read_array<uint8_t>(g, "hiders_alive", (T + 1) * H);
     r.controller = read_array<uint8_t>(g, "controller", T * S);
     r.waypoint = read_array<float>(g, "waypoint", T * S * 2);
+    if (g.nameExists("rollout_horizons")) {
+      const H5::DataSet hs = g.openDataSet("rollout_horizons");
+      const auto K = static_cast<size_t>(hs.getSpace().getSimpleExtentNpoints());
+      for (int64_t h : read_array<int64_t>(g, "rollout_horizons", K)) r.rollout_horizons.push_back(static_cast<int>(h));
+      r.rollout = read_array<float>(g, "rollout", T * S * K * 2);
+    }
     H5::DataSet obs = g.openDataSet("obstacles");
     const auto count = static_cast<size_t>(obs.getSpace().getSimpleExtentNpoints()) / 4;
     const auto values = read_array<double>(g, "obstacles", count * 4);

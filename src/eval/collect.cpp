@@ -2,12 +2,23 @@
 
 #include "hns/data/dataset.hpp"
 #include "hns/eval/episode.hpp"
+#include "hns/eval/teachers.hpp"
 #include "hns/util/parallel.hpp"
 #include "hns/util/progress.hpp"
 
 namespace hns {
 
+EpisodeRecord collect_episode(const Config& cfg, const Setting& setting, uint64_t seed, int index) {
+  Episode episode(cfg.sim, setting, seed, index);
+  if (cfg.collect.label == "rollout") episode.label_rollouts(rollout_horizons(cfg.train));
+  const DeciderFactory perturb = perturber_factory(cfg.collect);
+  const std::unique_ptr<Decider> perturber = perturb ? perturb(episode) : nullptr;
+  return play(episode, perturber.get());
+}
+
 CollectSummary collect(const Config& cfg, const std::string& out, bool resume) {
+  if (cfg.collect.policy != "heuristic")
+    throw std::invalid_argument("collect.policy: learned seekers are collected by the learning module");
   const std::vector<Setting> settings = parse_settings(cfg.collect.settings);
   const std::string config_yaml = to_yaml(cfg);
   DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
@@ -27,7 +38,7 @@ CollectSummary collect(const Config& cfg, const std::string& out, bool resume) {
     const uint64_t run_seed = setting_run_seed(cfg.collect.seed, setting);
     parallel_ordered<EpisodeRecord>(
         todo, cfg.run.jobs,
-        [&](int i) { return run_heuristic_episode(cfg.sim, setting, episode_seed(SeedPurpose::Collect, run_seed, i), i); },
+        [&](int i) { return collect_episode(cfg, setting, episode_seed(SeedPurpose::Collect, run_seed, i), i); },
         [&](int, EpisodeRecord& record) {
           writer.write(record);
           ++summary.written;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "hns/policy/rollout.hpp"
+
 namespace hns {
 
 Episode::Episode(const SimConfig& cfg, Setting setting, uint64_t seed, int index)
@@ -28,9 +30,20 @@ void Episode::record_state() {
   }
 }
 
+void Episode::label_rollouts(std::vector<int> horizons) { record_.rollout_horizons = std::move(horizons); }
+
+// Rows [S, K, 2] of this step: seeker by seeker, horizon by horizon.
+void Episode::record_rollout() {
+  const auto at = heuristic_rollout(*world_, *team_, record_.rollout_horizons);
+  for (size_t s = 0; s < world_->seekers().size(); ++s)
+    for (const auto& horizon : at)
+      for (double v : {horizon[s].x(), horizon[s].y()}) record_.rollout.push_back(float(v));
+}
+
 void Episode::begin_decision_step() {
   if (state_recorded_) return;
   record_state();
+  if (record_.has_rollout()) record_rollout();
   state_recorded_ = true;
 }
 

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <thread>
 
 #include "checkpoint.hpp"
+#include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
 #include "hns/learn/train.hpp"
 #include "hns/render/seeker_maps.hpp"
@@ -206,38 +208,41 @@ DeciderFactory learned_teammates(const Config& cfg, const TeamSpec& team) {
   };
 }
 
-EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider,
-                         LearnedEvalStats* stats) {
-  set_torch_threads(cfg.train.threads);
-  EvalResult result;
-  result.setting = parse_setting(cfg.eval.setting);
-  result.policy = team.label;
-  result.team = team.team;
-  const int S = result.setting.seekers;
-  if (static_cast<int>(team.per_seeker.size()) != S) throw TrainError("team size does not match the setting");
-  // The distinct policies, each decided in one batch.
-  std::vector<std::shared_ptr<LearnedPolicy>> policies;
-  // Each seeker's policy group, found once: -1 for its own heuristic.
-  std::vector<int> group(S, -1);
-  for (int s = 0; s < S; ++s) {
-    const auto& p = team.per_seeker[s];
-    if (!p) continue;
-    auto it = std::find(policies.begin(), policies.end(), p);
-    if (it == policies.end()) it = policies.insert(policies.end(), p);
-    group[s] = static_cast<int>(it - policies.begin());
-  }
+namespace {
 
-  // Enough episodes in lockstep for batches the network runs efficiently: the episodes
-  // of every seed share one pool, so batches stay full until the last episodes.
+// Each seeker's policy group (-1: its own heuristic) and the distinct policies.
+struct PolicyGroups {
+  std::vector<std::shared_ptr<LearnedPolicy>> policies;
+  std::vector<int> group;
+};
+PolicyGroups group_policies(const TeamSpec& team) {
+  PolicyGroups g;
+  for (const auto& p : team.per_seeker) {
+    if (!p) {
+      g.group.push_back(-1);
+      continue;
+    }
+    auto it = std::find(g.policies.begin(), g.policies.end(), p);
+    if (it == g.policies.end()) it = g.policies.insert(g.policies.end(), p);
+    g.group.push_back(static_cast<int>(it - g.policies.begin()));
+  }
+  return g;
+}
+
+}  // namespace
+
+long play_team_episodes(const Config& cfg, const TeamSpec& team, const Setting& setting,
+                        const std::vector<EpisodeJob>& jobs, const DeciderFactory& make_decider,
+                        const std::vector<int>& rollout_horizons, const EpisodeDone& done) {
+  const int S = setting.seekers;
+  if (static_cast<int>(team.per_seeker.size()) != S) throw TrainError("team size does not match the setting");
+  const PolicyGroups groups = group_policies(team);
+  // Enough episodes in lockstep for batches the network runs efficiently: the
+  // jobs share one pool, so batches stay full until the last episodes.
   const int lanes = 128;
   const size_t stack_bytes = static_cast<size_t>(cfg.observation.frames) * 4 * cfg.observation.size * cfg.observation.size;
-  const int per_seed = cfg.eval.episodes;
-  const int total = per_seed * cfg.eval.seeds;
-  Progress progress("eval " + result.setting.name(), total);
-  const auto t0 = std::chrono::steady_clock::now();
+  const int total = static_cast<int>(jobs.size());
   long decisions = 0;
-  // Episode j is episode j % per_seed of seed first_seed + j / per_seed.
-  std::vector<EpisodeOutcome> outcomes(total);
   std::vector<Slot> slots(std::min(lanes, total));
   int next = 0;
   auto start = [&](Slot& slot) {
@@ -246,9 +251,8 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
       return;
     }
     slot.index = next++;
-    const int seed = cfg.eval.first_seed + slot.index / per_seed, episode = slot.index % per_seed;
-    slot.episode =
-        std::make_unique<Episode>(cfg.sim, result.setting, eval_episode_seed(seed, result.setting, episode), episode);
+    slot.episode = std::make_unique<Episode>(cfg.sim, setting, jobs[slot.index].seed, jobs[slot.index].index);
+    if (!rollout_horizons.empty()) slot.episode->label_rollouts(rollout_horizons);
     if (!slot.renderer) {
       slot.renderer = std::make_unique<SceneRenderer>(cfg.sim, cfg.observation.size);
       slot.maps = std::make_unique<SeekerMaps>(cfg.sim, cfg.observation, *slot.renderer);
@@ -263,7 +267,7 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
   for (;;) {
     bool any = false;
     // Observe: every active episode's maps, then one forward pass per policy.
-    std::vector<std::vector<std::pair<Slot*, int>>> requests(policies.size());
+    std::vector<std::vector<std::pair<Slot*, int>>> requests(groups.policies.size());
     for (auto& slot : slots) {
       if (slot.index < 0) continue;
       any = true;
@@ -271,11 +275,11 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
       slot.maps->update(state_of(slot.episode->world()));
       for (int s = 0; s < S; ++s) {
         slot.histories[s].push(slot.maps->observation(s));
-        if (group[s] >= 0) requests[group[s]].emplace_back(&slot, s);
+        if (groups.group[s] >= 0) requests[groups.group[s]].emplace_back(&slot, s);
       }
     }
     if (!any) break;
-    for (size_t g = 0; g < policies.size(); ++g) {
+    for (size_t g = 0; g < groups.policies.size(); ++g) {
       if (requests[g].empty()) continue;
       batch.resize(requests[g].size() * stack_bytes);
       std::vector<Vec2> positions;
@@ -284,7 +288,7 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
         slot->histories[s].stack(batch.data() + i * stack_bytes);
         positions.push_back(slot->episode->world().seekers()[s].pose.position);
       }
-      const auto targets = policies[g]->predict(batch.data(), positions);
+      const auto targets = groups.policies[g]->predict(batch.data(), positions);
       for (size_t i = 0; i < requests[g].size(); ++i) {
         Slot& slot = *requests[g][i].first;
         slot.episode->team().command(slot.episode->world(), requests[g][i].second, targets[i], ControllerKind::Learned);
@@ -297,11 +301,34 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
       if (slot.decider) slot.decider->decide(*slot.episode);
       slot.episode->run_decision_step();
       if (!slot.episode->done()) continue;
-      outcomes[slot.index] = outcome_of(slot.episode->finish());
-      progress.tick();
+      EpisodeRecord record = slot.episode->finish();
+      done(slot.index, record);
       start(slot);
     }
   }
+  return decisions;
+}
+
+EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider,
+                         LearnedEvalStats* stats) {
+  set_torch_threads(cfg.train.threads);
+  EvalResult result;
+  result.setting = parse_setting(cfg.eval.setting);
+  result.policy = team.label;
+  result.team = team.team;
+  // Job j is episode j % per_seed of seed first_seed + j / per_seed.
+  const int per_seed = cfg.eval.episodes;
+  std::vector<EpisodeJob> jobs;
+  for (int k = 0; k < cfg.eval.seeds; ++k)
+    for (int i = 0; i < per_seed; ++i) jobs.push_back({eval_episode_seed(cfg.eval.first_seed + k, result.setting, i), i});
+  Progress progress("eval " + result.setting.name(), static_cast<long>(jobs.size()));
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<EpisodeOutcome> outcomes(jobs.size());
+  const long decisions = play_team_episodes(cfg, team, result.setting, jobs, make_decider, {},
+                                            [&](int j, EpisodeRecord& record) {
+                                              outcomes[j] = outcome_of(record);
+                                              progress.tick();
+                                            });
   for (int k = 0; k < cfg.eval.seeds; ++k) {
     const std::vector<EpisodeOutcome> seed_outcomes(outcomes.begin() + k * per_seed, outcomes.begin() + (k + 1) * per_seed);
     result.seeds.push_back(summarise_seed(cfg.eval.first_seed + k, seed_outcomes));
@@ -313,6 +340,49 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   return result;
+}
+
+CollectSummary collect_with_policy(const Config& cfg, const std::string& out, bool resume) {
+  set_torch_threads(cfg.train.threads);
+  const auto policy = LearnedPolicy::load(cfg.collect.policy, cfg);
+  const std::vector<Setting> settings = parse_settings(cfg.collect.settings);
+  const std::string config_yaml = to_yaml(cfg);
+  DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
+  // Learned seekers' states are only worth keeping with labels of what to do there.
+  const std::vector<int> horizons = cfg.collect.label == "rollout" ? rollout_horizons(cfg.train) : std::vector<int>{};
+  CollectSummary summary;
+  Progress progress("collect " + cfg.collect.policy, static_cast<long>(settings.size()) * cfg.collect.episodes);
+  for (const Setting& setting : settings) {
+    const uint64_t run_seed = setting_run_seed(cfg.collect.seed, setting);
+    std::vector<EpisodeJob> jobs;
+    for (int i = 0; i < cfg.collect.episodes; ++i) {
+      if (!writer.has(episode_name(setting, i))) {
+        jobs.push_back({episode_seed(SeedPurpose::Collect, run_seed, i), i});
+        continue;
+      }
+      ++summary.skipped;
+      progress.tick();
+    }
+    TeamSpec team{policy->method(), "single", std::vector<std::shared_ptr<LearnedPolicy>>(setting.seekers, policy)};
+    // Finished episodes are written in job order, whatever order they end in, so
+    // the file is the same bytes for the same config.
+    std::map<int, EpisodeRecord> finished;
+    int next_write = 0;
+    play_team_episodes(cfg, team, setting, jobs, {}, horizons, [&](int j, EpisodeRecord& record) {
+      finished.emplace(j, std::move(record));
+      for (auto it = finished.find(next_write); it != finished.end(); it = finished.find(next_write)) {
+        writer.write(it->second);
+        ++summary.written;
+        summary.successes += it->second.success ? 1 : 0;
+        finished.erase(it);
+        ++next_write;
+        progress.tick();
+      }
+    });
+  }
+  progress.finish();
+  writer.close();
+  return summary;
 }
 
 }  // namespace hns

@@ -11,23 +11,44 @@
 
 namespace hns {
 
+namespace {
+
+// Which stored rollout horizon is `horizon` decision steps; throws if none is.
+int rollout_index(const EpisodeRecord& r, int horizon) {
+  for (size_t k = 0; k < r.rollout_horizons.size(); ++k)
+    if (r.rollout_horizons[k] == horizon) return static_cast<int>(k);
+  throw std::invalid_argument("episode " + r.setting.name() + " #" + std::to_string(r.index) +
+                              ": its rollout labels have no horizon " + std::to_string(horizon) +
+                              " (train.horizon_il / horizon_long differ from the collect's)");
+}
+
+}  // namespace
+
 SampleTargets make_targets(const EpisodeRecord& r, int t, int s, const TrainConfig& cfg) {
   SampleTargets out{};
-  const int t_il = std::min(t + cfg.horizon_il, r.num_steps), t_long = std::min(t + cfg.horizon_long, r.num_steps);
-  const Vec2 il = r.seeker_pose(t_il, s).position, own = r.seeker_pose(t_long, s).position;
+  // Where seeker j is `horizon` steps after t: the heuristic team's rollout when the
+  // episode is labelled with one, else where it actually went.
+  const bool rollout = r.has_rollout();
+  const int k_il = rollout ? rollout_index(r, cfg.horizon_il) : 0, k_long = rollout ? rollout_index(r, cfg.horizon_long) : 0;
+  const auto future = [&](int j, int horizon, int k) {
+    return rollout ? r.rollout_at(t, j, k) : r.seeker_pose(std::min(t + horizon, r.num_steps), j).position;
+  };
+  const Vec2 il = future(s, cfg.horizon_il, k_il), own = future(s, cfg.horizon_long, k_long);
   out.own_il[0] = float(il.x()), out.own_il[1] = float(il.y());
   out.own_long[0] = float(own.x()), out.own_long[1] = float(own.y());
   // The team at t + horizon_long, nearest to this seeker first (itself, at distance 0).
+  std::vector<Vec2> team(r.seekers());
+  for (int j = 0; j < r.seekers(); ++j) team[j] = future(j, cfg.horizon_long, k_long);
   std::vector<int> order(r.seekers());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     if (a == s || b == s) return a == s && b != s;
-    return (r.seeker_pose(t_long, a).position - own).squaredNorm() < (r.seeker_pose(t_long, b).position - own).squaredNorm();
+    return (team[a] - own).squaredNorm() < (team[b] - own).squaredNorm();
   });
   const float pad = float(cfg.pad_sentinel);
   for (int k = 0; k < 4; ++k) {
     const bool present = k < static_cast<int>(order.size()) && k < cfg.max_seekers;
-    const Vec2 p = present ? r.seeker_pose(t_long, order[k]).position : Vec2(pad, pad);
+    const Vec2 p = present ? team[order[k]] : Vec2(pad, pad);
     out.team[2 * k] = present ? float(p.x()) : pad;
     out.team[2 * k + 1] = present ? float(p.y()) : pad;
     out.present[k] = present ? 1 : 0;
@@ -52,21 +73,34 @@ bool in_subset(uint64_t episode_seed, int t, int s, double fraction, int seed) {
 
 namespace {
 
+// Whether a perturbation drove any seeker during [t, t + horizon): such futures
+// are not the heuristic's choice, so they are no labels (their recoveries are kept).
+bool perturbed_window(const EpisodeRecord& r, int t, int horizon) {
+  for (int u = t; u < std::min(t + horizon, r.num_steps); ++u)
+    for (int s = 0; s < r.seekers(); ++s)
+      if (r.controller_at(u, s) == static_cast<uint8_t>(3)) return true;
+  return false;
+}
+
 // Replays one episode and appends the kept samples' stacks and targets.
 void add_episode(const EpisodeRecord& r, int episode_index, const Config& cfg, double subset, SeekerMaps& maps,
                  std::vector<FrameHistory>& histories, SampleSet& out) {
-  const int last_t = r.num_steps - cfg.train.horizon_il;  // need at least t + 1 recorded
+  // Rollout labels exist for every step; recorded futures need t + horizon_il recorded.
+  const int last_t = r.has_rollout() ? r.num_steps - 1 : r.num_steps - cfg.train.horizon_il;
   for (auto& h : histories) h.clear();
   replay_maps(r, maps, [&](int t, SeekerMaps& m) {
+    const bool perturbed = !r.has_rollout() && perturbed_window(r, t, cfg.train.horizon_long);
     for (int s = 0; s < r.seekers(); ++s) {
       histories[s].push(m.observation(s));
-      if (t > last_t || !in_subset(r.seed, t, s, subset, cfg.train.seed)) continue;
+      if (t > last_t || perturbed || !in_subset(r.seed, t, s, subset, cfg.train.seed)) continue;
       const size_t offset = out.stacks.size();
       out.stacks.resize(offset + out.stack_bytes);
       histories[s].stack(out.stacks.data() + offset);
       out.targets.push_back(make_targets(r, t, s, cfg.train));
       out.human.push_back(r.controller_at(t, s) == 1 ? 1 : 0);
       out.episode.push_back(episode_index);
+      const Vec2 now = r.seeker_pose(t, s).position, past = r.seeker_pose(std::max(0, t - cfg.train.horizon_long), s).position;
+      out.motion.push_back({float(now.x()), float(now.y()), float(past.x()), float(past.y())});
     }
   });
 }
@@ -115,17 +149,18 @@ SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg,
   return set;
 }
 
-Split split_samples(size_t n, double val_fraction, int seed) {
-  std::vector<size_t> order(n);
+Split split_by_episode(const std::vector<int>& episode, double val_fraction, int seed) {
+  // A seeded shuffle of the episodes; the first val_fraction of them validate.
+  const int episodes = episode.empty() ? 0 : *std::max_element(episode.begin(), episode.end()) + 1;
+  std::vector<int> order(episodes);
   std::iota(order.begin(), order.end(), 0);
   Rng rng(derive_seed(static_cast<uint64_t>(seed), 0x5117));
   shuffle(order, rng);
-  const size_t n_val = static_cast<size_t>(n * val_fraction + 0.5);
+  const int n_val = std::min(episodes, static_cast<int>(episodes * val_fraction + 0.5));
+  std::vector<uint8_t> is_val(episodes, 0);
+  for (int k = 0; k < n_val; ++k) is_val[order[k]] = 1;
   Split split;
-  split.val.assign(order.begin(), order.begin() + std::min(n_val, n));
-  split.train.assign(order.begin() + std::min(n_val, n), order.end());
-  std::sort(split.train.begin(), split.train.end());
-  std::sort(split.val.begin(), split.val.end());
+  for (size_t i = 0; i < episode.size(); ++i) (is_val[episode[i]] ? split.val : split.train).push_back(i);
   return split;
 }
 

@@ -1,6 +1,7 @@
 #include "hns/learn/train.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -149,6 +150,46 @@ double mean_loss(Forward& f, const std::vector<size_t>& pool, Target t, int batc
   return sum / std::max(1.0, count);
 }
 
+// Train mode for what this stage trains only: frozen networks (PE-N's teammate
+// network A, every encoder of a head-only stage) keep their BatchNorm statistics.
+void set_training(PolicyNet& net, Mode mode) {
+  net->eval();
+  if (mode == Mode::Full) net->encoder->train();
+  if (net->head)
+    net->head->train();
+  else
+    net->pen_head->train();
+}
+
+// BatchNorm statistics as an exact average over bn_recalibrate training batches of
+// the weights as they are now: the running averages (momentum 0.1) lag behind the
+// weights, which made validation, best-checkpoint choice and acting disagree with
+// training. Only the encoder a stage trains is re-estimated.
+void recalibrate_batchnorm(PolicyNet& net, Forward& forward, const std::vector<size_t>& pool, int batches, int batch,
+                           uint64_t seed) {
+  if (batches <= 0 || pool.empty()) return;
+  std::vector<torch::nn::BatchNorm2dImpl*> norms;
+  for (auto& m : net->encoder->modules(false))
+    if (auto* bn = m->as<torch::nn::BatchNorm2d>()) norms.push_back(bn);
+  for (auto* bn : norms) {
+    bn->reset_running_stats();
+    bn->options.momentum(c10::nullopt);  // cumulative average over the batches below
+  }
+  {
+    torch::NoGradGuard no_grad;
+    net->eval();
+    net->encoder->train();
+    const auto order = epoch_batches(pool, batch, seed);
+    for (size_t k = 0; k < order.size() && static_cast<int>(k) < batches; ++k) forward(order[k]);
+  }
+  for (auto* bn : norms) bn->options.momentum(0.1);
+  net->eval();
+}
+
+void set_learning_rate(torch::optim::Adam& optimizer, double lr) {
+  for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+}
+
 // Builds a stage's network from the stages before it.
 PolicyNet initial_net(Context& c, const StageDef& s) {
   torch::manual_seed(static_cast<uint64_t>(c.cfg.train.seed) + std::hash<std::string>{}(s.name) % 1000);
@@ -223,7 +264,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   // Pools: train/val; fine-tuning balances human- and heuristic-controlled samples.
   std::vector<size_t> train_a, train_b, val_a, val_b, train_pool;
   if (finetune) {
-    const Split split = split_samples(set.size_n(), c.cfg.train.val_fraction, c.cfg.train.seed);
+    const Split split = split_by_episode(set.episode, c.cfg.train.val_fraction, c.cfg.train.seed);
     train_pool = split.train;
     for (size_t i : split.train) (set.human[i] ? train_a : train_b).push_back(i);
     for (size_t i : split.val) (set.human[i] ? val_a : val_b).push_back(i);
@@ -258,8 +299,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   Progress progress("train " + s.name, static_cast<long>(epochs - start_epoch), "epochs");
   for (int epoch = start_epoch; epoch < epochs; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
-    net->train();
-    if (s.mode != Mode::Full) net->eval();  // frozen encoders keep their statistics
+    set_training(net, s.mode);
     double loss_sum = 0;
     long seen = 0;
     std::vector<std::vector<size_t>> batches, other;
@@ -271,7 +311,9 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
     } else {
       batches = epoch_batches(train_a, batch, derive_seed(stage_seed, epoch));
     }
+    const long steps = static_cast<long>(batches.size());
     for (size_t k = 0; k < batches.size(); ++k) {
+      set_learning_rate(optimizer, scheduled_lr(c.cfg.train, epoch * steps + static_cast<long>(k), epochs * steps));
       torch::Tensor loss = mean_squared_error(forward(batches[k]), set, batches[k], s.target, mask);
       if (finetune) {
         const auto& b = other[k];
@@ -280,9 +322,15 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
       optimizer.zero_grad();
       loss.backward();
       optimizer.step();
-      loss_sum += loss.item<double>() * batches[k].size();
+      const double value = loss.item<double>();
+      if (!std::isfinite(value))
+        throw TrainError("stage " + s.name + " epoch " + std::to_string(epoch) + ": the loss is not finite (" +
+                         std::to_string(value) + ")");
+      loss_sum += value * batches[k].size();
       seen += static_cast<long>(batches[k].size() * (finetune ? 2 : 1));
     }
+    if (s.mode == Mode::Full)
+      recalibrate_batchnorm(net, forward, train_a, c.cfg.train.bn_recalibrate, batch, derive_seed(stage_seed, 0xB4 + epoch));
     const double train_loss = loss_sum / std::max<size_t>(1, train_a.size());
     double val = finetune ? 0.5 * mean_loss(forward, val_a, s.target, batch, mask) +
                                 0.5 * mean_loss(forward, val_b, s.target, batch, mask)
@@ -313,6 +361,11 @@ void write_text(const std::string& path, const std::string& text) {
 }
 
 }  // namespace
+
+double scheduled_lr(const TrainConfig& t, long step, long total) {
+  if (t.lr_schedule != "cosine" || total <= 0) return t.lr;
+  return 0.5 * t.lr * (1.0 + std::cos(M_PI * static_cast<double>(step) / static_cast<double>(total)));
+}
 
 std::vector<std::string> method_stages(const std::string& method, bool with_human) {
   std::vector<std::string> stages;
@@ -359,7 +412,7 @@ std::string train(const TrainRequest& r) {
                                                  !finished_elsewhere(r, s);
   if (needs_heuristic) {
     c.heuristic = load_samples(r.heuristic, cfg, {cfg.train.subset, false});
-    c.heuristic_split = split_samples(c.heuristic.size_n(), cfg.train.val_fraction, cfg.train.seed);
+    c.heuristic_split = split_by_episode(c.heuristic.episode, cfg.train.val_fraction, cfg.train.seed);
     c.run.log("D_heuristic: " + std::to_string(c.heuristic.size_n()) + " samples (" +
               std::to_string(c.heuristic_split.train.size()) + " train, " + std::to_string(c.heuristic_split.val.size()) +
               " val)");

@@ -16,7 +16,9 @@ void TeamController::headings(const World& world, std::vector<double>& seekers, 
   for (size_t i = 0; i < seekers_.size(); ++i) {
     SeekerSlot& slot = slots_[i];
     const Vec2& p = world.seekers()[i].pose.position;
-    if (slot.waypoint && navigator_arrived(p, *slot.waypoint, nav)) release(static_cast<int>(i));
+    // Humans and perturbations hand back on arrival; a learned seeker keeps its target.
+    if (slot.waypoint && slot.kind != ControllerKind::Learned && navigator_arrived(p, *slot.waypoint, nav))
+      release(static_cast<int>(i));
     if (!slot.waypoint) {
       seekers[i] = seekers_[i].heading(world);
       continue;
@@ -35,5 +37,9 @@ void TeamController::command(const World& world, int seeker, const Vec2& target,
 }
 
 void TeamController::release(int seeker) { slots_[seeker] = SeekerSlot{}; }
+
+void TeamController::release_all() {
+  for (auto& slot : slots_) slot = SeekerSlot{};
+}
 
 }  // namespace hns

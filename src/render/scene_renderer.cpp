@@ -91,6 +91,33 @@ void SceneRenderer::draw_static() {
     else
       draw_disc(s.centre, s.radius, 64);
   }
+  draw_thin_geometry();
+}
+
+// On small maps a bar or the boundary wall can be thinner than the pixel grid and
+// cover no pixel centre at all (at 32 x 32 a pixel is 1.59 m, the walls 0.5 m): such
+// geometry is drawn again as its centre line, which GL's line rule always paints,
+// so no wall or obstacle vanishes. Bars at least half a pixel thick, and walls that
+// cover the outermost pixel centres (156 x 156), are drawn as they are.
+void SceneRenderer::draw_thin_geometry() {
+  const double px = map_.pixel();
+  colour(kObstacleColour);
+  glBegin(GL_LINES);
+  for (const Shape& s : scene_.shapes) {
+    if (s.kind != Shape::Kind::Box || 2 * std::min(s.half.x(), s.half.y()) >= px / 2) continue;
+    const bool along_x = s.half.x() >= s.half.y();
+    const Vec2 u = unit(s.angle + (along_x ? 0.0 : kPi / 2)) * std::max(s.half.x(), s.half.y());
+    for (const Vec2& p : {Vec2(s.centre - u), Vec2(s.centre + u)}) glVertex2d(p.x(), p.y());
+  }
+  glEnd();
+  const double h = sim_.arena.half_size;
+  if (map_.extent - px / 2 >= h) return;
+  // The outermost pixel centres lie on the floor: the walls' centre lines.
+  const double c = h + sim_.arena.wall_thickness / 2;
+  colour(kWallColour);
+  glBegin(GL_LINE_LOOP);
+  for (const Vec2& p : {Vec2(-c, -c), Vec2(c, -c), Vec2(c, c), Vec2(-c, c)}) glVertex2d(p.x(), p.y());
+  glEnd();
 }
 
 template <class Paint>

@@ -58,6 +58,23 @@ World::World(const SimConfig& cfg, MapLayout map, const std::vector<Pose>& seeke
 
 World::~World() = default;
 
+std::unique_ptr<World> World::clone() const {
+  std::unique_ptr<World> copy(new World());
+  copy->cfg_ = cfg_;
+  copy->map_ = map_;
+  copy->seed_ = seed_;
+  copy->seekers_ = seekers_;
+  copy->hiders_ = hiders_;
+  copy->build_bodies();
+  copy->steps_ = steps_;
+  copy->seeker_contacts_ = seeker_contacts_;
+  copy->hider_contacts_ = hider_contacts_;
+  // Caught hiders leave the physics, as capture() does.
+  for (size_t h = 0; h < hiders_.size(); ++h)
+    if (!hiders_[h].alive) copy->hider_bodies_[h]->SetEnabled(false);
+  return copy;
+}
+
 void World::build_bodies() {
   dt_ = 1.0 / cfg_.time.physics_hz;
   max_steps_ = static_cast<int>(std::llround(cfg_.time.episode_seconds * cfg_.time.physics_hz));

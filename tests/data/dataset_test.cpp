@@ -83,6 +83,28 @@ TEST(Dataset, RoundTripKeepsEveryField) {
   EXPECT_EQ(back.last_capture_s, r.last_capture_s);
 }
 
+TEST(Dataset, RolloutLabelsRoundTripAndPlainEpisodesHaveNone) {
+  const SimConfig sim;
+  Episode episode(sim, {2, 2}, 99, 3);
+  episode.label_rollouts({1, 5});
+  for (int k = 0; k < 30; ++k) episode.step();
+  const EpisodeRecord r = episode.finish();
+  const std::string path = temp_path("rollout.h5");
+  {
+    auto writer = DatasetWriter::create(path, "config: 1\n");
+    writer.write(r);
+    writer.write(run_heuristic_episode(sim, {2, 2}, 100, 4));
+  }
+  DatasetReader reader(path);
+  const EpisodeRecord back = reader.read(0), plain = reader.read(1);
+  expect_same_record(r, back);
+  EXPECT_EQ(back.rollout_horizons, (std::vector<int>{1, 5}));
+  EXPECT_EQ(back.rollout, r.rollout);
+  EXPECT_EQ(back.rollout.size(), 30u * 2 * 2 * 2);
+  EXPECT_FALSE(plain.has_rollout());
+  EXPECT_TRUE(plain.rollout.empty());
+}
+
 TEST(Dataset, SameSeedGivesByteIdenticalFiles) {
   const Config cfg = small_config(3);
   const std::string a = temp_path("a.h5"), b = temp_path("b.h5");

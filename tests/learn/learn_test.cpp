@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cstring>
 #include <numeric>
 #include <set>
 
@@ -91,6 +92,53 @@ TEST(Targets, RelativeTargetsAreOffsetsFromNowAndKeepThePadding) {
   for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(t.mates[k], t.team[k + 2]);
 }
 
+TEST(Targets, RolloutLabelsReplaceTheRecordedFuture) {
+  EpisodeRecord r = hand_made_episode(20);
+  r.rollout_horizons = {1, 5};
+  // Rollout position k of seeker s at step t: (100 + t, s * 10 + k).
+  for (int t = 0; t < 20; ++t)
+    for (int s = 0; s < 3; ++s)
+      for (int k = 0; k < 2; ++k)
+        for (float v : {float(100 + t), float(s * 10 + k)}) r.rollout.push_back(v);
+  const TrainConfig cfg;
+  const SampleTargets t = make_targets(r, 3, 1, cfg);
+  EXPECT_FLOAT_EQ(t.own_il[0], 103);
+  EXPECT_FLOAT_EQ(t.own_il[1], 10);
+  EXPECT_FLOAT_EQ(t.own_long[1], 11);
+  EXPECT_FLOAT_EQ(t.team[1], 11);  // itself first
+  EXPECT_FLOAT_EQ(t.team[3], 1);   // seeker 0 (10 m) before seeker 2 (10 m): stable order
+  EXPECT_FLOAT_EQ(t.team[5], 21);
+  // The last step has a label too (the rollout covers it).
+  EXPECT_FLOAT_EQ(make_targets(r, 19, 0, cfg).own_long[0], 119);
+  TrainConfig other;
+  other.horizon_long = 4;
+  EXPECT_THROW(make_targets(r, 3, 1, other), std::invalid_argument);
+}
+
+TEST(Samples, PerturbedFuturesAreLeftOutAndTheirRecoveriesKept) {
+  Config cfg;
+  cfg.observation.size = 32;
+  EpisodeRecord r = hand_made_episode(30);
+  r.obstacles = {};
+  for (int t = 10; t < 13; ++t) r.controller[t * 3 + 2] = 3;  // seeker 2 perturbed at steps 10-12
+  const SampleSet set = samples_from_records({r}, cfg, 1.0);
+  // Steps t whose window [t, t + 5) meets 10..12 (t = 6..12) are gone, for every seeker.
+  EXPECT_EQ(set.size_n(), static_cast<size_t>((30 - 7) * 3));
+  // With rollout labels the same steps are all kept.
+  r.rollout_horizons = {1, 5};
+  r.rollout.assign(30 * 3 * 2 * 2, 0.f);
+  EXPECT_EQ(samples_from_records({r}, cfg, 1.0).size_n(), static_cast<size_t>(30 * 3));
+}
+
+TEST(Training, CosineScheduleFallsFromTheRateToZero) {
+  TrainConfig t;
+  EXPECT_DOUBLE_EQ(scheduled_lr(t, 50, 100), t.lr);
+  t.lr_schedule = "cosine";
+  EXPECT_DOUBLE_EQ(scheduled_lr(t, 0, 100), t.lr);
+  EXPECT_NEAR(scheduled_lr(t, 50, 100), t.lr / 2, 1e-12);
+  EXPECT_NEAR(scheduled_lr(t, 100, 100), 0.0, 1e-12);
+}
+
 TEST(Loss, MaskingLeavesPaddedTeamPairsOut) {
   // Seeker 1 of a 3-seeker episode: team pairs 0-2 are real, pair 3 is padding.
   SampleSet set;
@@ -123,14 +171,24 @@ TEST(Samples, SubsetIsSeededAndAboutTheFraction) {
   EXPECT_GT(differ, 50);
 }
 
-TEST(Samples, SplitIsDisjointNinetyTen) {
-  const Split s = split_samples(1000, 0.1, 42);
+TEST(Samples, SplitHoldsOutWholeEpisodesNinetyTen) {
+  // 100 episodes of 10 samples each.
+  std::vector<int> episode;
+  for (int e = 0; e < 100; ++e)
+    for (int k = 0; k < 10; ++k) episode.push_back(e);
+  const Split s = split_by_episode(episode, 0.1, 42);
   EXPECT_EQ(s.val.size(), 100u);
   EXPECT_EQ(s.train.size(), 900u);
   std::set<size_t> all(s.train.begin(), s.train.end());
   for (size_t v : s.val) EXPECT_TRUE(all.insert(v).second);
-  EXPECT_EQ(split_samples(1000, 0.1, 42).val, s.val);
-  EXPECT_NE(split_samples(1000, 0.1, 43).val, s.val);
+  // No episode has samples on both sides.
+  std::set<int> train_episodes, val_episodes;
+  for (size_t i : s.train) train_episodes.insert(episode[i]);
+  for (size_t i : s.val) val_episodes.insert(episode[i]);
+  EXPECT_EQ(val_episodes.size(), 10u);
+  for (int e : val_episodes) EXPECT_EQ(train_episodes.count(e), 0u);
+  EXPECT_EQ(split_by_episode(episode, 0.1, 42).val, s.val);
+  EXPECT_NE(split_by_episode(episode, 0.1, 43).val, s.val);
 }
 
 TEST(Samples, FineTuningBatchesAreHalfHumanHalfHeuristic) {
@@ -306,6 +364,59 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   same.out = scratch("run_ft_same");
   train(same);
   EXPECT_EQ(done_note(same.out, "ft"), "from");
+}
+
+// Eval-mode output of a checkpoint against the same network with batch statistics.
+double batchnorm_gap(const std::string& checkpoint, const SampleSet& set) {
+  PolicyNet net = load_checkpoint(checkpoint);
+  std::vector<size_t> idx(std::min<size_t>(set.size_n(), 64));
+  std::iota(idx.begin(), idx.end(), 0);
+  std::vector<uint8_t> buffer(idx.size() * set.stack_bytes);
+  for (size_t i = 0; i < idx.size(); ++i) std::memcpy(&buffer[i * set.stack_bytes], set.stack(idx[i]), set.stack_bytes);
+  const torch::Tensor x = to_input(buffer.data(), static_cast<int64_t>(idx.size()), 20, 32, torch::kCPU);
+  torch::NoGradGuard no_grad;
+  net->eval();
+  const torch::Tensor acting = net->forward(x);
+  net->train();
+  const torch::Tensor batch_stats = net->forward(x);
+  return (acting - batch_stats).abs().mean().item<double>() / (batch_stats.abs().mean().item<double>() + 1e-9);
+}
+
+TEST(Training, BatchNormStatisticsMatchTheTrainedWeights) {
+  Config cfg;
+  cfg.sim.time.episode_seconds = 12;
+  cfg.observation.size = 32;
+  cfg.collect.settings = "3v3";
+  cfg.collect.episodes = 2;
+  cfg.train.epochs = 1;
+  cfg.train.batch = 64;
+  cfg.train.subset = 0.5;
+  cfg.train.val_fraction = 0;
+  const std::string data = scratch("bn_h.h5");
+  collect(cfg, data, false);
+  const SampleSet set = samples_from_records({DatasetReader(data).read(0)}, cfg, 0.5);
+  // One run re-estimates the statistics over every training batch, one keeps the
+  // running averages; the weights are the same (statistics do not train).
+  TrainRequest req;
+  req.cfg = cfg;
+  req.cfg.train.method = "pe-n";
+  req.heuristic = {data};
+  req.cfg.train.bn_recalibrate = 1000;
+  req.out = scratch("run_bn_on");
+  train(req);
+  TrainRequest off = req;
+  off.cfg.train.bn_recalibrate = 0;
+  off.out = scratch("run_bn_off");
+  train(off);
+  const double with = batchnorm_gap(req.out + "/stages/mates/best.pt", set);
+  const double without = batchnorm_gap(off.out + "/stages/mates/best.pt", set);
+  EXPECT_LT(with, 0.1);
+  EXPECT_LT(with, 0.25 * without) << "re-estimated " << with << ", running averages " << without;
+  // PE-N's network A is frozen in its second stage: its statistics do not move.
+  PolicyNet mates = load_checkpoint(req.out + "/stages/mates/best.pt");
+  PolicyNet pen = load_checkpoint(req.out + "/stages/pe-n/best.pt");
+  auto a = mates->encoder->named_buffers(), b = pen->mates_encoder->named_buffers();
+  for (const auto& p : a) EXPECT_TRUE(torch::equal(p.value(), b[p.key()])) << p.key();
 }
 
 }  // namespace

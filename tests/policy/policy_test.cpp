@@ -32,7 +32,7 @@ TEST(Navigator, PushesCloseTargetsOutTo1_5m) {
 TEST(Navigator, ArrivesWithin0_76mThenOwnPolicyResumes) {
   SimConfig cfg;
   Episode episode(cfg, make_layout({}, cfg), {{{0, 0}, 0.0}}, {{{-20, -20}, 0.0}});
-  episode.team().command(episode.world(), 0, {10, 5}, ControllerKind::Learned);
+  episode.team().command(episode.world(), 0, {10, 5}, ControllerKind::Human);
   int steps = 0;
   while (episode.team().slots()[0].waypoint && steps < 200) {
     episode.step();

@@ -151,6 +151,35 @@ TEST(Render, OnASmallMapEveryDiscPaintsAtLeastThePixelItStandsIn) {
   EXPECT_TRUE(same(pixel_at(live, 4, pm, corner), kHiderColour));
 }
 
+TEST(Render, OnASmallMapEveryWallAndObstaclePaintsPixels) {
+  // At 32 px a pixel is 51 / 32 = 1.59 m: the 0.5 m boundary walls and the 0.26 m
+  // cross bars cover no pixel centre, and are drawn as their centre lines.
+  Scene s;
+  s.obs.size = 32;
+  s.obs.view_half = 100;  // reveal everything
+  Drawn d(s);
+  const auto& live = d.renderer.draw_live(s.state);
+  const int n = 32;
+  auto colour_at = [&](int row, int col) {
+    const uint8_t* q = &live[(static_cast<size_t>(row) * n + col) * 4];
+    return Rgb{q[0], q[1], q[2]};
+  };
+  // Every border pixel is wall.
+  for (int k = 0; k < n; ++k)
+    for (auto [row, col] : {std::pair{0, k}, std::pair{n - 1, k}, std::pair{k, 0}, std::pair{k, n - 1}})
+      EXPECT_TRUE(same(colour_at(row, col), kWallColour)) << row << "," << col;
+  // Each obstacle paints obstacle pixels within 3 m of its centre.
+  const PixelMap& pm = d.renderer.pixels();
+  for (const Obstacle& o : s.obstacles) {
+    int grey = 0;
+    for (int row = 0; row < n; ++row)
+      for (int col = 0; col < n; ++col)
+        if ((Vec2(pm.column_x(col), pm.row_y(row)) - o.position).norm() < 3.0)
+          grey += same(colour_at(row, col), kObstacleColour);
+    EXPECT_GE(grey, 1) << "obstacle type " << int(o.type) << " at " << o.position.transpose();
+  }
+}
+
 TEST(Render, LineOfSightHidesWhatIsBehindAnObstacle) {
   Scene s;
   s.obstacles = {{ObstacleType::Wall, {-14, -18}, kPi / 2}};  // a wall across x = -14

@@ -223,11 +223,35 @@ struct CollectConfig {
   std::string settings = "all";  // "all" = the spec's 10 settings, or "2v1,3v3"
   int episodes = 800;            // per setting
   int seed = 0;
+  // Beyond the paper (off by default): random heading perturbations, so that the
+  // data shows recoveries from states the heuristic itself never reaches.
+  double perturb_prob = 0.0;       // per seeker and decision step, chance to start one
+  int perturb_steps = 5;           // decision steps a perturbation lasts
+  double perturb_angle_min = 45.0; // deg, |offset| from the current heading
+  double perturb_angle_max = 180.0;
+  // none: the recorded poses are the labels (paper); rollout: every decision step
+  // also stores where the heuristic team would put each seeker (dataset aggregation).
+  std::string label = "none";
+  std::string policy = "heuristic";  // who drives the seekers: heuristic, or a run folder
+  // scripts/pipeline: rounds of dataset aggregation (0: plain imitation, the paper),
+  // each collecting this many episodes per setting with the newest IL-Long policy.
+  int aggregate_rounds = 0;
+  int aggregate_episodes = 60;
   template <class V>
   void visit(V& v) {
     v.text("settings", settings, "'all' (the 10 settings) or a comma list such as 2v1,3v3");
     v.number("episodes", episodes, 1, 100000000, "episodes per setting");
     v.number("seed", seed, 0, 2000000000, "run seed; episode seeds derive from it");
+    v.number("perturb_prob", perturb_prob, 0.0, 1.0, "chance per seeker and decision step of a random heading (0: off)");
+    v.number("perturb_steps", perturb_steps, 1, 1000, "decision steps a perturbation lasts");
+    v.number("perturb_angle_min", perturb_angle_min, 0.0, 180.0, "deg, smallest heading offset of a perturbation");
+    v.number("perturb_angle_max", perturb_angle_max, 0.0, 180.0, "deg, largest heading offset of a perturbation");
+    v.choice("label", label, {"none", "rollout"},
+             "none: recorded poses are the labels; rollout: also the heuristic team's rollout from every state");
+    v.text("policy", policy, "who drives the seekers: heuristic, or a run folder (dataset aggregation)");
+    v.number("aggregate_rounds", aggregate_rounds, 0, 100,
+             "scripts/pipeline: rounds of dataset aggregation with IL-Long's policy (0: the paper's plain imitation)");
+    v.number("aggregate_episodes", aggregate_episodes, 1, 100000000, "scripts/pipeline: episodes per setting per round");
   }
 };
 
@@ -270,7 +294,9 @@ struct TrainConfig {
   // world: targets are world positions (paper); relative: the same positions minus
   // the seeker's own position at t (world axes), added back when acting.
   std::string targets = "world";
-  bool mask_padding = false;   // leave padded team pairs out of the loss (paper: false)
+  bool mask_padding = true;    // leave absent seekers' padded pairs out of the loss
+  int bn_recalibrate = 50;     // batches; after each epoch BatchNorm statistics are re-estimated (0: off)
+  std::string lr_schedule = "constant";
   double guidance_fraction = 1.0;  // share of D_human episodes used for fine-tuning
   std::string device = "cpu";
   int threads = 0;             // intra-op threads, 0 = all cores
@@ -289,7 +315,10 @@ struct TrainConfig {
     v.number("pad_sentinel", pad_sentinel, -1000.0, 1000.0, "m, padding of absent seekers in team targets");
     v.number("max_seekers", max_seekers, 1, 8, "team targets padded to this many seekers");
     v.choice("targets", targets, {"world", "relative"}, "world positions (paper), or offsets from the seeker's position");
-    v.flag("mask_padding", mask_padding, "leave padded team pairs out of the loss (paper: false)");
+    v.flag("mask_padding", mask_padding, "leave absent seekers' padded pairs out of the team losses");
+    v.number("bn_recalibrate", bn_recalibrate, 0, 100000,
+             "training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)");
+    v.choice("lr_schedule", lr_schedule, {"constant", "cosine"}, "learning rate over a stage: constant (paper) or cosine to 0");
     v.number("guidance_fraction", guidance_fraction, 0.01, 1.0, "share of D_human episodes for fine-tuning");
     v.choice("device", device, {"cpu", "cuda"}, "torch device");
     v.number("threads", threads, 0, 1024, "intra-op threads, 0 = all cores");

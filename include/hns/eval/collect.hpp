@@ -1,10 +1,12 @@
 #pragma once
 // `hns collect`: heuristic-team episodes into an hns dataset, crash-safe and resumable.
 #include <string>
+#include <vector>
 
 #include "hns/config/config.hpp"
 #include "hns/sim/rng.hpp"
 #include "hns/sim/setting.hpp"
+#include "hns/sim/trajectory.hpp"
 
 namespace hns {
 
@@ -18,6 +20,15 @@ struct CollectSummary {
   int skipped = 0;   // already complete in a resumed file
   int successes = 0; // among written
 };
+
+// The horizons a rollout-labelled episode stores: IL's and IL-Long's.
+inline std::vector<int> rollout_horizons(const TrainConfig& t) {
+  return t.horizon_il < t.horizon_long ? std::vector<int>{t.horizon_il, t.horizon_long} : std::vector<int>{t.horizon_long};
+}
+
+// One collect episode of the heuristic team, perturbed and rollout-labelled as
+// cfg.collect says.
+EpisodeRecord collect_episode(const Config& cfg, const Setting& setting, uint64_t seed, int index);
 
 // Collects cfg.collect.{settings, episodes, seed} into `out`. With `resume`, keeps
 // the complete episodes of an interrupted file made with the same config.

@@ -26,6 +26,11 @@ class Episode {
   TeamController& team() { return *team_; }
   const TeamController& team() const { return *team_; }
 
+  // From now on, every decision step is also labelled with the heuristic team's
+  // rollout positions of all seekers after `horizons` decision steps
+  // (EpisodeRecord::rollout; dataset aggregation and rollout-labelled collects).
+  void label_rollouts(std::vector<int> horizons);
+
   // Records the state at the start of this decision step (call before deciding).
   void begin_decision_step();
   // Records the controls just decided and runs this step's physics steps.
@@ -40,6 +45,7 @@ class Episode {
 
  private:
   void record_state();
+  void record_rollout();
   std::unique_ptr<World> world_;
   std::unique_ptr<TeamController> team_;
   EpisodeRecord record_;

@@ -3,10 +3,12 @@
 // whose learned seekers decide together in one batched forward pass.
 //
 // No torch in this header.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "hns/eval/collect.hpp"
 #include "hns/eval/evaluate.hpp"
 
 namespace hns {
@@ -55,5 +57,23 @@ struct LearnedEvalStats {
 // step share one forward pass per policy.
 EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider,
                          LearnedEvalStats* stats = nullptr);
+
+// One episode to play: its seed and its index in the run.
+struct EpisodeJob {
+  uint64_t seed = 0;
+  int index = 0;
+};
+using EpisodeDone = std::function<void(int job, EpisodeRecord& record)>;
+// Plays the jobs of one setting with the team, 128 episodes in lockstep; every
+// finished episode goes to `done` (with rollout labels when horizons are given).
+// Returns the learned decisions made.
+long play_team_episodes(const Config& cfg, const TeamSpec& team, const Setting& setting,
+                        const std::vector<EpisodeJob>& jobs, const DeciderFactory& make_decider,
+                        const std::vector<int>& rollout_horizons, const EpisodeDone& done);
+
+// `hns collect` with cfg.collect.policy (a run) driving every seeker: dataset
+// aggregation. With collect.label = rollout every state also stores the heuristic
+// team's rollout from it. Crash-safe and resumable like collect().
+CollectSummary collect_with_policy(const Config& cfg, const std::string& out, bool resume);
 
 }  // namespace hns

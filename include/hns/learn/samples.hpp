@@ -3,6 +3,7 @@
 // their frame stacks drawn by the observation builder into a uint8 cache.
 //
 // No torch here: the cache is plain memory, so it is shared by every method.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -29,12 +30,16 @@ struct SampleSet {
   std::vector<SampleTargets> targets;
   std::vector<uint8_t> human;        // 1 if a human controlled the seeker at t
   std::vector<int> episode;          // index of the source episode (in load order)
+  // World x, y of the seeker at t and at t - horizon_long (0 early on): diagnostics.
+  std::vector<std::array<float, 4>> motion;
   size_t size_n() const { return targets.size(); }
   const uint8_t* stack(size_t i) const { return stacks.data() + i * stack_bytes; }
 };
 
-// Team targets of seeker s at step t (+ horizon), sorted by distance from its own
-// position then, padded with `sentinel` to `max_seekers` seekers.
+// Targets of seeker s at step t: its own position horizon_il and horizon_long steps
+// ahead, and the team's at horizon_long sorted by distance from its own, padded with
+// pad_sentinel to max_seekers. From the episode's rollout labels when it has them
+// (dataset aggregation), else from where the seekers went.
 SampleTargets make_targets(const EpisodeRecord& r, int t, int s, const TrainConfig& cfg);
 
 // Whether (episode seed, t, s) is in the random subset: a pure function of the
@@ -54,11 +59,12 @@ SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg,
 // Builds a sample set from in-memory records (tests).
 SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const Config& cfg, double subset);
 
-// A seeded 90/10 split: indices of the training and validation samples.
+// A seeded 90/10 split by episode (neighbouring frames of one episode are nearly
+// the same, so validation holds out whole episodes): sample indices of each side.
 struct Split {
   std::vector<size_t> train, val;
 };
-Split split_samples(size_t n, double val_fraction, int seed);
+Split split_by_episode(const std::vector<int>& episode, double val_fraction, int seed);
 
 // One epoch's shuffled batches of a pool: a pure function of the seed.
 std::vector<std::vector<size_t>> epoch_batches(std::vector<size_t> pool, int batch, uint64_t seed);

@@ -38,6 +38,10 @@ std::vector<std::string> method_stages(const std::string& method, bool with_huma
 // Runs every stage; returns the path of the final policy checkpoint.
 std::string train(const TrainRequest& request);
 
+// The learning rate at step `step` of a stage's `total` (train.lr_schedule:
+// constant, or cosine from train.lr to 0).
+double scheduled_lr(const TrainConfig& t, long step, long total);
+
 // Throws TrainError unless the device can be used ("cpu", or "cuda" with CUDA).
 void check_device(const std::string& device);
 

@@ -16,7 +16,9 @@
 namespace hns {
 
 // Stored in datasets as uint8.
-enum class ControllerKind : uint8_t { Own = 0, Human = 1, Learned = 2 };
+// Perturbed: a random heading given during collection (collect.perturb); those
+// steps are not the heuristic's choice, so plain imitation leaves them out.
+enum class ControllerKind : uint8_t { Own = 0, Human = 1, Learned = 2, Perturbed = 3 };
 
 struct SeekerSlot {
   ControllerKind kind = ControllerKind::Own;
@@ -34,6 +36,8 @@ class TeamController {
   void command(const World& world, int seeker, const Vec2& target, ControllerKind kind);
   // Hands seeker i back to its own heuristic.
   void release(int seeker);
+  // Hands every seeker back (rollouts of the heuristic team).
+  void release_all();
 
   const std::vector<SeekerSlot>& slots() const { return slots_; }
 

@@ -67,6 +67,7 @@ class SceneRenderer {
 
  private:
   void draw_static();
+  void draw_thin_geometry();
   // Calls paint(pixel index) for every pixel whose centre lies in the disc.
   template <class Paint>
   void for_disc_pixels(const Vec2& centre, double radius, Paint&& paint) const;

@@ -27,6 +27,11 @@ struct EpisodeRecord {
   std::vector<uint8_t> hiders_alive;   // [T+1, H]
   std::vector<uint8_t> controller;     // [T, S] 0 own, 1 human, 2 learned
   std::vector<float> waypoint;         // [T, S, 2], NaN when none
+  // Rollout labels (dataset aggregation; empty when the episode has none): where the
+  // heuristic team, taking over from the state at t, puts every seeker after each
+  // of rollout_horizons decision steps. [T, S, K, 2] for K horizons.
+  std::vector<int> rollout_horizons;
+  std::vector<float> rollout;
   // Guidance sessions only.
   int interventions = 0;
   double human_seconds = 0.0;
@@ -44,6 +49,12 @@ struct EpisodeRecord {
   }
   bool hider_alive(int t, int h) const { return hiders_alive[static_cast<size_t>(t) * hiders() + h] != 0; }
   uint8_t controller_at(int t, int s) const { return controller[static_cast<size_t>(t) * seekers() + s]; }
+  bool has_rollout() const { return !rollout_horizons.empty(); }
+  // Seeker s's rollout position k (horizon rollout_horizons[k]) from step t.
+  Vec2 rollout_at(int t, int s, int k) const {
+    const float* p = &rollout[((static_cast<size_t>(t) * seekers() + s) * rollout_horizons.size() + k) * 2];
+    return Vec2(p[0], p[1]);
+  }
 };
 
 }  // namespace hns

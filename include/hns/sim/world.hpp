@@ -39,6 +39,9 @@ class World {
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
+  // An independent copy of the current state (poses, captures, time), with its
+  // own Box2D world: rollouts step it without touching this one.
+  std::unique_ptr<World> clone() const;
 
   // One physics step; headings are desired yaws (rad), one per agent.
   void step(const std::vector<double>& seeker_headings, const std::vector<double>& hider_headings);
@@ -65,6 +68,7 @@ class World {
   uint64_t state_hash() const;
 
  private:
+  World() = default;
   void build_bodies();
   void move(const std::vector<double>& seeker_headings, const std::vector<double>& hider_headings);
   void collide();
