@@ -81,7 +81,8 @@ collect:  # hns collect
   perturb_angle_min: 45  # deg, smallest heading offset of a perturbation
   perturb_angle_max: 180  # deg, largest heading offset of a perturbation
   label: none  # none: recorded poses are the labels; rollout: also the heuristic team's rollout from every state
-  policy: "heuristic"  # who drives the seekers: heuristic, or a run folder (dataset aggregation)
+  policy: "heuristic"  # who drives the seekers: heuristic, a run folder, or name=run,... (as eval.policy)
+  team: ""  # k+m split of a mixed team of learned policies, empty for one policy
   aggregate_rounds: 0  # scripts/pipeline: rounds of dataset aggregation with IL-Long's policy (0: the paper's plain imitation)
   aggregate_episodes: 60  # scripts/pipeline: episodes per setting per round
 eval:  # hns eval

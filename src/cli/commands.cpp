@@ -96,6 +96,7 @@ int run_collect(const CollectOptions& o) {
     if (o.seed) flags.push_back("collect.seed=" + std::to_string(*o.seed));
     if (o.policy) flags.push_back("collect.policy=" + *o.policy);
     if (o.label) flags.push_back("collect.label=" + *o.label);
+    if (o.team) flags.push_back("collect.team=" + *o.team);
     const Config cfg = resolve(o.common, flags);
     try {
       parse_settings(cfg.collect.settings);

@@ -15,7 +15,7 @@ struct CommonOptions {
 
 struct CollectOptions {
   CommonOptions common;
-  std::optional<std::string> setting, settings, policy, label;
+  std::optional<std::string> setting, settings, policy, label, team;
   std::optional<long> episodes, seed;
   std::string out;
   bool resume = false;

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   c->add_option("--out", collect.out, "output .h5")->required();
   c->add_flag("--resume", collect.resume, "complete an interrupted dataset");
   c->add_option("--policy", collect.policy, "heuristic, or a run folder whose policy drives every seeker (aggregation)");
+  c->add_option("--team", collect.team, "k+m split when --policy names several runs");
   c->add_option("--label", collect.label, "none, or rollout: store the heuristic team's rollout from every state");
 
   EvalOptions eval;

@@ -344,14 +344,13 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
 
 CollectSummary collect_with_policy(const Config& cfg, const std::string& out, bool resume) {
   set_torch_threads(cfg.train.threads);
-  const auto policy = LearnedPolicy::load(cfg.collect.policy, cfg);
   const std::vector<Setting> settings = parse_settings(cfg.collect.settings);
   const std::string config_yaml = to_yaml(cfg);
   DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
   // Learned seekers' states are only worth keeping with labels of what to do there.
   const std::vector<int> horizons = cfg.collect.label == "rollout" ? rollout_horizons(cfg.train) : std::vector<int>{};
   CollectSummary summary;
-  Progress progress("collect " + cfg.collect.policy, static_cast<long>(settings.size()) * cfg.collect.episodes);
+  Progress progress("collect learned", static_cast<long>(settings.size()) * cfg.collect.episodes);
   for (const Setting& setting : settings) {
     const uint64_t run_seed = setting_run_seed(cfg.collect.seed, setting);
     std::vector<EpisodeJob> jobs;
@@ -363,7 +362,7 @@ CollectSummary collect_with_policy(const Config& cfg, const std::string& out, bo
       ++summary.skipped;
       progress.tick();
     }
-    TeamSpec team{policy->method(), "single", std::vector<std::shared_ptr<LearnedPolicy>>(setting.seekers, policy)};
+    const TeamSpec team = parse_team(cfg.collect.policy, cfg.collect.team, setting, cfg);
     // Finished episodes are written in job order, whatever order they end in, so
     // the file is the same bytes for the same config.
     std::map<int, EpisodeRecord> finished;

@@ -233,6 +233,7 @@ struct CollectConfig {
   // also stores where the heuristic team would put each seeker (dataset aggregation).
   std::string label = "none";
   std::string policy = "heuristic";  // who drives the seekers: heuristic, or a run folder
+  std::string team = "";             // k+m split when policy names several runs (as eval.team)
   // scripts/pipeline: rounds of dataset aggregation (0: plain imitation, the paper),
   // each collecting this many episodes per setting with the newest IL-Long policy.
   int aggregate_rounds = 0;
@@ -248,7 +249,8 @@ struct CollectConfig {
     v.number("perturb_angle_max", perturb_angle_max, 0.0, 180.0, "deg, largest heading offset of a perturbation");
     v.choice("label", label, {"none", "rollout"},
              "none: recorded poses are the labels; rollout: also the heuristic team's rollout from every state");
-    v.text("policy", policy, "who drives the seekers: heuristic, or a run folder (dataset aggregation)");
+    v.text("policy", policy, "who drives the seekers: heuristic, a run folder, or name=run,... (as eval.policy)");
+    v.text("team", team, "k+m split of a mixed team of learned policies, empty for one policy");
     v.number("aggregate_rounds", aggregate_rounds, 0, 100,
              "scripts/pipeline: rounds of dataset aggregation with IL-Long's policy (0: the paper's plain imitation)");
     v.number("aggregate_episodes", aggregate_episodes, 1, 100000000, "scripts/pipeline: episodes per setting per round");
