@@ -366,14 +366,11 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   EXPECT_EQ(done_note(same.out, "ft"), "from");
 }
 
-// Eval-mode output of a checkpoint against the same network with batch statistics.
+// Eval-mode output of a checkpoint on every sample of a set, against the same
+// network in train mode, whose BatchNorm layers then use that set's own statistics.
 double batchnorm_gap(const std::string& checkpoint, const SampleSet& set) {
   PolicyNet net = load_checkpoint(checkpoint);
-  std::vector<size_t> idx(std::min<size_t>(set.size_n(), 64));
-  std::iota(idx.begin(), idx.end(), 0);
-  std::vector<uint8_t> buffer(idx.size() * set.stack_bytes);
-  for (size_t i = 0; i < idx.size(); ++i) std::memcpy(&buffer[i * set.stack_bytes], set.stack(idx[i]), set.stack_bytes);
-  const torch::Tensor x = to_input(buffer.data(), static_cast<int64_t>(idx.size()), 20, 32, torch::kCPU);
+  const torch::Tensor x = to_input(set.stacks.data(), static_cast<int64_t>(set.size_n()), 20, 32, torch::kCPU);
   torch::NoGradGuard no_grad;
   net->eval();
   const torch::Tensor acting = net->forward(x);
@@ -383,35 +380,40 @@ double batchnorm_gap(const std::string& checkpoint, const SampleSet& set) {
 }
 
 TEST(Training, BatchNormStatisticsMatchTheTrainedWeights) {
+  // One 12 s episode of 2v1 (120 samples) and a batch larger than that: one step
+  // per epoch, and the re-estimate is over exactly the set below.
   Config cfg;
   cfg.sim.time.episode_seconds = 12;
   cfg.observation.size = 32;
-  cfg.collect.settings = "3v3";
-  cfg.collect.episodes = 2;
+  cfg.collect.settings = "2v1";
+  cfg.collect.episodes = 1;
   cfg.train.epochs = 1;
-  cfg.train.batch = 64;
-  cfg.train.subset = 0.5;
+  cfg.train.batch = 256;
+  cfg.train.subset = 1.0;
   cfg.train.val_fraction = 0;
   const std::string data = scratch("bn_h.h5");
   collect(cfg, data, false);
-  const SampleSet set = samples_from_records({DatasetReader(data).read(0)}, cfg, 0.5);
-  // One run re-estimates the statistics over every training batch, one keeps the
-  // running averages; the weights are the same (statistics do not train).
+  const SampleSet set = samples_from_records({DatasetReader(data).read(0)}, cfg, 1.0);
+  // One run re-estimates the statistics, one keeps the running averages; the
+  // weights are the same (statistics do not train).
   TrainRequest req;
   req.cfg = cfg;
   req.cfg.train.method = "pe-n";
   req.heuristic = {data};
-  req.cfg.train.bn_recalibrate = 1000;
+  req.cfg.train.bn_recalibrate = 10;
   req.out = scratch("run_bn_on");
   train(req);
   TrainRequest off = req;
   off.cfg.train.bn_recalibrate = 0;
   off.out = scratch("run_bn_off");
   train(off);
-  const double with = batchnorm_gap(req.out + "/stages/mates/best.pt", set);
-  const double without = batchnorm_gap(off.out + "/stages/mates/best.pt", set);
-  EXPECT_LT(with, 0.1);
-  EXPECT_LT(with, 0.25 * without) << "re-estimated " << with << ", running averages " << without;
+  for (const std::string stage : {"mates", "pe-n"}) {
+    const double with = batchnorm_gap(req.out + "/stages/" + stage + "/best.pt", set);
+    const double without = batchnorm_gap(off.out + "/stages/" + stage + "/best.pt", set);
+    // Only the unbiased-variance factor n / (n - 1) is left between the two.
+    EXPECT_LT(with, 0.02) << stage;
+    EXPECT_GT(without, 10 * with) << stage << ": re-estimated " << with << ", running averages " << without;
+  }
   // PE-N's network A is frozen in its second stage: its statistics do not move.
   PolicyNet mates = load_checkpoint(req.out + "/stages/mates/best.pt");
   PolicyNet pen = load_checkpoint(req.out + "/stages/pe-n/best.pt");
