@@ -17,12 +17,14 @@ def load(path):
     j = json.load(open(path))
     return 100 * j["success_mean"], 100 * j["success_std"], [100 * s["success_rate"] for s in j["seeds"]], j
 
-ours = []
+ours, missing = [], []
 for (policy, setting, team), (pm, ps) in paper.items():
     p = res / f"{policy}_{setting}_{team}.json"
     if p.exists():
         m, s, seeds, _ = load(p)
         ours.append((policy, setting, team, m, s, seeds, pm, ps))
+    elif any(setting == o[1] for o in ours) or (res / f"heuristic_{setting}_single.json").exists():
+        missing.append((policy, setting, team, pm, ps))
 with open(dest / "table.csv", "w") as f:
     f.write("policy,setting,team,mean,std,seeds,paper_mean,paper_std\n")
     for policy, setting, team, m, s, seeds, pm, ps in ours:
@@ -31,6 +33,8 @@ with open(dest / "table.md", "w") as f:
     f.write("| policy | setting | team | hns (%) | paper (%) |\n|---|---|---|---|---|\n")
     for policy, setting, team, m, s, seeds, pm, ps in ours:
         f.write(f"| {policy} | {setting} | {team} | {m:.1f} ± {s:.1f} | {pm} ± {ps} |\n")
+    for policy, setting, team, pm, ps in missing:
+        f.write(f"| {policy} | {setting} | {team} | not run | {pm} ± {ps} |\n")
 
 lines = ["| team (1+1) | setting | with teammates (%) | without (%) |", "|---|---|---|---|"]
 for s in ["2v1", "2v2"]:
