@@ -108,6 +108,7 @@ train:  # hns train (learning.md)
   max_seekers: 4  # team targets padded to this many seekers
   targets: world  # world positions (paper), or offsets from the seeker's position
   mask_padding: true  # leave absent seekers' padded pairs out of the team losses
+  team_own_weight: 1  # weight of the seeker's own pair in PE-T's team loss (1: the paper's plain MSE)
   bn_recalibrate: 50  # training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)
   lr_schedule: constant  # learning rate over a stage: constant (paper) or cosine to 0
   guidance_fraction: 1  # share of D_human episodes for fine-tuning

@@ -26,10 +26,11 @@ torch::Tensor gather_targets(const SampleSet& set, const std::vector<size_t>& id
 }
 
 SquaredError squared_error(const torch::Tensor& pred, const SampleSet& set, const std::vector<size_t>& idx, Target t,
-                           bool mask_padding) {
+                           bool mask_padding, double own_weight) {
   const torch::Tensor target = gather_targets(set, idx, t).to(pred.device());
   const int dim = target_dim(t);
-  if (!mask_padding || (t != Target::Team && t != Target::Mates))
+  const bool weighted = t == Target::Team && own_weight != 1.0;
+  if (!weighted && (!mask_padding || (t != Target::Team && t != Target::Mates)))
     return {torch::mse_loss(pred, target, torch::Reduction::Sum), double(idx.size() * dim)};
   // One weight per value: 1 where its pair is a real seeker (the teammate
   // variant starts at pair 1, the team's second seeker).
@@ -38,14 +39,21 @@ SquaredError squared_error(const torch::Tensor& pred, const SampleSet& set, cons
   const int first_pair = t == Target::Team ? 0 : 1;
   double count = 0;
   for (size_t i = 0; i < idx.size(); ++i)
-    for (int j = 0; j < dim; ++j) count += w[i * dim + j] = set.targets[idx[i]].present[first_pair + j / 2];
+    for (int j = 0; j < dim; ++j) {
+      const float present = !mask_padding || t == Target::OwnIl || t == Target::OwnLong
+                                ? 1.f
+                                : float(set.targets[idx[i]].present[first_pair + j / 2]);
+      const float scale = weighted && j < 2 ? float(own_weight) : 1.f;
+      w[i * dim + j] = present * scale;
+      count += present * scale;
+    }
   weight = weight.to(pred.device());
   return {(weight * (pred - target).square()).sum(), count};
 }
 
 torch::Tensor mean_squared_error(const torch::Tensor& pred, const SampleSet& set, const std::vector<size_t>& idx,
-                                 Target t, bool mask_padding) {
-  const SquaredError e = squared_error(pred, set, idx, t, mask_padding);
+                                 Target t, bool mask_padding, double own_weight) {
+  const SquaredError e = squared_error(pred, set, idx, t, mask_padding, own_weight);
   return e.sum / std::max(1.0, e.count);
 }
 

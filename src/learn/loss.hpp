@@ -24,10 +24,12 @@ struct SquaredError {
   torch::Tensor sum;
   double count = 0;
 };
+// own_weight scales the own pair of team targets (train.team_own_weight): with
+// relative targets the teammates' offsets (tens of metres) otherwise drown it.
 SquaredError squared_error(const torch::Tensor& pred, const SampleSet& set, const std::vector<size_t>& idx, Target t,
-                           bool mask_padding);
+                           bool mask_padding, double own_weight = 1.0);
 // The mean over the values that count.
 torch::Tensor mean_squared_error(const torch::Tensor& pred, const SampleSet& set, const std::vector<size_t>& idx,
-                                 Target t, bool mask_padding);
+                                 Target t, bool mask_padding, double own_weight = 1.0);
 
 }  // namespace hns

@@ -295,6 +295,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   const int epochs = finetune ? c.cfg.train.finetune_epochs : c.cfg.train.epochs;
   const int batch = c.cfg.train.batch;
   const bool mask = c.cfg.train.mask_padding;
+  const double own_weight = c.cfg.train.team_own_weight;
   const uint64_t stage_seed = derive_seed(static_cast<uint64_t>(c.cfg.train.seed), std::hash<std::string>{}(s.name));
   Progress progress("train " + s.name, static_cast<long>(epochs - start_epoch), "epochs");
   for (int epoch = start_epoch; epoch < epochs; ++epoch) {
@@ -314,7 +315,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
     const long steps = static_cast<long>(batches.size());
     for (size_t k = 0; k < batches.size(); ++k) {
       set_learning_rate(optimizer, scheduled_lr(c.cfg.train, epoch * steps + static_cast<long>(k), epochs * steps));
-      torch::Tensor loss = mean_squared_error(forward(batches[k]), set, batches[k], s.target, mask);
+      torch::Tensor loss = mean_squared_error(forward(batches[k]), set, batches[k], s.target, mask, own_weight);
       if (finetune) {
         const auto& b = other[k];
         loss = 0.5 * loss + 0.5 * mean_squared_error(forward(b), set, b, s.target, mask);

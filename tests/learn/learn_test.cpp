@@ -159,6 +159,13 @@ TEST(Loss, MaskingLeavesPaddedTeamPairsOut) {
   EXPECT_FLOAT_EQ(mean_squared_error(mates, set, idx, Target::Mates, true).item<float>(), 4.f / 4);
   // Own-position targets are never masked.
   EXPECT_EQ(squared_error(torch::zeros({1, 2}), set, idx, Target::OwnLong, true).count, 2);
+  // train.team_own_weight scales the own pair of team targets, errors and count alike.
+  torch::Tensor own_off = gather_targets(set, idx, Target::Team).clone();
+  own_off[0][0] += 1.f;  // 1 m off on its own x
+  const SquaredError weighted = squared_error(own_off, set, idx, Target::Team, true, 4.0);
+  EXPECT_FLOAT_EQ(weighted.sum.item<float>(), 4.f);
+  EXPECT_EQ(weighted.count, 6 + 2 * 3);
+  EXPECT_FLOAT_EQ(squared_error(own_off, set, idx, Target::Team, false, 4.0).sum.item<float>(), 4.f);
 }
 
 TEST(Samples, SubsetIsSeededAndAboutTheFraction) {

@@ -297,6 +297,7 @@ struct TrainConfig {
   // the seeker's own position at t (world axes), added back when acting.
   std::string targets = "world";
   bool mask_padding = true;    // leave absent seekers' padded pairs out of the loss
+  double team_own_weight = 1.0;  // weight of the seeker's own pair in the team loss (paper: 1)
   int bn_recalibrate = 50;     // batches; after each epoch BatchNorm statistics are re-estimated (0: off)
   std::string lr_schedule = "constant";
   double guidance_fraction = 1.0;  // share of D_human episodes used for fine-tuning
@@ -318,6 +319,8 @@ struct TrainConfig {
     v.number("max_seekers", max_seekers, 1, 8, "team targets padded to this many seekers");
     v.choice("targets", targets, {"world", "relative"}, "world positions (paper), or offsets from the seeker's position");
     v.flag("mask_padding", mask_padding, "leave absent seekers' padded pairs out of the team losses");
+    v.number("team_own_weight", team_own_weight, 0.0, 1000.0,
+             "weight of the seeker's own pair in PE-T's team loss (1: the paper's plain MSE)");
     v.number("bn_recalibrate", bn_recalibrate, 0, 100000,
              "training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)");
     v.choice("lr_schedule", lr_schedule, {"constant", "cosine"}, "learning rate over a stage: constant (paper) or cosine to 0");
