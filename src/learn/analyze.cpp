@@ -1,7 +1,8 @@
 #include "hns/learn/analyze.hpp"
 
-#include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <set>
 
 #include "hns/learn/policy.hpp"
 #include "hns/learn/samples.hpp"
@@ -22,13 +23,15 @@ TargetReport analyze_targets(const std::string& policy_path, const std::string& 
   const auto policy = LearnedPolicy::load(policy_path, cfg);
   const SampleSet set = load_samples({data}, cfg, {cfg.train.subset, false});
   const Split split = split_by_episode(set.episode, cfg.train.val_fraction, cfg.train.seed);
-  std::vector<size_t> pool = all_episodes || split.val.empty() ? std::vector<size_t>(set.size_n()) : split.val;
-  if (all_episodes || split.val.empty())
-    for (size_t i = 0; i < pool.size(); ++i) pool[i] = i;
+  std::vector<size_t> pool = split.val;
+  if (all_episodes || pool.empty()) {
+    pool.resize(set.size_n());
+    std::iota(pool.begin(), pool.end(), 0);
+  }
   const bool il = policy->method() == "il" || policy->method() == "il-ft";
   const bool relative = cfg.train.targets == "relative";
   TargetReport r;
-  std::vector<int> episodes;
+  std::set<int> episodes;
   std::vector<uint8_t> stacks;
   const size_t batch = 128;
   for (size_t start = 0; start < pool.size(); start += batch) {
@@ -53,15 +56,14 @@ TargetReport analyze_targets(const std::string& policy_path, const std::string& 
       r.within_90deg += move.dot(true_move) > 0 ? 1 : 0;
       r.cos_past += cosine(move, past_motion);
       r.cos_true_past += cosine(true_move, past_motion);
-      if (episodes.empty() || episodes.back() != set.episode[i]) episodes.push_back(set.episode[i]);
+      episodes.insert(set.episode[i]);
     }
     r.samples += static_cast<long>(n);
   }
   const double n = std::max<long>(1, r.samples);
   for (double* v : {&r.error_m, &r.mse_per_coordinate, &r.cos_true, &r.within_90deg, &r.cos_past, &r.cos_true_past})
     *v /= n;
-  std::sort(episodes.begin(), episodes.end());
-  r.episodes = static_cast<int>(std::unique(episodes.begin(), episodes.end()) - episodes.begin());
+  r.episodes = static_cast<int>(episodes.size());
   return r;
 }
 

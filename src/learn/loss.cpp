@@ -40,9 +40,7 @@ SquaredError squared_error(const torch::Tensor& pred, const SampleSet& set, cons
   double count = 0;
   for (size_t i = 0; i < idx.size(); ++i)
     for (int j = 0; j < dim; ++j) {
-      const float present = !mask_padding || t == Target::OwnIl || t == Target::OwnLong
-                                ? 1.f
-                                : float(set.targets[idx[i]].present[first_pair + j / 2]);
+      const float present = mask_padding ? float(set.targets[idx[i]].present[first_pair + j / 2]) : 1.f;
       const float scale = weighted && j < 2 ? float(own_weight) : 1.f;
       w[i * dim + j] = present * scale;
       count += present * scale;

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "hns/data/dataset.hpp"
+#include "hns/policy/team.hpp"
 #include "hns/render/seeker_maps.hpp"
 #include "hns/sim/rng.hpp"
 #include "hns/util/progress.hpp"
@@ -78,7 +79,7 @@ namespace {
 bool perturbed_window(const EpisodeRecord& r, int t, int horizon) {
   for (int u = t; u < std::min(t + horizon, r.num_steps); ++u)
     for (int s = 0; s < r.seekers(); ++s)
-      if (r.controller_at(u, s) == static_cast<uint8_t>(3)) return true;
+      if (r.controller_at(u, s) == static_cast<uint8_t>(ControllerKind::Perturbed)) return true;
   return false;
 }
 
