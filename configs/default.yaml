@@ -85,6 +85,8 @@ collect:  # hns collect
   team: ""  # k+m split of a mixed team of learned policies, empty for one policy
   aggregate_rounds: 0  # scripts/pipeline: rounds of dataset aggregation with IL-Long's policy (0: the paper's plain imitation)
   aggregate_episodes: 60  # scripts/pipeline: episodes per setting per round
+  driver_subset: 0  # scripts/pipeline: train.subset of the IL-Long that drives aggregation round 1 (0: train.subset)
+  driver_epochs: 0  # scripts/pipeline: train.epochs of the IL-Long that drives aggregation round 1 (0: train.epochs)
 eval:  # hns eval
   setting: "3v3"  # NvM: N seekers against M hiders
   seeds: 3  # number of evaluation seeds
@@ -109,6 +111,7 @@ train:  # hns train (learning.md)
   targets: world  # world positions (paper), or offsets from the seeker's position
   mask_padding: true  # leave absent seekers' padded pairs out of the team losses
   team_own_weight: 1  # weight of the seeker's own pair in PE-T's team loss (1: the paper's plain MSE)
+  head_encoders: frozen  # PE-T/PE-H head stage: encoders frozen (paper) or trained with the new head from their pretrained weights
   bn_recalibrate: 50  # training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)
   lr_schedule: constant  # learning rate over a stage: constant (paper) or cosine to 0
   guidance_fraction: 1  # share of D_human episodes for fine-tuning

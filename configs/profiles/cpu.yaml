@@ -8,9 +8,11 @@
 # Beyond the paper, chosen from the learning curve in README (plain imitation at
 # this scale wins almost no game): random heading perturbations during collection,
 # every state labelled with the heuristic team's rollout, and one round of dataset
-# aggregation (IL-Long drives 30 episodes per setting, the heuristic team's rollout
-# labels every state it visits, every method trains on the union). Arena, agents,
-# timing, network, optimiser and fine-tuning are the paper's.
+# aggregation (an IL-Long trained on a 6% subset for 6 epochs drives 30 episodes per
+# setting, the heuristic team's rollout labels every state it visits, every method
+# trains on the union), and PE-T's own-target head trains the team encoder with it
+# (head_encoders: trained; the paper freezes it, which won 0-5% at this scale).
+# Arena, agents, timing, network, optimiser and fine-tuning are the paper's.
 observation:
   size: 32
 collect:
@@ -21,6 +23,8 @@ collect:
   label: rollout
   aggregate_rounds: 1
   aggregate_episodes: 30
+  driver_subset: 0.06
+  driver_epochs: 6
 guide:
   episodes: 10
   operator: scripted
@@ -31,6 +35,7 @@ train:
   subset: 0.04
   lr_schedule: cosine
   bn_recalibrate: 20
+  head_encoders: trained
   guidance_fraction: 1.0
   targets: relative
   device: cpu

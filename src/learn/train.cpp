@@ -37,14 +37,16 @@ NetKind final_kind(const std::string& method) {
   return method == "pe-n" ? NetKind::PeN : method == "pe-h" ? NetKind::PeH : NetKind::Single;
 }
 
-StageDef stage_def(const std::string& name, const std::string& method) {
+StageDef stage_def(const std::string& name, const std::string& method, const TrainConfig& t) {
+  // A head stage that trains its encoders too (train.head_encoders) is a full stage.
+  const Mode head_mode = t.head_encoders == "trained" ? Mode::Full : Mode::Head;
   if (name == "il") return {name, NetKind::Single, 2, Target::OwnIl, Mode::Full};
   if (name == "il-long") return {name, NetKind::Single, 2, Target::OwnLong, Mode::Full};
   if (name == "team") return {name, NetKind::Single, 8, Target::Team, Mode::Full};
   if (name == "mates") return {name, NetKind::Single, 6, Target::Mates, Mode::Full};
-  if (name == "pe-t-head") return {name, NetKind::Single, 2, Target::OwnLong, Mode::Head};
+  if (name == "pe-t-head") return {name, NetKind::Single, 2, Target::OwnLong, head_mode};
   if (name == "pe-n") return {name, NetKind::PeN, 2, Target::OwnLong, Mode::Full};
-  if (name == "pe-h-head") return {name, NetKind::PeH, 2, Target::OwnLong, Mode::Head};
+  if (name == "pe-h-head") return {name, NetKind::PeH, 2, Target::OwnLong, head_mode};
   if (name == "ft")
     return {name, final_kind(method), 2, method == "il-ft" ? Target::OwnIl : Target::OwnLong, Mode::FineTune};
   throw TrainError("unknown stage '" + name + "'");
@@ -150,11 +152,21 @@ double mean_loss(Forward& f, const std::vector<size_t>& pool, Target t, int batc
   return sum / std::max(1.0, count);
 }
 
+// The encoders a full stage trains: PE-H's second encoder too, unless frozen
+// (PE-N's teammate network A is).
+std::vector<torch::nn::Module*> trained_encoders(PolicyNet& net) {
+  std::vector<torch::nn::Module*> out{net->encoder.ptr().get()};
+  if (net->mates_encoder && net->mates_encoder->parameters().front().requires_grad())
+    out.push_back(net->mates_encoder.ptr().get());
+  return out;
+}
+
 // Train mode for what this stage trains only: frozen networks (PE-N's teammate
 // network A, every encoder of a head-only stage) keep their BatchNorm statistics.
 void set_training(PolicyNet& net, Mode mode) {
   net->eval();
-  if (mode == Mode::Full) net->encoder->train();
+  if (mode == Mode::Full)
+    for (auto* e : trained_encoders(net)) e->train();
   if (net->head)
     net->head->train();
   else
@@ -169,8 +181,9 @@ void recalibrate_batchnorm(PolicyNet& net, Forward& forward, const std::vector<s
                            uint64_t seed) {
   if (batches <= 0 || pool.empty()) return;
   std::vector<torch::nn::BatchNorm2dImpl*> norms;
-  for (auto& m : net->encoder->modules(false))
-    if (auto* bn = m->as<torch::nn::BatchNorm2d>()) norms.push_back(bn);
+  for (auto* e : trained_encoders(net))
+    for (auto& m : e->modules(false))
+      if (auto* bn = m->as<torch::nn::BatchNorm2d>()) norms.push_back(bn);
   for (auto* bn : norms) {
     bn->reset_running_stats();
     bn->options.momentum(c10::nullopt);  // cumulative average over the batches below
@@ -178,7 +191,7 @@ void recalibrate_batchnorm(PolicyNet& net, Forward& forward, const std::vector<s
   {
     torch::NoGradGuard no_grad;
     net->eval();
-    net->encoder->train();
+    for (auto* e : trained_encoders(net)) e->train();
     const auto order = epoch_batches(pool, batch, seed);
     for (size_t k = 0; k < order.size() && static_cast<int>(k) < batches; ++k) forward(order[k]);
   }
@@ -201,7 +214,7 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
   };
   if (s.name == "pe-t-head") {
     copy_parameters(*net->encoder, *need("team")->encoder);
-    net->freeze_encoders();
+    if (s.mode == Mode::Head) net->freeze_encoders();
   } else if (s.name == "pe-n") {
     copy_parameters(*net->mates_encoder, *need("mates")->encoder);
     copy_parameters(*net->mates_head, *need("mates")->head);
@@ -210,7 +223,7 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
   } else if (s.name == "pe-h-head") {
     copy_parameters(*net->encoder, *need("il-long")->encoder);
     copy_parameters(*net->mates_encoder, *need("mates")->encoder);
-    net->freeze_encoders();
+    if (s.mode == Mode::Head) net->freeze_encoders();
   } else if (s.name == "ft") {
     // The stage before it in the method's order, its encoders frozen.
     copy_parameters(*net, *need(c.last_stage));
@@ -229,6 +242,10 @@ std::optional<std::string> finished_elsewhere(const TrainRequest& r, const std::
     const std::string dir = run + "/stages/" + stage;
     if (!fs::exists(dir + "/done")) continue;
     if (stage == "ft" && read_file(run + "/config.yaml") != to_yaml(r.cfg)) continue;
+    // A head stage depends on whether its encoders were trained with it.
+    if ((stage == "pe-t-head" || stage == "pe-h-head") &&
+        load_config(run + "/config.yaml", {}).train.head_encoders != r.cfg.train.head_encoders)
+      continue;
     return dir;
   }
   return std::nullopt;
@@ -429,7 +446,7 @@ std::string train(const TrainRequest& r) {
   }
   for (const auto& name : stages) {
     c.run.log("stage " + name);
-    c.finished.insert_or_assign(name, run_stage(c, stage_def(name, cfg.train.method)));
+    c.finished.insert_or_assign(name, run_stage(c, stage_def(name, cfg.train.method, cfg.train)));
     c.last_stage = name;
   }
   const std::string final_stage = stages.back();

@@ -428,6 +428,51 @@ TEST(Training, BatchNormStatisticsMatchTheTrainedWeights) {
   for (const auto& p : a) EXPECT_TRUE(torch::equal(p.value(), b[p.key()])) << p.key();
 }
 
+// Whether two networks' encoder weights are all equal.
+bool same_encoder(PolicyNet& a, PolicyNet& b) {
+  auto pa = a->encoder->named_parameters(), pb = b->encoder->named_parameters();
+  for (const auto& p : pa)
+    if (!torch::equal(p.value(), pb[p.key()])) return false;
+  return true;
+}
+
+TEST(Training, PeTHeadKeepsOrTrainsTheTeamEncoder) {
+  Config cfg;
+  cfg.sim.time.episode_seconds = 12;
+  cfg.observation.size = 32;
+  cfg.collect.settings = "2v1";
+  cfg.collect.episodes = 1;
+  cfg.train.epochs = 1;
+  cfg.train.batch = 64;
+  cfg.train.subset = 1.0;
+  cfg.train.bn_recalibrate = 2;
+  const std::string data = scratch("head_enc.h5");
+  collect(cfg, data, false);
+  TrainRequest frozen;
+  frozen.cfg = cfg;
+  frozen.cfg.train.method = "pe-t";
+  frozen.heuristic = {data};
+  frozen.out = scratch("run_head_frozen");
+  train(frozen);
+  PolicyNet team = load_checkpoint(frozen.out + "/stages/team/best.pt");
+  PolicyNet head = load_checkpoint(frozen.out + "/stages/pe-t-head/best.pt");
+  EXPECT_TRUE(same_encoder(team, head));  // the paper's PE-T: a new head on the frozen encoder
+
+  // train.head_encoders=trained: the team stage is reused, the head stage is not
+  // (it was made frozen), and the encoder moves away from the team network's.
+  TrainRequest trained = frozen;
+  trained.cfg.train.head_encoders = "trained";
+  trained.from = {frozen.out};
+  trained.out = scratch("run_head_trained");
+  train(trained);
+  std::ifstream note(trained.out + "/stages/pe-t-head/done");
+  std::string word;
+  note >> word;
+  EXPECT_NE(word, "from");
+  PolicyNet moved = load_checkpoint(trained.out + "/stages/pe-t-head/best.pt");
+  EXPECT_FALSE(same_encoder(team, moved));
+}
+
 }  // namespace
 }  // namespace hns
 

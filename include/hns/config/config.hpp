@@ -238,6 +238,9 @@ struct CollectConfig {
   // each collecting this many episodes per setting with the newest IL-Long policy.
   int aggregate_rounds = 0;
   int aggregate_episodes = 60;
+  // The IL-Long that drives round 1 may be trained longer than the methods (0: train's).
+  double driver_subset = 0.0;
+  int driver_epochs = 0;
   template <class V>
   void visit(V& v) {
     v.text("settings", settings, "'all' (the 10 settings) or a comma list such as 2v1,3v3");
@@ -254,6 +257,10 @@ struct CollectConfig {
     v.number("aggregate_rounds", aggregate_rounds, 0, 100,
              "scripts/pipeline: rounds of dataset aggregation with IL-Long's policy (0: the paper's plain imitation)");
     v.number("aggregate_episodes", aggregate_episodes, 1, 100000000, "scripts/pipeline: episodes per setting per round");
+    v.number("driver_subset", driver_subset, 0.0, 1.0,
+             "scripts/pipeline: train.subset of the IL-Long that drives aggregation round 1 (0: train.subset)");
+    v.number("driver_epochs", driver_epochs, 0, 100000,
+             "scripts/pipeline: train.epochs of the IL-Long that drives aggregation round 1 (0: train.epochs)");
   }
 };
 
@@ -298,6 +305,8 @@ struct TrainConfig {
   std::string targets = "world";
   bool mask_padding = true;    // leave absent seekers' padded pairs out of the loss
   double team_own_weight = 1.0;  // weight of the seeker's own pair in the team loss (paper: 1)
+  // PE-T's and PE-H's new head: on frozen encoders (paper) or training them too.
+  std::string head_encoders = "frozen";
   int bn_recalibrate = 50;     // batches; after each epoch BatchNorm statistics are re-estimated (0: off)
   std::string lr_schedule = "constant";
   double guidance_fraction = 1.0;  // share of D_human episodes used for fine-tuning
@@ -321,6 +330,8 @@ struct TrainConfig {
     v.flag("mask_padding", mask_padding, "leave absent seekers' padded pairs out of the team losses");
     v.number("team_own_weight", team_own_weight, 0.0, 1000.0,
              "weight of the seeker's own pair in PE-T's team loss (1: the paper's plain MSE)");
+    v.choice("head_encoders", head_encoders, {"frozen", "trained"},
+             "PE-T/PE-H head stage: encoders frozen (paper) or trained with the new head from their pretrained weights");
     v.number("bn_recalibrate", bn_recalibrate, 0, 100000,
              "training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)");
     v.choice("lr_schedule", lr_schedule, {"constant", "cosine"}, "learning rate over a stage: constant (paper) or cosine to 0");
