@@ -1,4 +1,4 @@
-add_executable(hns main.cpp commands.cpp)
+add_executable(hns main.cpp commands.cpp outputs.cpp)
 target_link_libraries(hns PRIVATE hns_guide CLI11::CLI11 fmt::fmt)
 if(HNS_WITH_TORCH)
   # The learning module's headers are torch-free; only its library links LibTorch.

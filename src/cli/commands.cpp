@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include <filesystem>
+#include <new>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -18,6 +19,7 @@
 #include "hns/render/views.hpp"
 #include "hns/guide/record.hpp"
 #include "hns/guide/scripted_operator.hpp"
+#include "outputs.hpp"
 #ifdef HNS_WITH_TORCH
 #include "hns/learn/bench.hpp"
 #include "hns/learn/analyze.hpp"
@@ -64,11 +66,19 @@ void write_atomically(const std::string& path, const std::string& text) {
   if (!write_file_atomically(path, text)) throw DatasetError(path + ": cannot write");
 }
 
-// Runs a command body; every hns error becomes one line and exit status 2.
+// The first line of an error message (library messages can carry a trace).
+std::string first_line(const char* what) {
+  const std::string text(what);
+  return text.substr(0, text.find('\n'));
+}
+
+// Runs a command body: every error becomes one line; bad input exits 2, a bug 1.
 template <class Body>
 int guarded(Body&& body) {
   try {
     return body();
+  } catch (const OutputError& e) {
+    return fail(e.what());
   } catch (const ConfigError& e) {
     return fail(e.what());
   } catch (const DatasetError& e) {
@@ -81,8 +91,65 @@ int guarded(Body&& body) {
 #endif
   } catch (const std::invalid_argument& e) {
     return fail(e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    return fail(first_line(e.what()));
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory (a size or count too large for this machine?)");
+  } catch (const std::exception& e) {
+    return fail("internal error: " + first_line(e.what()), 1);
+  } catch (...) {
+    return fail("internal error: an unknown exception (HDF5 or a library below it)", 1);
   }
 }
+
+// The files a command reads besides its data: the config file and every run folder
+// named by a policy spec ("run", "name=run,...").
+std::vector<std::string> spec_inputs(const CommonOptions& common, const std::string& policy_spec = "") {
+  std::vector<std::string> inputs;
+  if (common.config) inputs.push_back(*common.config);
+  for (const auto& part : split_list(policy_spec)) {
+    const std::string run = part.substr(part.find('=') == std::string::npos ? 0 : part.find('=') + 1);
+    if (run.empty() || run == "heuristic") continue;
+    inputs.push_back(run);
+    inputs.push_back(run + "/policy.pt");
+  }
+  return inputs;
+}
+
+// Where a dataset command writes. A fresh output is written in place (finished
+// episodes survive a kill, --resume continues). --overwrite of an existing file
+// writes "<out>.partial" and renames it over the old file when complete, so an
+// interrupted run leaves the old file as it was; --resume continues that partial.
+class DatasetTarget {
+ public:
+  DatasetTarget(const std::string& out, bool overwrite, bool resume) : out_(out), path_(out) {
+    if (overwrite && resume) throw OutputError(out + ": give --overwrite or --resume, not both");
+    const std::string partial = out + ".partial";
+    if (resume && fs::exists(partial)) {
+      path_ = partial;
+      replacing_ = true;
+    } else if (overwrite && fs::exists(out)) {
+      fs::remove(partial);
+      path_ = partial;
+      replacing_ = true;
+    }
+    resume_ = resume;
+  }
+  ~DatasetTarget() {
+    std::error_code ec;
+    if (replacing_ && !committed_) fs::remove(path_, ec);  // a failed command leaves no partial
+  }
+  const std::string& path() const { return path_; }
+  bool resume() const { return resume_; }
+  void commit() {
+    if (replacing_) fs::rename(path_, out_);
+    committed_ = true;
+  }
+
+ private:
+  std::string out_, path_;
+  bool replacing_ = false, resume_ = false, committed_ = false;
+};
 
 }  // namespace
 
@@ -103,17 +170,21 @@ int run_collect(const CollectOptions& o) {
     } catch (const std::invalid_argument& e) {
       return fail(std::string("collect.settings: ") + e.what());
     }
+    check_file_output(o.out, spec_inputs(o.common, cfg.collect.policy), o.common.overwrite, o.resume);
     check_writable(o.out);
+    OutputLock lock(o.out);
+    DatasetTarget target(o.out, o.common.overwrite, o.resume);
     CollectSummary s;
     if (cfg.collect.policy == "heuristic") {
-      s = collect(cfg, o.out, o.resume);
+      s = collect(cfg, target.path(), target.resume());
     } else {
 #ifdef HNS_WITH_TORCH
-      s = collect_with_policy(cfg, o.out, o.resume);
+      s = collect_with_policy(cfg, target.path(), target.resume());
 #else
       return fail("collect.policy: learned seekers need a build with LibTorch (HNS_WITH_TORCH=ON)");
 #endif
     }
+    target.commit();
     write_atomically(o.out + ".config.yaml", to_yaml(cfg));
     std::cout << "collect: wrote " << s.written << " episodes (" << s.skipped << " kept from before), "
               << s.successes << " successful, to " << o.out << "\n";
@@ -147,8 +218,12 @@ int run_guide(const GuideOptions& o) {
       return fail("--policy: learned teammates need a build with LibTorch (HNS_WITH_TORCH=ON)");
 #endif
     }
+    check_file_output(o.out, spec_inputs(o.common, o.policy.value_or("")), o.common.overwrite, o.resume);
     check_writable(o.out);
-    const GuideSummary s = record_guidance(cfg, o.out, o.resume, teammates);
+    OutputLock lock(o.out);
+    DatasetTarget target(o.out, o.common.overwrite, o.resume);
+    const GuideSummary s = record_guidance(cfg, target.path(), target.resume(), teammates);
+    target.commit();
     write_atomically(o.out + ".config.yaml", to_yaml(cfg));
     std::printf("guide: wrote %d episodes (%d kept from before), %d successful, %d interventions, %.0f s under human "
                 "control%s -> %s\n",
@@ -183,7 +258,12 @@ int run_eval(const EvalOptions& o) {
     } catch (const std::invalid_argument& e) {
       return fail(std::string("eval.setting: ") + e.what());
     }
-    if (o.out) check_writable(*o.out);
+    std::optional<OutputLock> lock;
+    if (o.out) {
+      check_file_output(*o.out, spec_inputs(o.common, cfg.eval.policy), o.common.overwrite);
+      check_writable(*o.out);
+      lock.emplace(*o.out);
+    }
     EvalResult result;
     if (cfg.eval.policy == "heuristic" && cfg.eval.team.empty()) {
       result = evaluate(cfg, guided, o.oracle ? "oracle " + *o.oracle : cfg.eval.policy);
@@ -242,6 +322,10 @@ int run_replay(const ReplayCliOptions& o) {
       return fail(o.data + ": --episode " + std::to_string(o.episode) + " out of range (the file has " +
                   std::to_string(reader.episodes().size()) + " episodes)");
     if (o.size < 32 || o.fps <= 0) return fail("--size must be at least 32 and --fps positive");
+    // Checked before allocating: a frame is size x size x 3 bytes, several are held.
+    if (o.size > 8192)
+      return fail("--size " + std::to_string(o.size) + ": a frame of " + std::to_string(o.size) + " x " +
+                  std::to_string(o.size) + " pixels does not fit in memory; at most 8192");
     const Config cfg = dataset_config(reader, o.common);
     ReplayOptions options;
     options.view = o.view;
@@ -249,8 +333,13 @@ int run_replay(const ReplayCliOptions& o) {
     options.fps = static_cast<int>(o.fps);
     options.video = o.video;
     options.frames_dir = o.frames;
+    std::vector<std::string> inputs = spec_inputs(o.common);
+    inputs.push_back(o.data);
+    if (o.video) check_file_output(*o.video, inputs, o.common.overwrite);
+    if (o.frames) check_folder_output(*o.frames, kReplayFramesMarker, inputs);
     if (o.video) check_writable(*o.video);
     if (o.frames) check_writable(*o.frames + "/x");
+    OutputLock lock(o.video ? *o.video : *o.frames);
     replay_episode(reader.read(static_cast<size_t>(o.episode)), cfg, options);
     std::cout << "replay: " << reader.episodes()[o.episode] << " -> " << (o.video ? *o.video : *o.frames) << "\n";
     return 0;
@@ -262,7 +351,11 @@ int run_export(const ExportOptions& o) {
     DatasetReader reader(o.data);
     if (o.size < 32 || o.size > 2048) return fail("--size must be in [32, 2048]");
     const Config cfg = dataset_config(reader, o.common);
+    std::vector<std::string> inputs = spec_inputs(o.common);
+    inputs.push_back(o.data);
+    check_file_output(o.out, inputs, o.common.overwrite);
     check_writable(o.out);
+    OutputLock lock(o.out);
     export_observations(o.data, o.out, cfg, static_cast<int>(o.size));
     std::cout << "export: " << reader.episodes().size() << " episodes with obs/seeker_map -> " << o.out << "\n";
     return 0;
@@ -306,7 +399,14 @@ int run_train(const TrainOptions& o) {
     request.out = o.out;
     if (o.from) request.from = split_list(*o.from);
     request.resume = o.resume;
+    request.no_finetune = o.no_finetune;
     check_device(request.cfg.train.device);
+    // Inputs distinct, and none of them in or under the run folder.
+    std::vector<std::string> inputs = o.data;
+    inputs.insert(inputs.end(), o.human.begin(), o.human.end());
+    check_distinct_inputs(inputs, "--data/--human");
+    for (const auto& extra : spec_inputs(o.common)) inputs.push_back(extra);
+    check_folder_output(o.out, "config.yaml", inputs);
     // Every input is checked before any work.
     const bool needs_heuristic = !(o.from || o.resume);
     if (needs_heuristic && o.data.empty()) return fail("--data: give the D_heuristic dataset(s)");
@@ -315,6 +415,7 @@ int run_train(const TrainOptions& o) {
     for (const auto& run : request.from)
       if (!fs::is_directory(run)) return fail("--from " + run + ": no such run folder");
     check_writable(o.out + "/config.yaml");
+    OutputLock lock(o.out);
     const std::string policy = train(request);
     std::cout << "train: " << request.cfg.train.method << " -> " << policy << "\n";
     return 0;
@@ -390,10 +491,15 @@ int run_gradcam(const GradcamOptions& o) {
     DatasetReader reader(o.data);
     const Config cfg = dataset_config(reader, o.common);
     if (o.every <= 0) return fail("--every must be positive");
+    std::vector<std::string> inputs = spec_inputs(o.common, o.policy);
+    inputs.push_back(o.data);
+    check_folder_output(o.out, kGradcamMarker, inputs);
     check_writable(o.out + "/x.png");
+    OutputLock lock(o.out);
     GradcamRequest r{o.policy, o.data, static_cast<int>(o.episode), static_cast<int>(o.seeker), o.out,
                      static_cast<int>(o.every)};
     const int n = gradcam(r, cfg);
+    std::ofstream(o.out + "/" + kGradcamMarker) << "overlays written by hns analyze gradcam\n";
     std::cout << "gradcam: " << n << " overlays -> " << o.out << "\n";
     return 0;
   });

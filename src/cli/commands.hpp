@@ -11,6 +11,7 @@ struct CommonOptions {
   std::optional<std::string> config;
   std::vector<std::string> overrides;
   int jobs = -1;  // -1: keep the config's run.jobs
+  bool overwrite = false;  // an existing output may be replaced (commands that write one)
 };
 
 struct CollectOptions {
@@ -76,6 +77,7 @@ struct TrainOptions {
   std::string out;
   std::optional<long> threads, epochs;
   bool resume = false;
+  bool no_finetune = false;
 };
 
 struct BenchTrainOptions {

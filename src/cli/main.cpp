@@ -13,6 +13,11 @@ void add_common(CLI::App* cmd, CommonOptions& c) {
   cmd->add_option("--jobs", c.jobs, "worker threads (0 = all cores)");
 }
 
+// --overwrite, for the commands that write an output file.
+void add_overwrite(CLI::App* cmd, CommonOptions& c) {
+  cmd->add_flag("--overwrite", c.overwrite, "replace an existing output (it stays as it was until the new one is complete)");
+}
+
 // Trailing key.path=value overrides: added after a command's own positionals.
 void add_overrides(CLI::App* cmd, CommonOptions& c) {
   cmd->add_option("overrides", c.overrides, "trailing key.path=value overrides");
@@ -75,6 +80,7 @@ int main(int argc, char** argv) {
   tr->add_option("--out", train.out, "run folder")->required();
   tr->add_option("--from", train.from, "reuse finished stages of other run folders (comma-separated, first match wins)");
   tr->add_flag("--resume", train.resume, "continue a killed run");
+  tr->add_flag("--no-finetune", train.no_finetune, "a PE method's D_heuristic stages only (no --human)");
   tr->add_option("--device", train.device, "cpu or cuda");
   tr->add_option("--threads", train.threads, "torch intra-op threads (0 = all cores)");
   tr->add_option("--epochs", train.epochs, "epochs of the D_heuristic stages");
@@ -160,6 +166,9 @@ int main(int argc, char** argv) {
            {bt, &bench_train.common}, {bi, &bench_infer.common}, {gd, &guide.common}, {gc, &gradcam.common},
            {at, &targets.common}})
     add_overrides(cmd, *common);
+  for (auto [cmd, common] : std::initializer_list<std::pair<CLI::App*, CommonOptions*>>{
+           {c, &collect.common}, {e, &eval.common}, {rp, &replay.common}, {ex, &exp.common}, {gd, &guide.common}})
+    add_overwrite(cmd, *common);
 
   try {
     app.parse(argc, argv);

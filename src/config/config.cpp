@@ -1,5 +1,6 @@
 #include "hns/config/config.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -10,8 +11,19 @@ namespace hns {
 
 namespace {
 
+// A config is a regular file of sane size: a folder would read as an empty config
+// and a device (/dev/zero) would never end.
+constexpr std::uintmax_t kMaxConfigBytes = 4u << 20;
+
 // Reads the whole file or throws a one-line ConfigError.
 std::string read_text_file(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw ConfigError(path + ": no such config file");
+  if (std::filesystem::is_directory(status)) throw ConfigError(path + ": is a folder, expected a YAML config file");
+  if (!std::filesystem::is_regular_file(status)) throw ConfigError(path + ": not a regular file (a device or pipe?)");
+  if (std::filesystem::file_size(path, ec) > kMaxConfigBytes)
+    throw ConfigError(path + ": larger than 4 MiB, not a config file");
   const std::optional<std::string> text = read_file(path);
   if (!text) throw ConfigError(path + ": cannot open config file");
   return *text;

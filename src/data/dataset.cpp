@@ -3,6 +3,8 @@
 #include <H5Cpp.h>
 #include <hdf5.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -275,7 +277,9 @@ EpisodeRecord DatasetReader::read(const std::string& name) const {
     r.setting = parse_setting(read_string_attr(g, "setting"));
     r.index = static_cast<int>(read_attr<int64_t>(g, "index"));
     r.success = read_attr<uint8_t>(g, "success") != 0;
-    r.num_steps = static_cast<int>(read_attr<int64_t>(g, "num_steps"));
+    const auto steps = read_attr<int64_t>(g, "num_steps");
+    if (steps < 0 || steps > 10000000) throw DatasetError("num_steps " + std::to_string(steps) + " is out of range");
+    r.num_steps = static_cast<int>(steps);
     r.last_capture_s = read_attr<double>(g, "last_capture_s");
     r.interventions = static_cast<int>(read_attr<int64_t>(g, "interventions"));
     r.human_seconds = read_attr<double>(g, "human_seconds");
@@ -293,13 +297,24 @@ EpisodeRecord DatasetReader::read(const std::string& name) const {
       r.rollout = read_array<float>(g, "rollout", T * S * K * 2);
     }
     H5::DataSet obs = g.openDataSet("obstacles");
-    const auto count = static_cast<size_t>(obs.getSpace().getSimpleExtentNpoints()) / 4;
-    const auto values = read_array<double>(g, "obstacles", count * 4);
-    for (size_t k = 0; k < count; ++k)
-      r.obstacles.push_back({static_cast<ObstacleType>(int(values[4 * k])), Vec2(values[4 * k + 1], values[4 * k + 2]),
+    const auto points = static_cast<size_t>(obs.getSpace().getSimpleExtentNpoints());
+    if (points % 4 != 0) throw DatasetError("dataset 'obstacles' has " + std::to_string(points) + " values, not rows of 4");
+    const auto values = read_array<double>(g, "obstacles", points);
+    for (size_t k = 0; k < points / 4; ++k) {
+      const double type = values[4 * k];
+      if (type != std::floor(type) || type < 0 || type > static_cast<double>(ObstacleType::Cross))
+        throw DatasetError("obstacle " + std::to_string(k) + " has an unknown type " + std::to_string(type));
+      r.obstacles.push_back({static_cast<ObstacleType>(int(type)), Vec2(values[4 * k + 1], values[4 * k + 2]),
                              values[4 * k + 3]});
+    }
+    // Poses and obstacles drive the physics and the maps: a NaN or inf is corruption.
+    auto finite = [](const auto& v) { return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }); };
+    if (!finite(r.seekers_pose) || !finite(r.hiders_pose)) throw DatasetError("a pose is NaN or infinite");
+    if (!finite(values)) throw DatasetError("an obstacle coordinate is NaN or infinite");
   } catch (const H5::Exception&) {
     throw DatasetError(impl_->path + ": episode '" + name + "' is missing or corrupt");
+  } catch (const DatasetError& e) {
+    throw DatasetError(impl_->path + ": episode '" + name + "': " + e.what());
   } catch (const std::invalid_argument& e) {
     throw DatasetError(impl_->path + ": episode '" + name + "': " + e.what());
   }

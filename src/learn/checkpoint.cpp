@@ -36,6 +36,13 @@ CheckpointMeta CheckpointMeta::from_json(const nlohmann::json& j) {
   m.targets = j.value("targets", "world");
   m.epoch = j.value("epoch", 0);
   m.best_val = j.value("best_val", 0.0);
+  // Checked before a network is built from it: a forged header must not allocate.
+  auto in = [](long v, long lo, long hi) { return v >= lo && v <= hi; };
+  if (!in(m.outputs, 1, 64) || !in(m.frames, 1, 64) || !in(m.size, 8, 4096) || m.channels != 4 * m.frames ||
+      !in(m.frame_spacing, 1, 1000) || (m.targets != "world" && m.targets != "relative"))
+    throw TrainError("checkpoint header out of range (outputs " + std::to_string(m.outputs) + ", frames " +
+                     std::to_string(m.frames) + ", size " + std::to_string(m.size) + ", channels " +
+                     std::to_string(m.channels) + ", targets " + m.targets + ")");
   return m;
 }
 
@@ -56,7 +63,11 @@ CheckpointMeta read_checkpoint_meta(const std::string& path) {
     archive.load_from(path);
     c10::IValue value;
     if (!archive.try_read("hns_meta", value)) throw TrainError(path + ": not an hns checkpoint (no header)");
-    return CheckpointMeta::from_json(nlohmann::json::parse(value.toStringRef()));
+    try {
+      return CheckpointMeta::from_json(nlohmann::json::parse(value.toStringRef()));
+    } catch (const TrainError& e) {
+      throw TrainError(path + ": " + e.what());
+    }
   } catch (const c10::Error&) {
     throw TrainError(path + ": corrupt or not a checkpoint");
   } catch (const nlohmann::json::exception&) {

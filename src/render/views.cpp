@@ -1,6 +1,8 @@
 #include "hns/render/views.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -76,6 +78,33 @@ View parse_view(const std::string& view, int seekers, int hiders) {
   return {who == "seeker" ? View::Seeker : View::Hider, std::stoi(k)};
 }
 
+// Removes a temporary output (file or folder) unless the command got to the end.
+struct RemoveOnFailure {
+  std::string path;
+  bool done = false;
+  ~RemoveOnFailure() {
+    std::error_code ec;
+    if (!done) fs::remove_all(path, ec);
+  }
+};
+
+// A replay frame's name: five digits and ".png".
+bool is_frame_name(const std::string& name) {
+  return name.size() == 9 && name.substr(5) == ".png" &&
+         std::all_of(name.begin(), name.begin() + 5, [](char ch) { return ch >= '0' && ch <= '9'; });
+}
+
+// Moves finished frames into the folder. Only what a replay wrote there before (its
+// numbered PNGs) is replaced; any other file in it is left alone.
+void install_frames(const std::string& tmp, const std::string& dir) {
+  fs::create_directories(dir);
+  for (const auto& e : fs::directory_iterator(dir))
+    if (is_frame_name(e.path().filename().string())) fs::remove(e.path());
+  for (const auto& e : fs::directory_iterator(tmp)) fs::rename(e.path(), fs::path(dir) / e.path().filename());
+  fs::remove(tmp);
+  std::ofstream(fs::path(dir) / kReplayFramesMarker) << "frames written by hns replay\n";
+}
+
 }  // namespace
 
 void replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptions& o) {
@@ -86,8 +115,12 @@ void replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptio
   SceneRenderer map_renderer(cfg.sim, cfg.observation.size);
   SeekerMaps maps(cfg.sim, cfg.observation, map_renderer);
 
-  // Write into a temporary name, renamed when complete.
-  const std::string tmp = o.video ? *o.video + ".partial.mp4" : *o.frames_dir + ".partial";
+  // Write into a temporary name, moved into place when complete; a failure removes it.
+  // (A frames folder given as "dir/" gets its partial beside it, not inside.)
+  std::string frames_dir = o.frames_dir.value_or("");
+  while (frames_dir.size() > 1 && frames_dir.back() == '/') frames_dir.pop_back();
+  const std::string tmp = o.video ? *o.video + ".partial.mp4" : frames_dir + ".partial";
+  RemoveOnFailure cleanup{tmp};
   cv::VideoWriter writer;
   if (o.frames_dir) fs::create_directories(tmp);
   replay_maps(r, maps, [&](int t, SeekerMaps& m) {
@@ -114,9 +147,11 @@ void replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptio
     }
   });
   writer.release();
-  const std::string final_path = o.video ? *o.video : *o.frames_dir;
-  if (o.frames_dir && fs::exists(final_path)) fs::remove_all(final_path);
-  fs::rename(tmp, final_path);
+  if (o.video)
+    fs::rename(tmp, *o.video);
+  else
+    install_frames(tmp, frames_dir);
+  cleanup.done = true;
 }
 
 void export_observations(const std::string& in, const std::string& out, const Config& cfg, int size) {
@@ -126,6 +161,7 @@ void export_observations(const std::string& in, const std::string& out, const Co
   SceneRenderer renderer(cfg.sim, size);
   SeekerMaps maps(cfg.sim, obs, renderer);
   const std::string tmp = out + ".partial";
+  RemoveOnFailure cleanup{tmp};
   {
     DatasetWriter writer = DatasetWriter::create(tmp, reader.config_yaml());
     for (const std::string& name : reader.episodes()) {
@@ -141,6 +177,7 @@ void export_observations(const std::string& in, const std::string& out, const Co
     }
   }
   fs::rename(tmp, out);
+  cleanup.done = true;
 }
 
 RenderBenchResult bench_render(const Config& cfg, const std::string& setting_name, int episodes) {

@@ -1,6 +1,10 @@
 // Bad input: one line naming what is wrong, a non-zero exit, nothing left behind.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -60,7 +64,7 @@ TEST(Cli, BadEpisodeCounts) {
 TEST(Cli, ConfigFileProblems) {
   const fs::path dir = scratch(), out = dir / "c.h5";
   expect_one_line_error(hns("collect --config " + (dir / "nope.yaml").string() + " --out " + out.string()),
-                        "cannot open config file");
+                        "no such config file");
   std::ofstream(dir / "bad.yaml") << "sim: [1, 2\n";
   expect_one_line_error(hns("collect --config " + (dir / "bad.yaml").string() + " --out " + out.string()),
                         "malformed YAML");
@@ -94,6 +98,94 @@ TEST(Cli, ResumeWithAnotherConfigIsRefused) {
                         "another config");
 }
 
+
+// Outputs: nothing is destroyed that the command was not asked to write.
+std::string bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A small dataset, made once per test process.
+fs::path small_dataset() {
+  const fs::path path = scratch() / "small.h5";
+  if (!fs::exists(path))
+    EXPECT_EQ(hns("collect --setting 2v1 --episodes 1 --out " + path.string() + " sim.time.episode_seconds=5").status, 0);
+  return path;
+}
+
+TEST(CliOutputs, AnExistingDatasetIsReplacedOnlyOnOverwrite) {
+  const fs::path data = small_dataset();
+  const std::string before = bytes_of(data);
+  const std::string args = "collect --setting 2v1 --episodes 2 --out " + data.string() + " sim.time.episode_seconds=5";
+  expect_one_line_error(hns(args), "--overwrite");
+  EXPECT_EQ(bytes_of(data), before);
+  // --overwrite writes beside it and renames: the new file, no partial or lock left.
+  const fs::path copy = scratch() / "replaced.h5";
+  fs::copy_file(data, copy, fs::copy_options::overwrite_existing);
+  ASSERT_EQ(hns("collect --setting 2v1 --episodes 2 --overwrite --out " + copy.string() + " sim.time.episode_seconds=5").status, 0);
+  EXPECT_NE(bytes_of(copy), before);
+  EXPECT_FALSE(fs::exists(copy.string() + ".partial"));
+  EXPECT_FALSE(fs::exists(copy.string() + ".lock"));
+  expect_one_line_error(hns("collect --setting 2v1 --overwrite --resume --out " + copy.string()), "not both");
+}
+
+TEST(CliOutputs, AnOutputThatIsAnInputIsRefused) {
+  const fs::path data = small_dataset();
+  const std::string before = bytes_of(data);
+  expect_one_line_error(hns("replay " + data.string() + " --video " + data.string()), "also an input");
+  expect_one_line_error(hns("replay " + data.string() + " --video " + data.string() + " --overwrite"), "also an input");
+  const fs::path link = scratch() / "link.h5";
+  fs::remove(link);
+  fs::create_symlink(data, link);
+  expect_one_line_error(hns("export " + data.string() + " --out " + link.string() + " --overwrite"), "also an input");
+  expect_one_line_error(hns("eval --setting 2v1 --seeds 1 --episodes 1 --out " + data.string()), "--overwrite");
+  // The frames folder holding the input (hns replay d.h5 --frames .) is never emptied.
+  expect_one_line_error(hns("replay " + data.string() + " --frames " + data.parent_path().string()), "input");
+  EXPECT_EQ(bytes_of(data), before);
+}
+
+TEST(CliOutputs, FramesGoOnlyIntoAnEmptyOrOwnFolder) {
+  const fs::path data = small_dataset();
+  const fs::path foreign = scratch() / "foreign_frames";
+  fs::create_directories(foreign);
+  std::ofstream(foreign / "notes.txt") << "mine";
+  expect_one_line_error(hns("replay " + data.string() + " --frames " + foreign.string() + " --size 64"), "not empty");
+  EXPECT_EQ(bytes_of(foreign / "notes.txt"), "mine");
+  // A folder of its own is written again: only its numbered frames are replaced.
+  const fs::path own = scratch() / "own_frames";
+  fs::remove_all(own);
+  ASSERT_EQ(hns("replay " + data.string() + " --frames " + own.string() + " --size 64").status, 0);
+  EXPECT_TRUE(fs::exists(own / "00000.png"));
+  std::ofstream(own / "notes.txt") << "mine";
+  ASSERT_EQ(hns("replay " + data.string() + " --frames " + own.string() + "/ --size 64").status, 0);
+  EXPECT_EQ(bytes_of(own / "notes.txt"), "mine");
+  EXPECT_FALSE(fs::exists(own.string() + ".partial"));
+}
+
+TEST(CliOutputs, ASecondWriterIsRefused) {
+  const fs::path out = scratch() / "locked.h5";
+  const std::string lock = out.string() + ".lock";
+  const int fd = ::open(lock.c_str(), O_CREAT | O_RDWR, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);  // as a first collect holds it
+  expect_one_line_error(hns("collect --setting 2v1 --episodes 1 --out " + out.string()), "another hns process");
+  EXPECT_FALSE(fs::exists(out));
+  ::close(fd);
+  fs::remove(lock);
+}
+
+TEST(CliOutputs, ConfigsThatAreNotFilesAndEmptyOutputs) {
+  const fs::path out = scratch() / "c.h5";
+  expect_one_line_error(hns("collect --config " + scratch().string() + " --out " + out.string()), "is a folder");
+  expect_one_line_error(hns("collect --config /dev/zero --out " + out.string()), "not a regular file");
+  expect_one_line_error(hns("collect --setting 2v1 --episodes 1 --out ''"), "empty");
+  expect_one_line_error(hns("replay " + small_dataset().string() + " --video " + (scratch() / "v.mp4").string() +
+                            " --size 100000"),
+                        "at most 8192");
+  EXPECT_FALSE(fs::exists(out));
+}
 }  // namespace
 
 namespace {

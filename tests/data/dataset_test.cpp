@@ -168,5 +168,54 @@ TEST(Dataset, RejectsAnHdf5FileThatIsNotAnHnsDataset) {
   }
 }
 
+// The error a reader gives for a dataset, or "" when it reads.
+std::string read_error(const std::string& path) {
+  try {
+    DatasetReader reader(path);
+    for (const auto& name : reader.episodes()) reader.read(name);
+  } catch (const DatasetError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Overwrites one value of an episode's array in place.
+template <class T>
+void poke(const std::string& path, const std::string& array, T value) {
+  H5::H5File f(path, H5F_ACC_RDWR);
+  H5::Group episodes = f.openGroup("episodes");
+  H5::DataSet ds = episodes.openGroup(episodes.getObjnameByIdx(0)).openDataSet(array);
+  std::vector<T> data(static_cast<size_t>(ds.getSpace().getSimpleExtentNpoints()));
+  const H5::PredType type = std::is_same_v<T, float> ? H5::PredType::NATIVE_FLOAT : H5::PredType::NATIVE_DOUBLE;
+  ds.read(data.data(), type);
+  data[0] = value;
+  ds.write(data.data(), type);
+}
+
+TEST(Dataset, CorruptEpisodesAreNamedErrors) {
+  Config cfg = small_config(1);
+  cfg.collect.settings = "2v1";
+  const std::string good = temp_path("good.h5");
+  collect(cfg, good, false);
+  ASSERT_EQ(read_error(good), "");
+  auto corrupted = [&](const std::string& name) {
+    const std::string path = temp_path(name);
+    fs::copy_file(good, path, fs::copy_options::overwrite_existing);
+    return path;
+  };
+  const std::string nan_pose = corrupted("nan_pose.h5");
+  poke<float>(nan_pose, "seekers_pose", std::nanf(""));
+  EXPECT_NE(read_error(nan_pose).find("2v1_000000': a pose is NaN"), std::string::npos) << read_error(nan_pose);
+  const std::string bad_type = corrupted("bad_type.h5");
+  poke<double>(bad_type, "obstacles", 7.0);
+  EXPECT_NE(read_error(bad_type).find("unknown type"), std::string::npos) << read_error(bad_type);
+  const std::string no_episodes = corrupted("no_episodes.h5");
+  {
+    H5::H5File f(no_episodes, H5F_ACC_RDWR);
+    f.unlink("episodes");
+  }
+  EXPECT_NE(read_error(no_episodes).find("no_episodes.h5: corrupt"), std::string::npos) << read_error(no_episodes);
+}
+
 }  // namespace
 }  // namespace hns

@@ -285,6 +285,24 @@ TEST(Checkpoint, MismatchedInputSpecIsAClearError) {
   EXPECT_THROW(LearnedPolicy::load(scratch("junk.pt"), cfg), TrainError);
 }
 
+// A forged header (a checkpoint's JSON edited) is refused before any network is built.
+TEST(Checkpoint, ForgedHeadersAreRefusedBeforeAllocating) {
+  PolicyNet net(NetKind::Single, 20, 2);
+  CheckpointMeta meta;
+  meta.kind = NetKind::Single;
+  meta.outputs = 2;
+  meta.frames = 5;
+  meta.size = 32;
+  meta.channels = 20;
+  EXPECT_NO_THROW(CheckpointMeta::from_json(meta.to_json()));
+  for (const auto& [key, value] : std::vector<std::pair<std::string, long>>{
+           {"channels", 2000000000}, {"size", 100000}, {"outputs", 0}, {"frames", -1}}) {
+    nlohmann::json j = meta.to_json();
+    j[key] = value;
+    EXPECT_THROW(CheckpointMeta::from_json(j), TrainError) << key;
+  }
+}
+
 // bf16 acting must engage (targets differ from fp32), stay close (well under the
 // map's 0.91 m pixel at 32 x 32), and leave the thread's autocast state as it was.
 TEST(Policy, Bf16ActsCloseToFp32AndFp32MatchesTheNetwork) {
@@ -406,6 +424,7 @@ TEST(Training, BatchNormStatisticsMatchTheTrainedWeights) {
   TrainRequest req;
   req.cfg = cfg;
   req.cfg.train.method = "pe-n";
+  req.no_finetune = true;
   req.heuristic = {data};
   req.cfg.train.bn_recalibrate = 10;
   req.out = scratch("run_bn_on");
@@ -451,8 +470,13 @@ TEST(Training, PeTHeadKeepsOrTrainsTheTeamEncoder) {
   TrainRequest frozen;
   frozen.cfg = cfg;
   frozen.cfg.train.method = "pe-t";
+  frozen.no_finetune = true;
   frozen.heuristic = {data};
   frozen.out = scratch("run_head_frozen");
+  TrainRequest bare = frozen;  // PE-T without D_human is only run on request
+  bare.no_finetune = false;
+  bare.out = scratch("run_head_bare");
+  EXPECT_THROW(train(bare), TrainError);
   train(frozen);
   PolicyNet team = load_checkpoint(frozen.out + "/stages/team/best.pt");
   PolicyNet head = load_checkpoint(frozen.out + "/stages/pe-t-head/best.pt");

@@ -30,6 +30,7 @@ struct TrainRequest {
   std::string out;                      // run folder
   std::vector<std::string> from;        // reuse finished stages of these runs (first match wins)
   bool resume = false;
+  bool no_finetune = false;             // a PE method's D_heuristic stages only, said explicitly
 };
 
 // The stage names of a method (with or without fine-tuning data).

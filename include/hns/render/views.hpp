@@ -9,6 +9,9 @@
 
 namespace hns {
 
+// Marks a folder of replay frames: a later replay replaces only its numbered PNGs.
+inline constexpr const char* kReplayFramesMarker = ".hns-replay";
+
 struct ReplayOptions {
   std::string view = "god";  // "god" or "seeker:K"
   int size = 512;            // pixels of the god view
