@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "hns/config/compare.hpp"
+
 namespace hns {
 
 namespace {
@@ -169,8 +171,14 @@ DatasetWriter DatasetWriter::resume(const std::string& path, const std::string& 
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->file = open_dataset(path, H5F_ACC_RDWR);
-  if (read_string_attr(impl->file, "config") != config_yaml)
-    throw DatasetError(path + ": made with another config; --resume needs the same config and flags");
+  // Keys that do not shape the episodes (threads, the episode count) may change.
+  const std::string stored = read_string_attr(impl->file, "config");
+  if (const auto diff = first_config_difference(stored, config_yaml, resume_free_keys()))
+    throw DatasetError(path + ": made with another config (" + *diff + "); --resume needs the same config and flags");
+  if (stored != config_yaml) {  // the file says how it was completed
+    impl->file.removeAttr("config");
+    write_string_attr(impl->file, "config", config_yaml);
+  }
   impl->episodes = impl->file.openGroup("episodes");
   // Drop the episode an interrupted run was writing.
   for (const std::string& name : group_names(impl->episodes)) {

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "checkpoint.hpp"
+#include "hns/config/compare.hpp"
 #include "loss.hpp"
 #include "hns/learn/model.hpp"
 #include "hns/learn/samples.hpp"
@@ -421,7 +422,10 @@ std::string train(const TrainRequest& r) {
   const std::string config_path = r.out + "/config.yaml";
   if (fs::exists(config_path)) {
     if (!r.resume) throw TrainError(r.out + ": already holds a run; use --resume or another --out");
-    if (read_file(config_path) != config_yaml) throw TrainError(r.out + ": made with another config; --resume needs the same one");
+    // Threads and device may change; anything that shapes the result may not.
+    const std::vector<std::string> free_keys{"run.jobs", "train.threads", "train.device"};
+    if (const auto diff = first_config_difference(read_file(config_path).value_or(""), config_yaml, free_keys))
+      throw TrainError(r.out + ": made with another config (" + *diff + "); --resume needs the same one");
   }
   write_text(config_path, config_yaml);
   std::string overrides;

@@ -93,9 +93,13 @@ TEST(Cli, ResumeOnAForeignFileLeavesItUntouched) {
 TEST(Cli, ResumeWithAnotherConfigIsRefused) {
   const fs::path path = scratch() / "mine.h5";
   ASSERT_EQ(hns("collect --setting 2v1 --episodes 1 --out " + path.string() + " sim.time.episode_seconds=5").status, 0);
-  expect_one_line_error(hns("collect --setting 2v1 --episodes 2 --resume --out " + path.string() +
-                            " sim.time.episode_seconds=5"),
-                        "another config");
+  expect_one_line_error(hns("collect --setting 2v1 --episodes 1 --resume --out " + path.string() +
+                            " sim.time.episode_seconds=6"),
+                        "sim.time.episode_seconds: 5 in the file, 6 now");
+  // Threads and the episode count may change: the dataset is extended.
+  EXPECT_EQ(hns("collect --setting 2v1 --episodes 2 --jobs 1 --resume --out " + path.string() +
+                " sim.time.episode_seconds=5").status,
+            0);
 }
 
 

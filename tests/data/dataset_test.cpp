@@ -146,10 +146,34 @@ TEST(Dataset, ResumeAfterAKillGivesTheUninterruptedContent) {
   for (size_t i = 0; i < ra.episodes().size(); ++i) expect_same_record(ra.read(i), rb.read(i));
 }
 
+// Threads and the episode count may change on --resume: the dataset is extended to
+// what one run with the final count writes, and says so in its config.
+TEST(Dataset, ResumeMayExtendTheDatasetAndChangeThreads) {
+  const std::string full = temp_path("ext_full.h5"), grown = temp_path("ext_grown.h5");
+  collect(small_config(2), full, false);
+  collect(small_config(1), grown, false);
+  Config more = small_config(2);
+  more.run.jobs = 1;
+  const CollectSummary s = collect(more, grown, true);
+  EXPECT_EQ(s.skipped, 2);
+  EXPECT_EQ(s.written, 2);
+  DatasetReader ra(full), rb(grown);
+  ASSERT_EQ(ra.episodes(), rb.episodes());
+  for (size_t i = 0; i < ra.episodes().size(); ++i) expect_same_record(ra.read(i), rb.read(i));
+  EXPECT_EQ(rb.config_yaml(), to_yaml(more));
+}
+
 TEST(Dataset, ResumeRefusesAnotherConfigOrAForeignFile) {
   const std::string path = temp_path("cfg.h5");
   collect(small_config(1), path, false);
-  EXPECT_THROW(DatasetWriter::resume(path, to_yaml(small_config(2))), DatasetError);
+  Config other = small_config(1);
+  other.collect.seed = 4;
+  try {
+    DatasetWriter::resume(path, to_yaml(other));
+    FAIL();
+  } catch (const DatasetError& e) {
+    EXPECT_NE(std::string(e.what()).find("collect.seed: 3 in the file, 4 now"), std::string::npos) << e.what();
+  }
   const std::string text = temp_path("notes.h5");
   std::ofstream(text) << "not hdf5";
   EXPECT_THROW(DatasetWriter::resume(text, "x"), DatasetError);

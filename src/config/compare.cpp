@@ -1,0 +1,56 @@
+#include "hns/config/compare.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <map>
+
+namespace hns {
+
+namespace {
+
+// "section.key" -> the value as YAML text, for every leaf of a config.
+void flatten(const YAML::Node& node, const std::string& prefix, std::map<std::string, std::string>& out) {
+  if (node.IsMap()) {
+    for (const auto& item : node) flatten(item.second, prefix + (prefix.empty() ? "" : ".") + item.first.as<std::string>(), out);
+    return;
+  }
+  YAML::Emitter text;
+  text << YAML::Flow << node;
+  out[prefix] = text.c_str();
+}
+
+std::map<std::string, std::string> leaves(const std::string& yaml) {
+  std::map<std::string, std::string> out;
+  try {
+    flatten(YAML::Load(yaml), "", out);
+  } catch (const YAML::Exception&) {
+    out["(config)"] = yaml;  // unreadable: differs from any readable config
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& resume_free_keys() {
+  static const std::vector<std::string> keys{"run.jobs", "train.threads", "train.device", "collect.episodes",
+                                             "guide.episodes"};
+  return keys;
+}
+
+std::optional<std::string> first_config_difference(const std::string& stored_yaml, const std::string& current_yaml,
+                                                   const std::vector<std::string>& ignored) {
+  const auto stored = leaves(stored_yaml), current = leaves(current_yaml);
+  auto skip = [&](const std::string& key) { return std::find(ignored.begin(), ignored.end(), key) != ignored.end(); };
+  for (const auto& [key, value] : current) {
+    if (skip(key)) continue;
+    const auto it = stored.find(key);
+    if (it == stored.end()) return key + ": not in the file's config, " + value + " now";
+    if (it->second != value) return key + ": " + it->second + " in the file, " + value + " now";
+  }
+  for (const auto& [key, value] : stored)
+    if (!skip(key) && !current.count(key)) return key + ": " + value + " in the file, not in this build's config";
+  return std::nullopt;
+}
+
+}  // namespace hns
