@@ -1,6 +1,7 @@
 // hns: the single executable. Parses flags and dispatches to a subcommand.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 
 #include "commands.hpp"
 
@@ -182,18 +183,28 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hns: error: %s (see hns --help)\n", e.what());
     return 2;
   }
-  if (c->parsed()) return run_collect(collect);
-  if (e->parsed()) return run_eval(eval);
-  if (bs->parsed()) return run_bench_sim(bench_sim);
-  if (cf->parsed()) return run_config(config);
-  if (br->parsed()) return run_bench_render(bench_render);
-  if (tr->parsed()) return run_train(train);
-  if (gd->parsed()) return run_guide(guide);
-  if (gc->parsed()) return run_gradcam(gradcam);
-  if (at->parsed()) return run_analyze_targets(targets);
-  if (bt->parsed()) return run_bench_train(bench_train);
-  if (bi->parsed()) return run_bench_infer(bench_infer);
-  if (rp->parsed()) return run_replay(replay);
-  if (ex->parsed()) return run_export(exp);
-  return 2;
+  auto dispatch = [&]() -> int {
+    if (c->parsed()) return run_collect(collect);
+    if (e->parsed()) return run_eval(eval);
+    if (bs->parsed()) return run_bench_sim(bench_sim);
+    if (cf->parsed()) return run_config(config);
+    if (br->parsed()) return run_bench_render(bench_render);
+    if (tr->parsed()) return run_train(train);
+    if (gd->parsed()) return run_guide(guide);
+    if (gc->parsed()) return run_gradcam(gradcam);
+    if (at->parsed()) return run_analyze_targets(targets);
+    if (bt->parsed()) return run_bench_train(bench_train);
+    if (bi->parsed()) return run_bench_infer(bench_infer);
+    if (rp->parsed()) return run_replay(replay);
+    if (ex->parsed()) return run_export(exp);
+    return 2;
+  };
+  const int status = dispatch();
+  // An error exit skips library teardown: HDF5 would close a file whose close just
+  // failed (a full disk) a second time and crash.
+  if (status != 0) {
+    std::fflush(nullptr);
+    std::_Exit(status);
+  }
+  return 0;
 }

@@ -2,11 +2,14 @@
 
 #include <H5Cpp.h>
 #include <hdf5.h>
+#include <sys/statvfs.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 
 #include "hns/config/compare.hpp"
 
@@ -94,6 +97,13 @@ std::vector<T> read_array(const H5::Group& group, const char* name, size_t expec
   return data;
 }
 
+// HDF5's C++ wrapper prints close failures from its destructors to std::cerr while
+// an error unwinds; the one line hns reports says it all.
+struct QuietCerr {
+  std::streambuf* saved = std::cerr.rdbuf(nullptr);
+  ~QuietCerr() { std::cerr.rdbuf(saved); }
+};
+
 bool is_complete(const H5::Group& group) { return group.attrExists("complete"); }
 
 std::vector<std::string> group_names(const H5::Group& group) {
@@ -146,7 +156,11 @@ struct DatasetWriter::Impl {
 DatasetWriter::DatasetWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DatasetWriter::DatasetWriter(DatasetWriter&&) noexcept = default;
 DatasetWriter::~DatasetWriter() {
-  if (impl_) close();
+  // Never throws: a destructor runs while an error is already on its way out.
+  try {
+    if (impl_) close();
+  } catch (const DatasetError&) {
+  }
 }
 
 DatasetWriter DatasetWriter::create(const std::string& path, const std::string& config_yaml) {
@@ -179,15 +193,21 @@ DatasetWriter DatasetWriter::resume(const std::string& path, const std::string& 
     impl->file.removeAttr("config");
     write_string_attr(impl->file, "config", config_yaml);
   }
-  impl->episodes = impl->file.openGroup("episodes");
   // Drop the episode an interrupted run was writing.
-  for (const std::string& name : group_names(impl->episodes)) {
-    if (is_complete(impl->episodes.openGroup(name)))
-      ++impl->complete;
-    else
-      impl->episodes.unlink(name);
+  try {
+    impl->episodes = impl->file.openGroup("episodes");
+    for (const std::string& name : group_names(impl->episodes)) {
+      if (is_complete(impl->episodes.openGroup(name)))
+        ++impl->complete;
+      else
+        impl->episodes.unlink(name);
+    }
+    impl->file.flush(H5F_SCOPE_GLOBAL);
+  } catch (const H5::Exception&) {
+    const QuietCerr quiet;
+    (void)impl.release();  // closing a damaged file can crash HDF5
+    throw DatasetError(path + ": damaged HDF5 structure, cannot resume it (was it written to a full disk by another tool?)");
   }
-  impl->file.flush(H5F_SCOPE_GLOBAL);
   return DatasetWriter(std::move(impl));
 }
 
@@ -195,55 +215,90 @@ bool DatasetWriter::has(const std::string& name) const { return impl_->episodes.
 int DatasetWriter::complete_count() const { return impl_->complete; }
 
 void DatasetWriter::write(const EpisodeRecord& r, const std::vector<uint8_t>* observations, int size) {
-  const hsize_t T = r.num_steps, S = r.seekers(), H = r.hiders();
-  H5::Group g = create_group(impl_->episodes, impl_->episodes.getId(), episode_name(r.setting, r.index));
-  write_array(g, "seekers_pose", r.seekers_pose, {T + 1, S, 3});
-  write_array(g, "hiders_pose", r.hiders_pose, {T + 1, H, 3});
-  write_array(g, "hiders_alive", r.hiders_alive, {T + 1, H});
-  write_array(g, "controller", r.controller, {T, S});
-  write_array(g, "waypoint", r.waypoint, {T, S, 2});
-  if (r.has_rollout()) {
-    const hsize_t K = r.rollout_horizons.size();
-    write_array(g, "rollout", r.rollout, {T, S, K, 2});
-    std::vector<int64_t> horizons(r.rollout_horizons.begin(), r.rollout_horizons.end());
-    write_array(g, "rollout_horizons", horizons, {K});
+  // A failed write (a full disk, above all) is one line naming the file; the episode
+  // stays without its `complete` mark, so --resume drops and redoes it.
+  auto write_episode = [&] {
+    const hsize_t T = r.num_steps, S = r.seekers(), H = r.hiders();
+    H5::Group g = create_group(impl_->episodes, impl_->episodes.getId(), episode_name(r.setting, r.index));
+    write_array(g, "seekers_pose", r.seekers_pose, {T + 1, S, 3});
+    write_array(g, "hiders_pose", r.hiders_pose, {T + 1, H, 3});
+    write_array(g, "hiders_alive", r.hiders_alive, {T + 1, H});
+    write_array(g, "controller", r.controller, {T, S});
+    write_array(g, "waypoint", r.waypoint, {T, S, 2});
+    if (r.has_rollout()) {
+      const hsize_t K = r.rollout_horizons.size();
+      write_array(g, "rollout", r.rollout, {T, S, K, 2});
+      std::vector<int64_t> horizons(r.rollout_horizons.begin(), r.rollout_horizons.end());
+      write_array(g, "rollout_horizons", horizons, {K});
+    }
+    std::vector<double> obstacles;
+    for (const Obstacle& o : r.obstacles)
+      for (double v : {double(o.type), o.position.x(), o.position.y(), o.yaw}) obstacles.push_back(v);
+    write_array(g, "obstacles", obstacles, {r.obstacles.size(), 4});
+    write_attr<uint64_t>(g, "seed", r.seed);
+    write_string_attr(g, "setting", r.setting.name());
+    write_attr<int64_t>(g, "index", r.index);
+    write_attr<int64_t>(g, "num_seekers", r.seekers());
+    write_attr<int64_t>(g, "num_hiders", r.hiders());
+    write_attr<uint8_t>(g, "success", r.success ? 1 : 0);
+    write_attr<int64_t>(g, "num_steps", r.num_steps);
+    write_attr<double>(g, "last_capture_s", r.last_capture_s);
+    write_attr<int64_t>(g, "interventions", r.interventions);
+    write_attr<double>(g, "human_seconds", r.human_seconds);
+    write_attr<double>(g, "wall_minutes", r.wall_minutes);
+    if (observations) {
+      H5::Group obs = create_group(g, g.getId(), "obs");
+      const hsize_t px = static_cast<hsize_t>(size);
+      hsize_t dims[5] = {T + 1, S, px, px, 4}, chunk[5] = {1, S, px, px, 4};
+      H5::DSetCreatPropList plist = dataset_plist();
+      plist.setChunk(5, chunk);
+      plist.setDeflate(4);
+      H5::DataSet ds = obs.createDataSet("seeker_map", H5::PredType::NATIVE_UINT8, H5::DataSpace(5, dims), plist);
+      ds.write(observations->data(), H5::PredType::NATIVE_UINT8);
+    }
+    // Written last: marks the episode as whole.
+    write_attr<uint8_t>(g, "complete", 1);
+    g.close();
+    impl_->file.flush(H5F_SCOPE_GLOBAL);
+    ++impl_->complete;
+  };
+  // HDF5 leaves a file it could not finish writing unreadable: an episode is only
+  // started with room for it (and its metadata) left on the device.
+  size_t bytes = (r.seekers_pose.size() + r.hiders_pose.size() + r.waypoint.size() + r.rollout.size()) * 4 +
+                 r.hiders_alive.size() + r.controller.size() + r.obstacles.size() * 32 + (observations ? observations->size() : 0);
+  const size_t needed = 2 * bytes + (1u << 20);
+  struct statvfs fs_info {};
+  if (::statvfs(impl_->path.c_str(), &fs_info) == 0 &&
+      static_cast<size_t>(fs_info.f_bavail) * fs_info.f_frsize < needed)
+    throw DatasetError(impl_->path + ": no space left on the device for episode " + episode_name(r.setting, r.index) +
+                       " (" + std::to_string(static_cast<size_t>(fs_info.f_bavail) * fs_info.f_frsize >> 10) +
+                       " KiB free, about " + std::to_string(needed >> 10) +
+                       " KiB needed); the episodes before it are kept: free space and rerun with --resume");
+  const QuietCerr quiet;
+  errno = 0;
+  try {
+    write_episode();
+  } catch (const H5::Exception&) {
+    const bool full = errno == ENOSPC;
+    throw DatasetError(impl_->path + ": cannot write episode " + episode_name(r.setting, r.index) +
+                       (full ? ": no space left on the device" : " (disk full or the file is damaged)") +
+                       "; free space and rerun with --resume");
   }
-  std::vector<double> obstacles;
-  for (const Obstacle& o : r.obstacles)
-    for (double v : {double(o.type), o.position.x(), o.position.y(), o.yaw}) obstacles.push_back(v);
-  write_array(g, "obstacles", obstacles, {r.obstacles.size(), 4});
-  write_attr<uint64_t>(g, "seed", r.seed);
-  write_string_attr(g, "setting", r.setting.name());
-  write_attr<int64_t>(g, "index", r.index);
-  write_attr<int64_t>(g, "num_seekers", r.seekers());
-  write_attr<int64_t>(g, "num_hiders", r.hiders());
-  write_attr<uint8_t>(g, "success", r.success ? 1 : 0);
-  write_attr<int64_t>(g, "num_steps", r.num_steps);
-  write_attr<double>(g, "last_capture_s", r.last_capture_s);
-  write_attr<int64_t>(g, "interventions", r.interventions);
-  write_attr<double>(g, "human_seconds", r.human_seconds);
-  write_attr<double>(g, "wall_minutes", r.wall_minutes);
-  if (observations) {
-    H5::Group obs = create_group(g, g.getId(), "obs");
-    const hsize_t px = static_cast<hsize_t>(size);
-    hsize_t dims[5] = {T + 1, S, px, px, 4}, chunk[5] = {1, S, px, px, 4};
-    H5::DSetCreatPropList plist = dataset_plist();
-    plist.setChunk(5, chunk);
-    plist.setDeflate(4);
-    H5::DataSet ds = obs.createDataSet("seeker_map", H5::PredType::NATIVE_UINT8, H5::DataSpace(5, dims), plist);
-    ds.write(observations->data(), H5::PredType::NATIVE_UINT8);
-  }
-  // Written last: marks the episode as whole.
-  write_attr<uint8_t>(g, "complete", 1);
-  g.close();
-  impl_->file.flush(H5F_SCOPE_GLOBAL);
-  ++impl_->complete;
 }
 
 void DatasetWriter::close() {
   if (!impl_) return;
-  impl_->episodes.close();
-  impl_->file.close();
+  const QuietCerr quiet;
+  const std::string path = impl_->path;
+  try {
+    impl_->episodes.close();
+    impl_->file.close();
+  } catch (const H5::Exception&) {
+    // HDF5 crashes closing a file a second time after a failed close: the handle is
+    // left to the process's exit.
+    (void)impl_.release();
+    throw DatasetError(path + ": cannot finish writing (disk full?); its whole episodes are kept, --resume continues");
+  }
   impl_.reset();
 }
 
