@@ -8,7 +8,7 @@ import sys
 res, dest = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
 dest.mkdir(parents=True, exist_ok=True)
 paper = {}
-with open("../shared/spec/paper_results.csv") as f:
+with open("data/paper_results.csv") as f:
     rows = [l for l in f if not l.startswith("#")]
 for r in csv.DictReader(rows):
     paper[(r["policy"], r["setting"], r["team"])] = (float(r["mean"]), float(r["std"]))
