@@ -401,6 +401,7 @@ int run_train(const TrainOptions& o) {
     request.resume = o.resume;
     request.no_finetune = o.no_finetune;
     check_device(request.cfg.train.device);
+    check_train_request(request);
     // Inputs distinct, and none of them in or under the run folder.
     std::vector<std::string> inputs = o.data;
     inputs.insert(inputs.end(), o.human.begin(), o.human.end());

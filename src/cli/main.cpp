@@ -1,6 +1,7 @@
 // hns: the single executable. Parses flags and dispatches to a subcommand.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <regex>
 #include <cstdlib>
 
 #include "commands.hpp"
@@ -22,6 +23,15 @@ void add_overwrite(CLI::App* cmd, CommonOptions& c) {
 // Trailing key.path=value overrides: added after a command's own positionals.
 void add_overrides(CLI::App* cmd, CommonOptions& c) {
   cmd->add_option("overrides", c.overrides, "trailing key.path=value overrides");
+}
+
+// A multi-value flag swallows what follows it: `--data a.h5 b.h5 train.subset=0.05`
+// hands the trailing key.path=value items back to the overrides.
+void reclaim_overrides(std::vector<std::string>& values, std::vector<std::string>& overrides) {
+  static const std::regex override_item("^[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z_][A-Za-z0-9_]*)+=.*");
+  std::vector<std::string> kept;
+  for (auto& v : values) (std::regex_match(v, override_item) ? overrides : kept).push_back(v);
+  values = kept;
 }
 
 }  // namespace
@@ -199,6 +209,8 @@ int main(int argc, char** argv) {
     if (ex->parsed()) return run_export(exp);
     return 2;
   };
+  reclaim_overrides(train.data, train.common.overrides);
+  reclaim_overrides(train.human, train.common.overrides);
   const int status = dispatch();
   // An error exit skips library teardown: HDF5 would close a file whose close just
   // failed (a full disk) a second time and crash.

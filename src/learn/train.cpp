@@ -404,16 +404,21 @@ void check_device(const std::string& device) {
     throw TrainError("--device cuda: this LibTorch has no CUDA (build with -DTorch_DIR=<a CUDA LibTorch>)");
 }
 
+void check_train_request(const TrainRequest& r) {
+  const std::string& method = r.cfg.train.method;
+  const bool ft_method = method == "il-ft" || method == "il-long-ft";
+  if (ft_method && r.human.empty()) throw TrainError("method " + method + " fine-tunes on D_human: give --human");
+  // A PE method without D_human is not the paper's method: only on request.
+  if (method.rfind("pe-", 0) == 0 && r.human.empty() && !r.no_finetune)
+    throw TrainError("method " + method +
+                     " fine-tunes on D_human: give --human, or --no-finetune for its D_heuristic stages only");
+  if (r.no_finetune && !r.human.empty()) throw TrainError("--no-finetune and --human: give one of them");
+}
+
 std::string train(const TrainRequest& r) {
   const Config& cfg = r.cfg;
   check_device(cfg.train.device);
-  const bool ft_method = cfg.train.method == "il-ft" || cfg.train.method == "il-long-ft";
-  if (ft_method && r.human.empty()) throw TrainError("method " + cfg.train.method + " fine-tunes on D_human: give --human");
-  // A PE method without D_human is not the paper's method: only on request.
-  if (!ft_method && cfg.train.method.rfind("pe-", 0) == 0 && r.human.empty() && !r.no_finetune)
-    throw TrainError("method " + cfg.train.method +
-                     " fine-tunes on D_human: give --human, or --no-finetune for its D_heuristic stages only");
-  if (r.no_finetune && !r.human.empty()) throw TrainError("--no-finetune and --human: give one of them");
+  check_train_request(r);
   set_torch_threads(cfg.train.threads);
 
   // A run folder holds one config: resuming with another is an error.

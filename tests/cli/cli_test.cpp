@@ -180,6 +180,17 @@ TEST(CliOutputs, ASecondWriterIsRefused) {
   fs::remove(lock);
 }
 
+TEST(CliOutputs, TrainInputsAreChecked) {
+  const std::string data = small_dataset().string();
+  const std::string run = (scratch() / "run_checked").string();
+  // Overrides after a multi-value flag are overrides, not files.
+  expect_one_line_error(hns("train --method il --data " + data + " " + data + " train.subset=7 --out " + run),
+                        "train.subset");
+  expect_one_line_error(hns("train --method il --data " + data + "," + data + " --out " + run), "same file");
+  expect_one_line_error(hns("train --method pe-t --data " + data + " --out " + run), "--no-finetune");
+  EXPECT_FALSE(fs::exists(run));
+}
+
 TEST(CliOutputs, ConfigsThatAreNotFilesAndEmptyOutputs) {
   const fs::path out = scratch() / "c.h5";
   expect_one_line_error(hns("collect --config " + scratch().string() + " --out " + out.string()), "is a folder");

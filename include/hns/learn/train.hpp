@@ -36,6 +36,10 @@ struct TrainRequest {
 // The stage names of a method (with or without fine-tuning data).
 std::vector<std::string> method_stages(const std::string& method, bool with_human);
 
+// Throws TrainError when the request cannot make the method's result (a fine-tuning
+// method without D_human, ...); train() checks it too, before writing anything.
+void check_train_request(const TrainRequest& request);
+
 // Runs every stage; returns the path of the final policy checkpoint.
 std::string train(const TrainRequest& request);
 
