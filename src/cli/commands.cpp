@@ -228,7 +228,7 @@ int run_guide(const GuideOptions& o) {
     std::printf("guide: wrote %d episodes (%d kept from before), %d successful, %d interventions, %.0f s under human "
                 "control%s -> %s\n",
                 s.written, s.skipped, s.successes, s.interventions, s.human_seconds,
-                s.stopped ? " (stopped early; --resume continues)" : "", o.out.c_str());
+                s.stopped ? " (stopped: the episode in progress is kept, truncated; --resume starts the next)" : "", o.out.c_str());
     return 0;
   });
 }

@@ -246,6 +246,7 @@ void DatasetWriter::write(const EpisodeRecord& r, const std::vector<uint8_t>* ob
     write_attr<int64_t>(g, "interventions", r.interventions);
     write_attr<double>(g, "human_seconds", r.human_seconds);
     write_attr<double>(g, "wall_minutes", r.wall_minutes);
+    if (r.truncated) write_attr<uint8_t>(g, "truncated", 1);  // absent: a whole episode
     if (observations) {
       H5::Group obs = create_group(g, g.getId(), "obs");
       const hsize_t px = static_cast<hsize_t>(size);
@@ -347,6 +348,7 @@ EpisodeRecord DatasetReader::read(const std::string& name) const {
     r.interventions = static_cast<int>(read_attr<int64_t>(g, "interventions"));
     r.human_seconds = read_attr<double>(g, "human_seconds");
     r.wall_minutes = read_attr<double>(g, "wall_minutes");
+    r.truncated = g.attrExists("truncated") && read_attr<uint8_t>(g, "truncated") != 0;
     const size_t T = r.num_steps, S = r.seekers(), H = r.hiders();
     r.seekers_pose = read_array<float>(g, "seekers_pose", (T + 1) * S * 3);
     r.hiders_pose = read_array<float>(g, "hiders_pose", (T + 1) * H * 3);

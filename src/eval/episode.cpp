@@ -66,7 +66,13 @@ void Episode::run_decision_step() {
 }
 
 EpisodeRecord Episode::finish() {
-  record_state();
+  // Stopped between begin_decision_step and run_decision_step (guidance quit): the
+  // state at T is recorded already, and that step's rollout row has no step to label.
+  if (!state_recorded_)
+    record_state();
+  else if (record_.has_rollout())
+    record_.rollout.resize(record_.rollout.size() - world_->seekers().size() * record_.rollout_horizons.size() * 2);
+  state_recorded_ = true;
   record_.num_steps = decision_step_;
   record_.success = world_->all_caught();
   record_.last_capture_s = world_->last_capture_time();

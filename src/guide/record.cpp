@@ -1,5 +1,7 @@
 #include "hns/guide/record.hpp"
 
+#include <atomic>
+#include <csignal>
 #include <cstdlib>
 
 #include "hns/data/dataset.hpp"
@@ -19,6 +21,26 @@ std::string display_problem() {
 
 namespace {
 
+std::atomic<bool> stop_flag{false};
+extern "C" void on_stop_signal(int) { stop_flag.store(true); }
+
+// SIGINT/SIGTERM stop the session like q while it runs; the old handlers come back after.
+struct StopSignals {
+  struct sigaction old_int {}, old_term {};
+  StopSignals() {
+    stop_flag.store(false);
+    struct sigaction a {};
+    a.sa_handler = on_stop_signal;
+    sigemptyset(&a.sa_mask);
+    sigaction(SIGINT, &a, &old_int);
+    sigaction(SIGTERM, &a, &old_term);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
 // Guidance bookkeeping of a finished episode.
 void add_guidance(EpisodeRecord& r, int interventions, double time_scale, double dt_decision) {
   r.interventions = interventions;
@@ -36,6 +58,9 @@ void add_guidance(EpisodeRecord& r, int interventions, double time_scale, double
 
 }  // namespace
 
+void request_guide_stop() { stop_flag.store(true); }
+bool guide_stop_requested() { return stop_flag.load(); }
+
 GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume,
                              const DeciderFactory& teammates) {
   const Setting setting = parse_setting(cfg.guide.setting);
@@ -46,6 +71,7 @@ GuideSummary record_guidance(const Config& cfg, const std::string& out, bool res
   std::unique_ptr<GuideWindow> window;
   if (!scripted) window = std::make_unique<GuideWindow>(cfg, "hns guide " + setting.name());
   GuideSummary summary;
+  const StopSignals signals;
   Progress progress("guide " + setting.name(), cfg.guide.episodes);
   const uint64_t run_seed = setting_run_seed(cfg.guide.seed, setting);
   for (int i = 0; i < cfg.guide.episodes; ++i) {
@@ -60,6 +86,7 @@ GuideSummary record_guidance(const Config& cfg, const std::string& out, bool res
     if (scripted) {
       ScriptedOperator op(episode, cfg.guide);
       while (!episode.done()) {
+        if ((summary.stopped = guide_stop_requested())) break;
         episode.begin_decision_step();
         op.decide(episode);
         if (mates) mates->decide(episode);
@@ -68,13 +95,13 @@ GuideSummary record_guidance(const Config& cfg, const std::string& out, bool res
       interventions = op.session().interventions();
     } else {
       GuideSession session(episode);
-      if (!window->run_episode(episode, session, mates.get())) {
-        summary.stopped = true;
-        break;
-      }
+      summary.stopped = !window->run_episode(episode, session, mates.get());
       interventions = session.interventions();
     }
+    // A stop keeps the episode in progress, truncated (nothing if not one step ran).
+    if (summary.stopped && episode.decision_step() == 0) break;
     EpisodeRecord record = episode.finish();
+    record.truncated = summary.stopped;
     add_guidance(record, interventions, scripted ? 1.0 : cfg.guide.time_scale, dt_decision);
     writer.write(record);
     ++summary.written;
@@ -82,6 +109,7 @@ GuideSummary record_guidance(const Config& cfg, const std::string& out, bool res
     summary.interventions += record.interventions;
     summary.human_seconds += record.human_seconds;
     progress.tick();
+    if (summary.stopped) break;
   }
   progress.finish();
   writer.close();

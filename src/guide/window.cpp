@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
+#include "hns/guide/record.hpp"
 #include "hns/render/seeker_maps.hpp"
 
 namespace hns {
@@ -119,7 +120,7 @@ bool GuideWindow::run_episode(Episode& episode, GuideSession& session, Decider* 
     do {
       cv::imshow(w.title, w.frame(episode, session));
       const int key = cv::waitKey(10);
-      if (!w.handle_input(session, key)) return false;
+      if (!w.handle_input(session, key) || guide_stop_requested()) return false;
     } while (Clock::now() < deadline || w.paused);
     if (teammates) teammates->decide(episode);
     episode.run_decision_step();

@@ -87,7 +87,11 @@ bool perturbed_window(const EpisodeRecord& r, int t, int horizon) {
 void add_episode(const EpisodeRecord& r, int episode_index, const Config& cfg, double subset, SeekerMaps& maps,
                  std::vector<FrameHistory>& histories, SampleSet& out) {
   // Rollout labels exist for every step; recorded futures need t + horizon_il recorded.
-  const int last_t = r.has_rollout() ? r.num_steps - 1 : r.num_steps - cfg.train.horizon_il;
+  // A truncated episode (guidance stopped) went on after its end: its last
+  // horizon_long steps have no recorded future, so they are left out.
+  const int last_t = r.has_rollout()  ? r.num_steps - 1
+                     : r.truncated    ? r.num_steps - cfg.train.horizon_long
+                                      : r.num_steps - cfg.train.horizon_il;
   for (auto& h : histories) h.clear();
   replay_maps(r, maps, [&](int t, SeekerMaps& m) {
     const bool perturbed = !r.has_rollout() && perturbed_window(r, t, cfg.train.horizon_long);

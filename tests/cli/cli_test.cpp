@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "hns/data/dataset.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -189,6 +191,32 @@ TEST(CliOutputs, TrainInputsAreChecked) {
   expect_one_line_error(hns("train --method il --data " + data + "," + data + " --out " + run), "same file");
   expect_one_line_error(hns("train --method pe-t --data " + data + " --out " + run), "--no-finetune");
   EXPECT_FALSE(fs::exists(run));
+}
+
+// A real SIGINT to a running guide session: it ends normally, the episodes so far are
+// kept (at most the last one truncated, when the signal came mid-episode), and
+// --resume continues after them.
+TEST(CliOutputs, SigintKeepsTheGuidanceRecorded) {
+  const fs::path out = scratch() / "interrupted.h5";
+  fs::remove(out);
+  const std::string cmd = std::string(HNS_BINARY) + " guide --operator scripted --setting 2v1 --episodes 100000 --out " +
+                          out.string() + " >/dev/null 2>&1 & pid=$!; sleep 2; kill -INT $pid; wait $pid";
+  const int raw = std::system(("bash -c '" + cmd + "'").c_str());
+  EXPECT_EQ(WEXITSTATUS(raw), 0);
+  size_t before = 0;
+  {
+    hns::DatasetReader reader(out.string());
+    before = reader.episodes().size();
+    ASSERT_GT(before, 0u);
+    for (size_t i = 0; i + 1 < before; ++i) EXPECT_FALSE(reader.read(i).truncated) << i;
+  }
+  ASSERT_EQ(hns("guide --operator scripted --setting 2v1 --episodes " + std::to_string(before + 1) + " --resume --out " +
+                out.string())
+                .status,
+            0);
+  hns::DatasetReader reader(out.string());
+  EXPECT_EQ(reader.episodes().size(), before + 1);
+  EXPECT_FALSE(reader.read(before).truncated);
 }
 
 TEST(CliOutputs, ConfigsThatAreNotFilesAndEmptyOutputs) {

@@ -1,6 +1,10 @@
 // The scripted operator: deterministic, one seeker at a time, clicks spaced.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "hns/data/dataset.hpp"
+#include "hns/guide/record.hpp"
 #include "hns/guide/scripted_operator.hpp"
 
 namespace hns {
@@ -35,6 +39,52 @@ Trace run(uint64_t seed, const GuideConfig& cfg) {
   trace.controller = r.controller;
   trace.hash = episode.world().state_hash();
   return trace;
+}
+
+// Stands in for a person quitting: on the second episode, at decision step 30.
+struct QuitAt : Decider {
+  int step;
+  explicit QuitAt(int at) : step(at) {}
+  void decide(Episode& episode) override {
+    if (episode.decision_step() == step) request_guide_stop();
+  }
+};
+
+TEST(Guidance, AStoppedSessionKeepsTheEpisodeInProgress) {
+  Config cfg;
+  cfg.sim.time.episode_seconds = 20;
+  cfg.guide.operator_kind = "scripted";
+  cfg.guide.setting = "2v1";
+  cfg.guide.episodes = 3;
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("hns_guide_stop_" + std::to_string(::getpid()) + ".h5")).string();
+  int made = 0;
+  const DeciderFactory quit_on_second = [&](Episode&) -> std::unique_ptr<Decider> {
+    return ++made == 2 ? std::make_unique<QuitAt>(30) : nullptr;
+  };
+  const GuideSummary first = record_guidance(cfg, out, false, quit_on_second);
+  EXPECT_TRUE(first.stopped);
+  EXPECT_EQ(first.written, 2);
+  {
+    DatasetReader reader(out);
+    ASSERT_EQ(reader.episodes().size(), 2u);
+    EXPECT_FALSE(reader.read(0).truncated);
+    const EpisodeRecord cut = reader.read(1);
+    EXPECT_TRUE(cut.truncated);
+    // The stop came during step 30, which ran to its end: 31 steps, 32 states.
+    EXPECT_EQ(cut.num_steps, 31);
+    EXPECT_EQ(cut.seekers_pose.size(), 32u * 2 * 3);
+    EXPECT_EQ(cut.controller.size(), 31u * 2);
+  }
+  // --resume starts the next episode; the truncated one stays.
+  const GuideSummary rest = record_guidance(cfg, out, true);
+  EXPECT_EQ(rest.skipped, 2);
+  EXPECT_EQ(rest.written, 1);
+  DatasetReader reader(out);
+  ASSERT_EQ(reader.episodes().size(), 3u);
+  EXPECT_TRUE(reader.read(1).truncated);
+  EXPECT_FALSE(reader.read(2).truncated);
+  std::filesystem::remove(out);
 }
 
 TEST(ScriptedOperator, DeterministicForASeed) {

@@ -12,8 +12,13 @@ struct GuideSummary {
   int written = 0, skipped = 0, successes = 0;
   int interventions = 0;
   double human_seconds = 0;
-  bool stopped = false;  // the person closed the window or pressed Esc/q
+  bool stopped = false;  // the person closed the window or pressed Esc/q, or a signal came
 };
+
+// Asks a running record_guidance to stop as if the person pressed q: the episode in
+// progress is kept as a truncated one. SIGINT and SIGTERM call it while a session runs.
+void request_guide_stop();
+bool guide_stop_requested();
 
 // Episodes of cfg.guide.{setting, episodes, seed} in the human-guidance seed stream.
 // `teammates` (may be empty) makes the decider that drives the seekers the

@@ -36,6 +36,9 @@ struct EpisodeRecord {
   int interventions = 0;
   double human_seconds = 0.0;
   double wall_minutes = 0.0;
+  // The session stopped mid-episode (q/Esc, window closed, SIGINT/SIGTERM): the steps
+  // up to then are kept; success is as it stood.
+  bool truncated = false;
 
   int seekers() const { return setting.seekers; }
   int hiders() const { return setting.hiders; }
