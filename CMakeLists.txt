@@ -14,6 +14,12 @@ add_compile_options(-Wall -Wextra -ffp-contract=off)
 
 option(HNS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HNS_WITH_TORCH "Build the learning module (LibTorch)" ON)
+# scripts/test --sanitize: AddressSanitizer and UndefinedBehaviorSanitizer on hns's own code.
+option(HNS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(HNS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(box2d REQUIRED)

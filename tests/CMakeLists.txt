@@ -25,6 +25,19 @@ if(HNS_WITH_TORCH)
     COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/smoke' && bash '${PROJECT_SOURCE_DIR}/scripts/pipeline' smoke '${CMAKE_BINARY_DIR}/smoke'"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(smoke_pipeline PROPERTIES TIMEOUT 900)
+  # The mutation fuzzer (scripts/fuzz SECONDS runs it); its saved crashers and a short
+  # run of each target are tests.
+  add_executable(hns_fuzz fuzz/fuzz.cpp)
+  target_link_libraries(hns_fuzz PRIVATE hns_learn hns_guide)
+  target_compile_definitions(hns_fuzz PRIVATE HNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  foreach(target config dataset checkpoint)
+    add_test(NAME fuzz_${target}_short COMMAND hns_fuzz ${target} 10 --out ${CMAKE_BINARY_DIR}/fuzz-findings)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${target})
+      add_test(NAME fuzz_${target}_regressions
+        COMMAND hns_fuzz ${target} --replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${target}
+                --out ${CMAKE_BINARY_DIR}/fuzz-findings)
+    endif()
+  endforeach()
 endif()
 
 # The guide window in a real X server (Xvfb), driven by xdotool.

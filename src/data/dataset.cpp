@@ -2,12 +2,21 @@
 
 #include <H5Cpp.h>
 #include <hdf5.h>
+#include <sys/prctl.h>
 #include <sys/statvfs.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
 #include <filesystem>
 #include <iostream>
 
@@ -97,6 +106,98 @@ std::vector<T> read_array(const H5::Group& group, const char* name, size_t expec
   return data;
 }
 
+// HDF5 1.10 can loop forever on some corrupt files (a damaged global heap, found by
+// scripts/fuzz): every open and episode read runs under a deadline, past which the
+// process stops with one line instead of hanging. HNS_READ_TIMEOUT_S sets it (120 s).
+// Seconds a single read may take (HNS_READ_TIMEOUT_S, default 120).
+double read_timeout_s() {
+  const char* v = std::getenv("HNS_READ_TIMEOUT_S");
+  return v ? std::max(1.0, std::atof(v)) : 120.0;
+}
+
+class ReadWatchdog {
+ public:
+  static ReadWatchdog& instance() {
+    static ReadWatchdog* dog = new ReadWatchdog();  // never destroyed: its thread outlives main
+    return *dog;
+  }
+  void arm(const std::string& path) {
+    std::lock_guard lock(mutex_);
+    path_ = path;
+    deadline_ = std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(timeout_s_));
+    armed_ = true;
+  }
+  void disarm() {
+    std::lock_guard lock(mutex_);
+    armed_ = false;
+  }
+
+ private:
+  ReadWatchdog() {
+    timeout_s_ = read_timeout_s();
+    std::thread([this] { watch(); }).detach();
+  }
+  void watch() {
+    for (;;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      std::lock_guard lock(mutex_);
+      if (armed_ && std::chrono::steady_clock::now() > deadline_) {
+        std::fprintf(stderr, "hns: error: %s: the HDF5 library stopped responding reading it (corrupt file?)\n",
+                     path_.c_str());
+        std::fflush(stderr);
+        std::_Exit(2);
+      }
+    }
+  }
+  std::mutex mutex_;
+  std::string path_;
+  std::chrono::steady_clock::time_point deadline_;
+  bool armed_ = false;
+  double timeout_s_ = 120;
+};
+
+// HDF5 1.10 also crashes (or loops) reading variable-length strings from a damaged
+// global heap, and hns stores its strings that way. Before a file is read in this
+// process, a forked child reads every string it holds; if the child dies or hangs,
+// the file is reported corrupt instead of taking the command down.
+void preflight_strings(const std::string& path) {
+  std::fflush(nullptr);
+  const pid_t child = ::fork();
+  if (child < 0) return;  // no fork: read it directly
+  if (child == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlives the command
+    ::alarm(static_cast<unsigned>(std::ceil(read_timeout_s())));  // a hang ends it (SIGALRM)
+    try {
+      H5::Exception::dontPrint();
+      H5::H5File file(path, H5F_ACC_RDONLY);
+      for (const char* attr : {"format", "config"})
+        if (file.attrExists(attr)) read_string_attr(file, attr);
+      if (file.nameExists("episodes")) {
+        H5::Group episodes = file.openGroup("episodes");
+        for (hsize_t i = 0; i < episodes.getNumObjs(); ++i) {
+          H5::Group g = episodes.openGroup(episodes.getObjnameByIdx(i));
+          if (g.attrExists("setting")) read_string_attr(g, "setting");
+        }
+      }
+    } catch (...) {
+    }
+    std::_Exit(0);  // other damage is for the reader itself to report
+  }
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM)
+    throw DatasetError(path + ": corrupt (the HDF5 library stops responding reading its metadata)");
+  if (WIFSIGNALED(status)) throw DatasetError(path + ": corrupt (the HDF5 library crashes reading its metadata)");
+}
+
+// Arms the watchdog for one read.
+struct WatchedRead {
+  explicit WatchedRead(const std::string& path) { ReadWatchdog::instance().arm(path); }
+  ~WatchedRead() { ReadWatchdog::instance().disarm(); }
+};
+
 // HDF5's C++ wrapper prints close failures from its destructors to std::cerr while
 // an error unwinds; the one line hns reports says it all.
 struct QuietCerr {
@@ -119,6 +220,7 @@ H5::H5File open_dataset(const std::string& path, unsigned flags) {
   H5::H5File file;
   try {
     if (!H5::H5File::isHdf5(path)) throw DatasetError(path + ": not an HDF5 file");
+    preflight_strings(path);
     file.openFile(path, flags);
   } catch (const H5::Exception&) {
     throw DatasetError(path + ": cannot open as HDF5 (corrupt or locked)");
@@ -182,6 +284,7 @@ DatasetWriter DatasetWriter::create(const std::string& path, const std::string& 
 
 DatasetWriter DatasetWriter::resume(const std::string& path, const std::string& config_yaml) {
   H5::Exception::dontPrint();
+  const WatchedRead watched(path);
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->file = open_dataset(path, H5F_ACC_RDWR);
@@ -315,6 +418,7 @@ struct DatasetReader::Impl {
 
 DatasetReader::DatasetReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
   H5::Exception::dontPrint();
+  const WatchedRead watched(path);
   impl_->path = path;
   impl_->file = open_dataset(path, H5F_ACC_RDONLY);
   try {
@@ -334,6 +438,7 @@ const std::string& DatasetReader::config_yaml() const { return impl_->config; }
 const std::vector<std::string>& DatasetReader::episodes() const { return impl_->names; }
 
 EpisodeRecord DatasetReader::read(const std::string& name) const {
+  const WatchedRead watched(impl_->path);
   EpisodeRecord r;
   try {
     H5::Group g = impl_->episodes.openGroup(name);

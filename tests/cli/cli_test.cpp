@@ -219,6 +219,17 @@ TEST(CliOutputs, SigintKeepsTheGuidanceRecorded) {
   EXPECT_FALSE(reader.read(before).truncated);
 }
 
+// Found by scripts/fuzz: a damaged global heap crashes HDF5 1.10 itself; hns reports
+// the file as corrupt in one line.
+TEST(CliOutputs, AFileThatCrashesHdf5IsACorruptFile) {
+  const std::string crasher = std::string(HNS_SOURCE_DIR) + "/tests/fuzz/regressions/dataset/global_heap_crash.h5";
+  const std::string before = bytes_of(crasher);
+  expect_one_line_error(hns("replay " + crasher + " --video " + (scratch() / "crash.mp4").string()), "corrupt");
+  expect_one_line_error(hns("train --method il --data " + crasher + " --out " + (scratch() / "crash_run").string()),
+                        "corrupt");
+  EXPECT_EQ(bytes_of(crasher), before);
+}
+
 TEST(CliOutputs, ConfigsThatAreNotFilesAndEmptyOutputs) {
   const fs::path out = scratch() / "c.h5";
   expect_one_line_error(hns("collect --config " + scratch().string() + " --out " + out.string()), "is a folder");
