@@ -21,12 +21,17 @@ inline std::optional<std::string> read_file(const std::string& path) {
 // Returns false (and leaves no file) when the text could not be written.
 inline bool write_file_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
+  std::error_code ec;
   {
     std::ofstream out(tmp);
     out << text;
-    if (!out) return false;
+    out.flush();
+    if (!out) {
+      out.close();
+      std::filesystem::remove(tmp, ec);  // a full disk leaves no half file behind
+      return false;
+    }
   }
-  std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) std::filesystem::remove(tmp, ec);
   return !ec;
