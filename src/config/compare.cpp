@@ -41,7 +41,11 @@ const std::vector<std::string>& resume_free_keys() {
 std::optional<std::string> first_config_difference(const std::string& stored_yaml, const std::string& current_yaml,
                                                    const std::vector<std::string>& ignored) {
   const auto stored = leaves(stored_yaml), current = leaves(current_yaml);
-  auto skip = [&](const std::string& key) { return std::find(ignored.begin(), ignored.end(), key) != ignored.end(); };
+  auto skip = [&](const std::string& key) {
+    return std::any_of(ignored.begin(), ignored.end(), [&](const std::string& i) {
+      return i == key || (!i.empty() && i.back() == '.' && key.compare(0, i.size(), i) == 0);
+    });
+  };
   for (const auto& [key, value] : current) {
     if (skip(key)) continue;
     const auto it = stored.find(key);

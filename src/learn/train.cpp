@@ -234,19 +234,26 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
   return net;
 }
 
-// The stage folder of the first --from run that finished this stage. Every
-// method has its own fine-tuning stage, and its result depends on the fine-tuning
-// settings (guidance_fraction, finetune_epochs, ...): "ft" is only taken from a run
-// made with the same resolved config, hence the same method.
+// The keys a finished D_heuristic stage does not depend on: the method that ran
+// it, the fine-tuning settings, the other commands' sections, and what a resume may
+// change. Every other key (epochs, subset, head_encoders, observation, ...) must match.
+std::vector<std::string> stage_free_keys() {
+  std::vector<std::string> keys = resume_free_keys();
+  keys.insert(keys.end(), {"train.method", "train.finetune_epochs", "train.guidance_fraction", "collect.", "eval.",
+                           "guide."});
+  return keys;
+}
+
+// The stage folder of the first --from run that finished this stage with settings
+// that shape it like this run's. Every method has its own fine-tuning stage, which
+// depends on everything: "ft" is only taken from a run made with the same config.
 std::optional<std::string> finished_elsewhere(const TrainRequest& r, const std::string& stage) {
+  const std::string config = to_yaml(r.cfg);
   for (const auto& run : r.from) {
     const std::string dir = run + "/stages/" + stage;
     if (!fs::exists(dir + "/done")) continue;
-    if (stage == "ft" && read_file(run + "/config.yaml") != to_yaml(r.cfg)) continue;
-    // A head stage depends on whether its encoders were trained with it.
-    if ((stage == "pe-t-head" || stage == "pe-h-head") &&
-        load_config(run + "/config.yaml", {}).train.head_encoders != r.cfg.train.head_encoders)
-      continue;
+    const std::string stored = read_file(run + "/config.yaml").value_or("");
+    if (first_config_difference(stored, config, stage == "ft" ? resume_free_keys() : stage_free_keys())) continue;
     return dir;
   }
   return std::nullopt;
@@ -427,9 +434,8 @@ std::string train(const TrainRequest& r) {
   const std::string config_path = r.out + "/config.yaml";
   if (fs::exists(config_path)) {
     if (!r.resume) throw TrainError(r.out + ": already holds a run; use --resume or another --out");
-    // Threads and device may change; anything that shapes the result may not.
-    const std::vector<std::string> free_keys{"run.jobs", "train.threads", "train.device"};
-    if (const auto diff = first_config_difference(read_file(config_path).value_or(""), config_yaml, free_keys))
+    // Threads, device and episode counts may change; anything that shapes the result may not.
+    if (const auto diff = first_config_difference(read_file(config_path).value_or(""), config_yaml, resume_free_keys()))
       throw TrainError(r.out + ": made with another config (" + *diff + "); --resume needs the same one");
   }
   write_text(config_path, config_yaml);

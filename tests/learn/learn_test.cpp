@@ -389,6 +389,12 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   same.out = scratch("run_ft_same");
   train(same);
   EXPECT_EQ(done_note(same.out, "ft"), "from");
+  // A D_heuristic stage trained with other settings that shape it is trained again.
+  TrainRequest longer = other;
+  longer.cfg.train.epochs = 2;
+  longer.out = scratch("run_ft_longer");
+  train(longer);
+  EXPECT_NE(done_note(longer.out, "il-long"), "from");
 }
 
 // Eval-mode output of a checkpoint on every sample of a set, against the same

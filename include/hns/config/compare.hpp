@@ -13,7 +13,8 @@ namespace hns {
 const std::vector<std::string>& resume_free_keys();
 
 // The first key whose value differs between two resolved configs (YAML text, as
-// to_yaml writes it), ignoring `ignored`; nullopt when they agree. The message reads
+// to_yaml writes it), ignoring `ignored` (an entry ending in "." ignores a whole
+// section, e.g. "eval."); nullopt when they agree. The message reads
 // "collect.seed: 0 in the file, 3 now".
 std::optional<std::string> first_config_difference(const std::string& stored_yaml, const std::string& current_yaml,
                                                    const std::vector<std::string>& ignored);
