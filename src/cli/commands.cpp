@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <new>
 #include <fstream>
@@ -382,6 +383,45 @@ int run_bench_render(const BenchRenderOptions& o) {
   });
 }
 
+#ifdef HNS_WITH_TORCH
+namespace {
+
+// A whole number from a flag or, failing that, an environment variable.
+std::optional<long> flag_or_env(const std::optional<long>& flag, const char* variable) {
+  if (flag) return flag;
+  const char* value = std::getenv(variable);
+  if (!value || !*value) return std::nullopt;
+  char* end = nullptr;
+  const long number = std::strtol(value, &end, 10);
+  if (*end != '\0') throw std::invalid_argument(std::string("$") + variable + "='" + value + "' is not a whole number");
+  return number;
+}
+
+// --world-size/--rank/--master, else torchrun's variables.
+DistSpec distributed_spec(const TrainOptions& o) {
+  DistSpec d;
+  d.world_size = static_cast<int>(flag_or_env(o.world_size, "WORLD_SIZE").value_or(1));
+  d.rank = static_cast<int>(flag_or_env(o.rank, "RANK").value_or(0));
+  d.timeout_s = o.dist_timeout;
+  if (const char* addr = std::getenv("MASTER_ADDR"); addr && *addr) d.master_addr = addr;
+  if (const auto port = flag_or_env(std::nullopt, "MASTER_PORT")) d.master_port = static_cast<int>(*port);
+  if (o.master) {
+    const auto colon = o.master->rfind(':');
+    if (colon == std::string::npos || colon == 0) throw std::invalid_argument("--master '" + *o.master + "': give HOST:PORT");
+    d.master_addr = o.master->substr(0, colon);
+    d.master_port = std::atoi(o.master->c_str() + colon + 1);
+  }
+  if (d.world_size < 1) throw std::invalid_argument("--world-size must be at least 1");
+  if (d.rank < 0 || d.rank >= d.world_size)
+    throw std::invalid_argument("--rank " + std::to_string(d.rank) + ": give 0.." + std::to_string(d.world_size - 1));
+  if (d.master_port < 1 || d.master_port > 65535) throw std::invalid_argument("--master: the port must be 1..65535");
+  if (d.timeout_s <= 0) throw std::invalid_argument("--dist-timeout must be positive");
+  return d;
+}
+
+}  // namespace
+#endif
+
 int run_train(const TrainOptions& o) {
 #ifdef HNS_WITH_TORCH
   return guarded([&]() -> int {
@@ -400,6 +440,11 @@ int run_train(const TrainOptions& o) {
     if (o.from) request.from = split_list(*o.from);
     request.resume = o.resume;
     request.no_finetune = o.no_finetune;
+    try {
+      request.dist = distributed_spec(o);
+    } catch (const std::invalid_argument& e) {
+      return fail(e.what());
+    }
     check_device(request.cfg.train.device);
     check_train_request(request);
     // Inputs distinct, and none of them in or under the run folder.
@@ -407,7 +452,9 @@ int run_train(const TrainOptions& o) {
     inputs.insert(inputs.end(), o.human.begin(), o.human.end());
     check_distinct_inputs(inputs, "--data/--human");
     for (const auto& extra : spec_inputs(o.common)) inputs.push_back(extra);
-    check_folder_output(o.out, "config.yaml", inputs);
+    // Only rank 0 writes the run folder: the others neither check nor lock it.
+    const bool writer = request.dist.writer();
+    if (writer) check_folder_output(o.out, "config.yaml", inputs);
     // Every input is checked before any work.
     const bool needs_heuristic = !(o.from || o.resume);
     if (needs_heuristic && o.data.empty()) return fail("--data: give the D_heuristic dataset(s)");
@@ -415,10 +462,13 @@ int run_train(const TrainOptions& o) {
     for (const auto& path : o.human) DatasetReader check(path);
     for (const auto& run : request.from)
       if (!fs::is_directory(run)) return fail("--from " + run + ": no such run folder");
-    check_writable(o.out + "/config.yaml");
-    OutputLock lock(o.out);
+    std::optional<OutputLock> lock;
+    if (writer) {
+      check_writable(o.out + "/config.yaml");
+      lock.emplace(o.out);
+    }
     const std::string policy = train(request);
-    std::cout << "train: " << request.cfg.train.method << " -> " << policy << "\n";
+    if (writer) std::cout << "train: " << request.cfg.train.method << " -> " << policy << "\n";
     return 0;
   });
 #else

@@ -78,6 +78,10 @@ struct TrainOptions {
   std::optional<long> threads, epochs;
   bool resume = false;
   bool no_finetune = false;
+  // Distributed training (else from torchrun's WORLD_SIZE, RANK, MASTER_ADDR, MASTER_PORT).
+  std::optional<long> world_size, rank;
+  std::optional<std::string> master;  // HOST:PORT
+  double dist_timeout = 120;
 };
 
 struct BenchTrainOptions {

@@ -95,6 +95,12 @@ int main(int argc, char** argv) {
   tr->add_option("--device", train.device, "cpu or cuda");
   tr->add_option("--threads", train.threads, "torch intra-op threads (0 = all cores)");
   tr->add_option("--epochs", train.epochs, "epochs of the D_heuristic stages");
+  tr->add_option("--world-size", train.world_size, "processes of a distributed run (default: $WORLD_SIZE, else 1)");
+  tr->add_option("--rank", train.rank, "this process's rank, 0 writes the run folder (default: $RANK, else 0)");
+  tr->add_option("--master", train.master,
+                 "HOST:PORT of rank 0's rendezvous (default: $MASTER_ADDR:$MASTER_PORT, else 127.0.0.1:29500)");
+  tr->add_option("--dist-timeout", train.dist_timeout,
+                 "seconds a rank waits for the others (rendezvous and every collective; default 120)");
 
   auto* bench = app.add_subcommand("bench", "benchmarks that print their figures");
   bench->require_subcommand(1);

@@ -1,20 +1,47 @@
 #include "hns/learn/model.hpp"
 
+#include "distributed.hpp"
 #include "hns/util/parallel.hpp"
 
 namespace hns {
 
 namespace nn = torch::nn;
 
+SyncBatchNorm2dImpl::SyncBatchNorm2dImpl(int64_t features) {
+  weight = register_parameter("weight", torch::ones({features}));
+  bias = register_parameter("bias", torch::zeros({features}));
+  running_mean = register_buffer("running_mean", torch::zeros({features}));
+  running_var = register_buffer("running_var", torch::ones({features}));
+  num_batches_tracked = register_buffer("num_batches_tracked", torch::tensor(0, torch::kLong));
+}
+
+void SyncBatchNorm2dImpl::reset_running_stats() {
+  running_mean.zero_();
+  running_var.fill_(1);
+  num_batches_tracked.zero_();
+}
+
+// As BatchNorm2d's forward, unless a distributed run is training.
+torch::Tensor SyncBatchNorm2dImpl::forward(const torch::Tensor& x) {
+  if (ProcessGroup* group = batchnorm_group(); group && is_training()) return sync_batch_norm(*group, *this, x);
+  double factor = momentum.value_or(0.0);
+  if (is_training()) {
+    num_batches_tracked += 1;
+    if (!momentum) factor = 1.0 / num_batches_tracked.item<double>();
+  }
+  return torch::batch_norm(x, weight, bias, running_mean, running_var, is_training(), factor, eps,
+                           at::globalContext().userEnabledCuDNN());
+}
+
 BasicBlockImpl::BasicBlockImpl(int in, int out, int stride) {
   conv1 = register_module("conv1", nn::Conv2d(nn::Conv2dOptions(in, out, 3).stride(stride).padding(1).bias(false)));
-  bn1 = register_module("bn1", nn::BatchNorm2d(out));
+  bn1 = register_module("bn1", SyncBatchNorm2d(out));
   conv2 = register_module("conv2", nn::Conv2d(nn::Conv2dOptions(out, out, 3).stride(1).padding(1).bias(false)));
-  bn2 = register_module("bn2", nn::BatchNorm2d(out));
+  bn2 = register_module("bn2", SyncBatchNorm2d(out));
   if (stride != 1 || in != out) {
     downsample = register_module(
         "downsample",
-        nn::Sequential(nn::Conv2d(nn::Conv2dOptions(in, out, 1).stride(stride).bias(false)), nn::BatchNorm2d(out)));
+        nn::Sequential(nn::Conv2d(nn::Conv2dOptions(in, out, 1).stride(stride).bias(false)), SyncBatchNorm2d(out)));
   }
 }
 
@@ -30,7 +57,7 @@ nn::Sequential stage(int in, int out, int stride) { return nn::Sequential(BasicB
 
 EncoderImpl::EncoderImpl(int in_channels) {
   conv1 = register_module("conv1", nn::Conv2d(nn::Conv2dOptions(in_channels, 64, 7).stride(2).padding(3).bias(false)));
-  bn1 = register_module("bn1", nn::BatchNorm2d(64));
+  bn1 = register_module("bn1", SyncBatchNorm2d(64));
   layer1 = register_module("layer1", stage(64, 64, 1));
   layer2 = register_module("layer2", stage(64, 128, 2));
   layer3 = register_module("layer3", stage(128, 256, 2));

@@ -6,9 +6,12 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <optional>
 #include <thread>
 
 #include "checkpoint.hpp"
+#include "distributed.hpp"
 #include "hns/config/compare.hpp"
 #include "loss.hpp"
 #include "hns/learn/model.hpp"
@@ -54,24 +57,36 @@ StageDef stage_def(const std::string& name, const std::string& method, const Tra
 }
 
 // Run folder: config, overrides, metrics.csv, log, stages/<name>/{best,last}.pt.
+// Only the writer (rank 0 of a distributed run) writes it.
 class RunFolder {
  public:
-  explicit RunFolder(std::string root) : root_(std::move(root)) {}
+  RunFolder(std::string root, bool writer) : root_(std::move(root)), writer_(writer) {}
+  bool writer() const { return writer_; }
   std::string stage_dir(const std::string& stage) const { return root_ + "/stages/" + stage; }
   std::string path(const std::string& name) const { return root_ + "/" + name; }
   void log(const std::string& line) const {
+    if (!writer_) return;
     std::ofstream(path("log.txt"), std::ios::app) << line << "\n";
     if (isatty(fileno(stderr))) std::cerr << line << "\n";
   }
   void metric(const std::string& stage, int epoch, double train, double val, double rate) const {
+    if (!writer_) return;
     const bool fresh = !fs::exists(path("metrics.csv"));
     std::ofstream out(path("metrics.csv"), std::ios::app);
     if (fresh) out << "stage,epoch,train_loss,val_loss,samples_per_s\n";
     out << stage << "," << epoch << "," << train << "," << val << "," << rate << "\n";
   }
+  void distributed_metric(const std::string& stage, int epoch, int world, double rate, double comm_per_step) const {
+    if (!writer_) return;
+    const bool fresh = !fs::exists(path("distributed.csv"));
+    std::ofstream out(path("distributed.csv"), std::ios::app);
+    if (fresh) out << "stage,epoch,world_size,samples_per_s,comm_s_per_step\n";
+    out << stage << "," << epoch << "," << world << "," << rate << "," << comm_per_step << "\n";
+  }
 
  private:
   std::string root_;
+  bool writer_ = true;
 };
 
 struct Context {
@@ -83,6 +98,9 @@ struct Context {
   Split heuristic_split;
   std::map<std::string, PolicyNet> finished;  // stage name -> its best network
   std::string last_stage;                     // the stage finished most recently
+  ProcessGroup* group = nullptr;              // distributed runs only
+  int rank() const { return group ? group->rank() : 0; }
+  int world() const { return group ? group->size() : 1; }
   int channels() const { return cfg.observation.frames * 4; }
 };
 
@@ -139,8 +157,15 @@ struct Forward {
   }
 };
 
-double mean_loss(Forward& f, const std::vector<size_t>& pool, Target t, int batch, bool mask_padding) {
-  if (pool.empty()) return std::nan("");
+// The mean loss over a pool. In a distributed run each rank takes every W-th
+// sample and the sums are all-reduced.
+double mean_loss(Forward& f, const std::vector<size_t>& all, Target t, int batch, bool mask_padding,
+                 ProcessGroup* group) {
+  if (all.empty()) return std::nan("");
+  std::vector<size_t> mine;
+  if (group)
+    for (size_t i = group->rank(); i < all.size(); i += group->size()) mine.push_back(all[i]);
+  const std::vector<size_t>& pool = group ? mine : all;
   torch::NoGradGuard no_grad;
   f.net->eval();
   double sum = 0, count = 0;
@@ -150,7 +175,21 @@ double mean_loss(Forward& f, const std::vector<size_t>& pool, Target t, int batc
     sum += e.sum.item<double>();
     count += e.count;
   }
+  if (group) {
+    torch::Tensor sums = torch::tensor({sum, count}, torch::kFloat64);
+    group->allreduce_sum(sums);
+    sum = sums[0].item<double>();
+    count = sums[1].item<double>();
+  }
   return sum / std::max(1.0, count);
+}
+
+// This rank's part of a global batch; a distributed run skips (on every rank
+// alike) a last batch smaller than the group.
+std::optional<std::vector<size_t>> local_batch(const std::vector<size_t>& batch, ProcessGroup* group) {
+  if (!group) return batch;
+  if (batch.size() < static_cast<size_t>(group->size())) return std::nullopt;
+  return rank_slice(batch, group->rank(), group->size());
 }
 
 // The encoders a full stage trains: PE-H's second encoder too, unless frozen
@@ -179,24 +218,25 @@ void set_training(PolicyNet& net, Mode mode) {
 // weights, which made validation, best-checkpoint choice and acting disagree with
 // training. Only the encoder a stage trains is re-estimated.
 void recalibrate_batchnorm(PolicyNet& net, Forward& forward, const std::vector<size_t>& pool, int batches, int batch,
-                           uint64_t seed) {
+                           uint64_t seed, ProcessGroup* group) {
   if (batches <= 0 || pool.empty()) return;
-  std::vector<torch::nn::BatchNorm2dImpl*> norms;
+  std::vector<SyncBatchNorm2dImpl*> norms;
   for (auto* e : trained_encoders(net))
     for (auto& m : e->modules(false))
-      if (auto* bn = m->as<torch::nn::BatchNorm2d>()) norms.push_back(bn);
+      if (auto* bn = m->as<SyncBatchNorm2d>()) norms.push_back(bn);
   for (auto* bn : norms) {
     bn->reset_running_stats();
-    bn->options.momentum(c10::nullopt);  // cumulative average over the batches below
+    bn->momentum = c10::nullopt;  // cumulative average over the batches below
   }
   {
     torch::NoGradGuard no_grad;
     net->eval();
     for (auto* e : trained_encoders(net)) e->train();
     const auto order = epoch_batches(pool, batch, seed);
-    for (size_t k = 0; k < order.size() && static_cast<int>(k) < batches; ++k) forward(order[k]);
+    for (size_t k = 0; k < order.size() && static_cast<int>(k) < batches; ++k)
+      if (const auto mine = local_batch(order[k], group)) forward(*mine);
   }
-  for (auto* bn : norms) bn->options.momentum(0.1);
+  for (auto* bn : norms) bn->momentum = 0.1;
   net->eval();
 }
 
@@ -259,13 +299,19 @@ std::optional<std::string> finished_elsewhere(const TrainRequest& r, const std::
   return std::nullopt;
 }
 
-// Trains one stage, resuming from its last checkpoint; returns its best network.
-PolicyNet run_stage(Context& c, const StageDef& s) {
-  const std::string dir = c.run.stage_dir(s.name);
+// How a stage starts, as the writer found its folder (broadcast to every rank).
+enum class StageStart : int64_t { Train = 0, Done = 1 };
+
+// The writer's view of a stage before any work: finished here or elsewhere (the
+// network is ready), or to train from `start_epoch`. Copies a --from stage in.
+StageStart stage_start(Context& c, const StageDef& s, PolicyNet& ready) {
+  const std::string dir = c.run.stage_dir(s.name), best = dir + "/best.pt";
   fs::create_directories(dir);
-  const std::string best = dir + "/best.pt", last = dir + "/last.pt", optim_path = dir + "/last_optim.pt";
   // A finished stage of this run or of --from is reused as it is.
-  if (fs::exists(dir + "/done")) return load_checkpoint(best);
+  if (fs::exists(dir + "/done")) {
+    ready = load_checkpoint(best);
+    return StageStart::Done;
+  }
   if (const auto reusable = finished_elsewhere(c.request, s.name)) {
     const std::string source = *reusable + "/best.pt";
     const CheckpointMeta reused = read_checkpoint_meta(source);
@@ -276,15 +322,76 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
     fs::copy_file(source, best, fs::copy_options::overwrite_existing);
     std::ofstream(dir + "/done") << "from " << source << "\n";
     c.run.log("stage " + s.name + ": reused from " + source);
-    return load_checkpoint(best);
+    ready = load_checkpoint(best);
+    return StageStart::Done;
   }
+  return StageStart::Train;
+}
+
+// Every rank learns how the writer starts the stage; a finished network is
+// broadcast into `ready` on the other ranks.
+StageStart agree_stage_start(Context& c, const StageDef& s, PolicyNet& ready) {
+  StageStart start = c.run.writer() ? stage_start(c, s, ready) : StageStart::Train;
+  if (!c.group) return start;
+  torch::Tensor code = torch::tensor({static_cast<int64_t>(start)}, torch::kInt64);
+  c.group->broadcast(code);
+  start = static_cast<StageStart>(code[0].item<int64_t>());
+  if (start == StageStart::Done) {
+    if (!c.run.writer()) {
+      ready = PolicyNet(s.kind, c.channels(), s.outputs);
+      ready->to(c.device);
+    }
+    broadcast_module(*c.group, *ready);
+  }
+  return start;
+}
+
+// The gradients of `params` (and one loss value) summed over the ranks, in one
+// all-reduce; returns the summed loss.
+double allreduce_gradients(ProcessGroup& group, const std::vector<torch::Tensor>& params, const torch::Tensor& loss) {
+  std::vector<torch::Tensor> parts;
+  for (const auto& p : params) parts.push_back(p.grad().defined() ? p.grad().flatten() : torch::zeros({p.numel()}, p.options()));
+  parts.push_back(loss.detach().reshape({1}).to(params.front().dtype()));
+  torch::Tensor flat = torch::cat(parts);
+  group.allreduce_sum(flat);
+  int64_t offset = 0;
+  for (const auto& p : params) {
+    torch::Tensor summed = flat.slice(0, offset, offset + p.numel()).view_as(p);
+    if (p.grad().defined()) p.mutable_grad().copy_(summed);
+    else p.mutable_grad() = summed.clone();
+    offset += p.numel();
+  }
+  return flat[offset].item<double>();
+}
+
+// One distributed step's loss on this rank: its slice's squared errors over the
+// global batch's count, so that summing the ranks' gradients gives the gradient of
+// the global mean (fine-tuning: half human, half heuristic, as in one process).
+torch::Tensor distributed_loss(Context& c, Forward& forward, const SampleSet& set, const StageDef& s,
+                               const std::vector<size_t>& mine, const std::vector<size_t>* mine_other) {
+  const bool mask = c.cfg.train.mask_padding;
+  const SquaredError a = squared_error(forward(mine), set, mine, s.target, mask, c.cfg.train.team_own_weight);
+  SquaredError b{torch::zeros({}), 0};
+  if (mine_other) b = squared_error(forward(*mine_other), set, *mine_other, s.target, mask);
+  torch::Tensor counts = torch::tensor({a.count, b.count}, torch::kFloat64);
+  c.group->allreduce_sum(counts);
+  torch::Tensor loss = a.sum / std::max(1.0, counts[0].item<double>());
+  if (mine_other) loss = 0.5 * loss + 0.5 * b.sum / std::max(1.0, counts[1].item<double>());
+  return loss;
+}
+
+// Trains one stage, resuming from its last checkpoint; returns its best network.
+PolicyNet run_stage(Context& c, const StageDef& s) {
+  const std::string dir = c.run.stage_dir(s.name);
+  const std::string best = dir + "/best.pt", last = dir + "/last.pt", optim_path = dir + "/last_optim.pt";
+  PolicyNet ready{nullptr};
+  if (agree_stage_start(c, s, ready) == StageStart::Done) return ready;
 
   PolicyNet net = initial_net(c, s);
   const bool finetune = s.mode == Mode::FineTune;
   const SampleSet& set = finetune ? c.human : c.heuristic;
   if (set.size_n() == 0) throw TrainError("stage " + s.name + ": no samples");
   Forward forward{net, &set, {}, c.device, {}};
-  if (s.mode != Mode::Full) forward.features = cache_features(net, set, c.device, c.cfg.train.batch);
 
   // Pools: train/val; fine-tuning balances human- and heuristic-controlled samples.
   std::vector<size_t> train_a, train_b, val_a, val_b, train_pool;
@@ -307,7 +414,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   CheckpointMeta meta = meta_for(c, s);
   int start_epoch = 0;
   double best_val = std::numeric_limits<double>::infinity();
-  if (c.request.resume && fs::exists(last) && fs::exists(optim_path)) {
+  if (c.run.writer() && c.request.resume && fs::exists(last) && fs::exists(optim_path)) {
     CheckpointMeta saved;
     PolicyNet resumed = load_checkpoint(last, &saved);
     copy_parameters(*net, *resumed);
@@ -316,18 +423,28 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
     best_val = fs::exists(best) ? read_checkpoint_meta(best).best_val : best_val;
     c.run.log("stage " + s.name + ": resumed after epoch " + std::to_string(saved.epoch));
   }
+  // Every rank starts from the writer's weights, optimiser state and epoch.
+  if (c.group) {
+    broadcast_module(*c.group, *net);
+    broadcast_adam_state(*c.group, optimizer, params);
+    torch::Tensor epoch0 = torch::tensor({static_cast<int64_t>(start_epoch)}, torch::kInt64);
+    c.group->broadcast(epoch0);
+    start_epoch = static_cast<int>(epoch0[0].item<int64_t>());
+  }
+  if (s.mode != Mode::Full) forward.features = cache_features(net, set, c.device, c.cfg.train.batch);
 
   const int epochs = finetune ? c.cfg.train.finetune_epochs : c.cfg.train.epochs;
   const int batch = c.cfg.train.batch;
   const bool mask = c.cfg.train.mask_padding;
   const double own_weight = c.cfg.train.team_own_weight;
   const uint64_t stage_seed = derive_seed(static_cast<uint64_t>(c.cfg.train.seed), std::hash<std::string>{}(s.name));
-  Progress progress("train " + s.name, static_cast<long>(epochs - start_epoch), "epochs");
+  Progress progress("train " + s.name, static_cast<long>(epochs - start_epoch), "epochs", c.run.writer());
   for (int epoch = start_epoch; epoch < epochs; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
+    const double comm0 = c.group ? c.group->comm_seconds() : 0.0;
     set_training(net, s.mode);
     double loss_sum = 0;
-    long seen = 0;
+    long seen = 0, steps_done = 0;
     std::vector<std::vector<size_t>> batches, other;
     if (finetune) {
       for (auto& step : balanced_epoch(set, train_pool, batch, derive_seed(stage_seed, epoch))) {
@@ -340,46 +457,75 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
     const long steps = static_cast<long>(batches.size());
     for (size_t k = 0; k < batches.size(); ++k) {
       set_learning_rate(optimizer, scheduled_lr(c.cfg.train, epoch * steps + static_cast<long>(k), epochs * steps));
-      torch::Tensor loss = mean_squared_error(forward(batches[k]), set, batches[k], s.target, mask, own_weight);
-      if (finetune) {
-        const auto& b = other[k];
-        loss = 0.5 * loss + 0.5 * mean_squared_error(forward(b), set, b, s.target, mask);
+      double value = 0;
+      if (!c.group) {
+        torch::Tensor loss = mean_squared_error(forward(batches[k]), set, batches[k], s.target, mask, own_weight);
+        if (finetune) {
+          const auto& b = other[k];
+          loss = 0.5 * loss + 0.5 * mean_squared_error(forward(b), set, b, s.target, mask);
+        }
+        optimizer.zero_grad();
+        loss.backward();
+        value = loss.item<double>();
+      } else {
+        // Each rank its slice of the same global batch; gradients summed.
+        const auto mine = local_batch(batches[k], c.group);
+        if (!mine) continue;
+        std::optional<std::vector<size_t>> mine_other;
+        if (finetune) mine_other = rank_slice(other[k], c.rank(), c.world());
+        torch::Tensor loss = distributed_loss(c, forward, set, s, *mine, mine_other ? &*mine_other : nullptr);
+        optimizer.zero_grad();
+        loss.backward();
+        value = allreduce_gradients(*c.group, params, loss);
       }
-      optimizer.zero_grad();
-      loss.backward();
       optimizer.step();
-      const double value = loss.item<double>();
       if (!std::isfinite(value))
         throw TrainError("stage " + s.name + " epoch " + std::to_string(epoch) + ": the loss is not finite (" +
                          std::to_string(value) + ")");
       loss_sum += value * batches[k].size();
       seen += static_cast<long>(batches[k].size() * (finetune ? 2 : 1));
+      ++steps_done;
     }
     if (s.mode == Mode::Full)
-      recalibrate_batchnorm(net, forward, train_a, c.cfg.train.bn_recalibrate, batch, derive_seed(stage_seed, 0xB4 + epoch));
+      recalibrate_batchnorm(net, forward, train_a, c.cfg.train.bn_recalibrate, batch,
+                            derive_seed(stage_seed, 0xB4 + epoch), c.group);
     const double train_loss = loss_sum / std::max<size_t>(1, train_a.size());
-    double val = finetune ? 0.5 * mean_loss(forward, val_a, s.target, batch, mask) +
-                                0.5 * mean_loss(forward, val_b, s.target, batch, mask)
-                          : mean_loss(forward, val_a, s.target, batch, mask);
+    double val = finetune ? 0.5 * mean_loss(forward, val_a, s.target, batch, mask, c.group) +
+                                0.5 * mean_loss(forward, val_b, s.target, batch, mask, c.group)
+                          : mean_loss(forward, val_a, s.target, batch, mask, c.group);
     if (std::isnan(val)) val = train_loss;  // too few samples to hold any out
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     meta.epoch = epoch;
     if (val < best_val) {
       best_val = val;
       meta.best_val = val;
-      save_checkpoint(best, net, meta);
+      if (c.run.writer()) save_checkpoint(best, net, meta);
     }
     meta.best_val = best_val;
-    save_checkpoint(last, net, meta);
-    torch::save(optimizer, optim_path);
+    if (c.run.writer()) {
+      save_checkpoint(last, net, meta);
+      torch::save(optimizer, optim_path);
+    }
     c.run.metric(s.name, epoch, train_loss, val, seen / seconds);
+    std::string comm;
+    if (c.group) {
+      const double per_step = (c.group->comm_seconds() - comm0) / std::max<long>(1, steps_done);
+      c.run.distributed_metric(s.name, epoch, c.world(), seen / seconds, per_step);
+      comm = " comm " + std::to_string(per_step * 1000) + " ms/step";
+    }
     c.run.log("stage " + s.name + " epoch " + std::to_string(epoch) + " train " + std::to_string(train_loss) + " val " +
-              std::to_string(val));
+              std::to_string(val) + comm);
     progress.tick();
   }
   progress.finish();
-  std::ofstream(dir + "/done") << "best_val " << best_val << "\n";
-  return load_checkpoint(best);
+  if (c.run.writer()) std::ofstream(dir + "/done") << "best_val " << best_val << "\n";
+  // The best epoch's network, from the writer.
+  PolicyNet result = c.run.writer() ? load_checkpoint(best) : net;
+  if (c.group) {
+    result->to(c.device);
+    broadcast_module(*c.group, *result);
+  }
+  return result;
 }
 
 void write_text(const std::string& path, const std::string& text) {
@@ -427,24 +573,38 @@ std::string train(const TrainRequest& r) {
   check_device(cfg.train.device);
   check_train_request(r);
   set_torch_threads(cfg.train.threads);
+  // A distributed run joins its group first: rank 0's checks below then end
+  // every rank (they see rank 0 leave), not only rank 0.
+  std::unique_ptr<ProcessGroup> group;
+  if (r.dist.active()) group = std::make_unique<ProcessGroup>(r.dist);
+  const BatchNormGroupScope sync_batchnorm(group.get());
+  const bool writer = r.dist.writer();
 
   // A run folder holds one config: resuming with another is an error.
   const std::string config_yaml = to_yaml(cfg);
-  fs::create_directories(r.out);
   const std::string config_path = r.out + "/config.yaml";
-  if (fs::exists(config_path)) {
-    if (!r.resume) throw TrainError(r.out + ": already holds a run; use --resume or another --out");
-    // Threads, device and episode counts may change; anything that shapes the result may not.
-    if (const auto diff = first_config_difference(read_file(config_path).value_or(""), config_yaml, resume_free_keys()))
-      throw TrainError(r.out + ": made with another config (" + *diff + "); --resume needs the same one");
+  if (writer) {
+    fs::create_directories(r.out);
+    if (fs::exists(config_path)) {
+      if (!r.resume) throw TrainError(r.out + ": already holds a run; use --resume or another --out");
+      // Threads, device and episode counts may change; anything that shapes the result may not.
+      if (const auto diff = first_config_difference(read_file(config_path).value_or(""), config_yaml, resume_free_keys()))
+        throw TrainError(r.out + ": made with another config (" + *diff + "); --resume needs the same one");
+    }
+    write_text(config_path, config_yaml);
+    std::string overrides;
+    for (const auto& o : r.overrides) overrides += "- \"" + o + "\"\n";
+    write_text(r.out + "/overrides.yaml", overrides.empty() ? "[]\n" : overrides);
   }
-  write_text(config_path, config_yaml);
-  std::string overrides;
-  for (const auto& o : r.overrides) overrides += "- \"" + o + "\"\n";
-  write_text(r.out + "/overrides.yaml", overrides.empty() ? "[]\n" : overrides);
+  if (group) group->barrier();
 
-  Context c{r, cfg, torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU), RunFolder(r.out), {}, {}, {}, {}};
+  Context c{r, cfg, torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU), RunFolder(r.out, writer), {}, {}, {}, {}};
+  c.group = group.get();
+  if (group) c.run.log("distributed: " + std::to_string(group->size()) + " ranks over c10d/Gloo, master " +
+                       r.dist.master_addr + ":" + std::to_string(r.dist.master_port));
   const auto stages = method_stages(cfg.train.method, !r.human.empty());
+  // What is still to train, as this rank sees the folders (ranks that do not share
+  // the writer's filesystem load the data in any case).
   bool needs_heuristic = false;
   for (const auto& s : stages) needs_heuristic |= s != "ft" && !fs::exists(c.run.stage_dir(s) + "/done") &&
                                                  !finished_elsewhere(r, s);
@@ -471,9 +631,13 @@ std::string train(const TrainRequest& r) {
   }
   const std::string final_stage = stages.back();
   const std::string policy = r.out + "/policy.pt";
-  fs::copy_file(c.run.stage_dir(final_stage) + "/best.pt", policy + ".tmp", fs::copy_options::overwrite_existing);
-  fs::rename(policy + ".tmp", policy);
-  c.run.log("policy: " + policy + " (stage " + final_stage + ")");
+  if (writer) {
+    fs::copy_file(c.run.stage_dir(final_stage) + "/best.pt", policy + ".tmp", fs::copy_options::overwrite_existing);
+    fs::rename(policy + ".tmp", policy);
+    c.run.log("policy: " + policy + " (stage " + final_stage + ")");
+  }
+  // Nobody leaves before the policy is in place.
+  if (group) group->barrier();
   return policy;
 }
 

@@ -9,13 +9,26 @@
 
 namespace hns {
 
+// torch::nn::BatchNorm2d (the same parameters, buffers, names and kernel) that,
+// in training mode during distributed training, normalises with the statistics
+// of every rank's batch (SyncBatchNorm).
+struct SyncBatchNorm2dImpl : torch::nn::Module {
+  explicit SyncBatchNorm2dImpl(int64_t features);
+  torch::Tensor forward(const torch::Tensor& x);
+  void reset_running_stats();
+  torch::Tensor weight, bias, running_mean, running_var, num_batches_tracked;
+  c10::optional<double> momentum = 0.1;  // nullopt: a cumulative average
+  double eps = 1e-5;
+};
+TORCH_MODULE(SyncBatchNorm2d);
+
 // ResNet-18 trunk: conv 7x7/2, max-pool, 4 stages of 2 basic blocks, global
 // average pool: 512 features.
 struct BasicBlockImpl : torch::nn::Module {
   BasicBlockImpl(int in, int out, int stride);
   torch::Tensor forward(const torch::Tensor& x);
   torch::nn::Conv2d conv1{nullptr}, conv2{nullptr};
-  torch::nn::BatchNorm2d bn1{nullptr}, bn2{nullptr};
+  SyncBatchNorm2d bn1{nullptr}, bn2{nullptr};
   torch::nn::Sequential downsample{nullptr};
 };
 TORCH_MODULE(BasicBlock);
@@ -24,7 +37,7 @@ struct EncoderImpl : torch::nn::Module {
   explicit EncoderImpl(int in_channels);
   torch::Tensor forward(const torch::Tensor& x);  // [B, C, H, W] float in [0, 1] -> [B, 512]
   torch::nn::Conv2d conv1{nullptr};
-  torch::nn::BatchNorm2d bn1{nullptr};
+  SyncBatchNorm2d bn1{nullptr};
   torch::nn::Sequential layer1{nullptr}, layer2{nullptr}, layer3{nullptr}, layer4{nullptr};
 };
 TORCH_MODULE(Encoder);

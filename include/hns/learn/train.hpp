@@ -22,6 +22,18 @@ struct TrainError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Data-parallel training over c10d (Gloo): world_size processes, each with the
+// whole network and its part of every batch; rank 0 writes the run folder.
+struct DistSpec {
+  int world_size = 1;
+  int rank = 0;
+  std::string master_addr = "127.0.0.1";
+  int master_port = 29500;
+  double timeout_s = 120;  // for the rendezvous and every collective
+  bool active() const { return world_size > 1; }
+  bool writer() const { return rank == 0; }
+};
+
 struct TrainRequest {
   Config cfg;
   std::vector<std::string> overrides;   // stored in overrides.yaml
@@ -31,6 +43,7 @@ struct TrainRequest {
   std::vector<std::string> from;        // reuse finished stages of these runs (first match wins)
   bool resume = false;
   bool no_finetune = false;             // a PE method's D_heuristic stages only, said explicitly
+  DistSpec dist;
 };
 
 // The stage names of a method (with or without fine-tuning data).

@@ -11,8 +11,9 @@ namespace hns {
 
 class Progress {
  public:
-  Progress(std::string label, long total, std::string unit = "ep")
-      : label_(std::move(label)), unit_(std::move(unit)), total_(total), enabled_(isatty(fileno(stderr)) != 0),
+  // `show`: false keeps it silent (a distributed run's other ranks).
+  Progress(std::string label, long total, std::string unit = "ep", bool show = true)
+      : label_(std::move(label)), unit_(std::move(unit)), total_(total), enabled_(show && isatty(fileno(stderr)) != 0),
         start_(Clock::now()), last_(start_) {}
   ~Progress() { finish(); }
 
