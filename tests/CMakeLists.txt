@@ -20,12 +20,14 @@ if(HNS_WITH_TORCH)
   add_executable(hns_learn_tests learn/learn_test.cpp)
   target_link_libraries(hns_learn_tests PRIVATE hns_learn hns_guide GTest::gtest GTest::gtest_main)
   gtest_discover_tests(hns_learn_tests DISCOVERY_TIMEOUT 120)
-  # Distributed training: real `hns train` ranks on 127.0.0.1.
-  add_executable(hns_distributed_tests learn/distributed_test.cpp)
-  target_link_libraries(hns_distributed_tests PRIVATE hns_learn GTest::gtest GTest::gtest_main)
-  add_dependencies(hns_distributed_tests hns)
-  target_compile_definitions(hns_distributed_tests PRIVATE HNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HNS_BINARY="$<TARGET_FILE:hns>")
-  gtest_discover_tests(hns_distributed_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  # Distributed training: real `hns train` ranks on 127.0.0.1 (builds with c10d/Gloo).
+  if(HNS_C10D_GLOO_HEADER AND HNS_GLOO_INCLUDE_DIR)
+    add_executable(hns_distributed_tests learn/distributed_test.cpp)
+    target_link_libraries(hns_distributed_tests PRIVATE hns_learn GTest::gtest GTest::gtest_main)
+    add_dependencies(hns_distributed_tests hns)
+    target_compile_definitions(hns_distributed_tests PRIVATE HNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HNS_BINARY="$<TARGET_FILE:hns>")
+    gtest_discover_tests(hns_distributed_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  endif()
   # The whole pipeline on the smoke profile: collect, guide, train every method, evaluate a mixed team.
   add_test(NAME smoke_pipeline
     COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/smoke' && bash '${PROJECT_SOURCE_DIR}/scripts/pipeline' smoke '${CMAKE_BINARY_DIR}/smoke'"

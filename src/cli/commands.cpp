@@ -12,6 +12,7 @@
 #include "hns/eval/bench.hpp"
 #include "hns/eval/collect.hpp"
 #include "hns/eval/evaluate.hpp"
+#include "hns/eval/merge.hpp"
 #include "hns/eval/teachers.hpp"
 #include "hns/util/files.hpp"
 #include "hns/util/text.hpp"
@@ -85,6 +86,8 @@ int guarded(Body&& body) {
   } catch (const DatasetError& e) {
     return fail(e.what());
   } catch (const RenderError& e) {
+    return fail(e.what());
+  } catch (const MergeError& e) {
     return fail(e.what());
 #ifdef HNS_WITH_TORCH
   } catch (const TrainError& e) {
@@ -171,14 +174,21 @@ int run_collect(const CollectOptions& o) {
     } catch (const std::invalid_argument& e) {
       return fail(std::string("collect.settings: ") + e.what());
     }
+    Shard shard;
+    try {
+      if (o.shard) shard = parse_shard(*o.shard);
+    } catch (const std::invalid_argument& e) {
+      return fail(e.what());
+    }
     check_file_output(o.out, spec_inputs(o.common, cfg.collect.policy), o.common.overwrite, o.resume);
     check_writable(o.out);
     OutputLock lock(o.out);
     DatasetTarget target(o.out, o.common.overwrite, o.resume);
     CollectSummary s;
     if (cfg.collect.policy == "heuristic") {
-      s = collect(cfg, target.path(), target.resume());
+      s = collect(cfg, target.path(), target.resume(), shard);
     } else {
+      if (!shard.whole()) return fail("--shard: collect a learned team in one process");
 #ifdef HNS_WITH_TORCH
       s = collect_with_policy(cfg, target.path(), target.resume());
 #else
@@ -248,6 +258,13 @@ int run_eval(const EvalOptions& o) {
     if (o.op && *o.op != "scripted") return fail("--operator '" + *o.op + "': eval supports only scripted");
     const Config cfg = resolve(o.common, flags);
     if (o.op && o.oracle) return fail("give --operator or --oracle, not both");
+    Shard shard;
+    try {
+      if (o.shard) shard = parse_shard(*o.shard);
+    } catch (const std::invalid_argument& e) {
+      return fail(e.what());
+    }
+    if (!shard.whole() && !o.out) return fail("--shard: give --out for the part (hns merge joins the parts)");
     DeciderFactory guided = o.op ? scripted_operator_factory(cfg.guide) : DeciderFactory{};
     // The oracle drives every seeker through the learned-control path: heuristic team only.
     if (o.oracle) {
@@ -267,12 +284,12 @@ int run_eval(const EvalOptions& o) {
     }
     EvalResult result;
     if (cfg.eval.policy == "heuristic" && cfg.eval.team.empty()) {
-      result = evaluate(cfg, guided, o.oracle ? "oracle " + *o.oracle : cfg.eval.policy);
+      result = evaluate(cfg, guided, o.oracle ? "oracle " + *o.oracle : cfg.eval.policy, shard);
     } else {
 #ifdef HNS_WITH_TORCH
       const TeamSpec team = parse_team(cfg.eval.policy, cfg.eval.team, parse_setting(cfg.eval.setting), cfg);
       LearnedEvalStats stats;
-      result = evaluate_team(cfg, team, guided, &stats);
+      result = evaluate_team(cfg, team, guided, &stats, shard);
       std::printf("learned decisions: %ld in %.1f s = %.0f decisions/s\n", stats.decisions, stats.seconds,
                   stats.decisions / stats.seconds);
 #else
@@ -287,6 +304,34 @@ int run_eval(const EvalOptions& o) {
       std::printf("guided by the scripted operator: human-controlled share of seeker-steps %.1f%%\n", 100 * share);
     }
     if (o.out) write_atomically(*o.out, to_json(result, to_yaml(cfg)));
+    return 0;
+  });
+}
+
+int run_merge(const MergeOptions& o) {
+  return guarded([&]() -> int {
+    auto ends_with = [](const std::string& s, const std::string& tail) {
+      return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+    };
+    size_t json = 0;
+    for (const auto& in : o.inputs) json += ends_with(in, ".json");
+    if (json != 0 && json != o.inputs.size()) return fail("merge: give all .h5 (collect shards) or all .json (eval parts)");
+    check_distinct_inputs(o.inputs, "merge inputs");
+    check_file_output(o.out, o.inputs, o.overwrite);
+    check_writable(o.out);
+    OutputLock lock(o.out);
+    if (json) {
+      write_atomically(o.out, merge_eval_json(o.inputs));
+      std::cout << "merge: " << o.inputs.size() << " eval parts -> " << o.out << "\n";
+      return 0;
+    }
+    DatasetTarget target(o.out, o.overwrite, false);
+    const DatasetMergeSummary s = merge_datasets(o.inputs, target.path());
+    target.commit();
+    std::cout << "merge: " << s.episodes << " episodes from " << o.inputs.size() << " files -> " << o.out;
+    if (s.expected >= 0 && s.expected != s.episodes)
+      std::cout << " (the config's collect has " << s.expected << ": " << s.expected - s.episodes << " not in the inputs)";
+    std::cout << "\n";
     return 0;
   });
 }

@@ -16,7 +16,7 @@ struct CommonOptions {
 
 struct CollectOptions {
   CommonOptions common;
-  std::optional<std::string> setting, settings, policy, label, team;
+  std::optional<std::string> setting, settings, policy, label, team, shard;
   std::optional<long> episodes, seed;
   std::string out;
   bool resume = false;
@@ -33,7 +33,7 @@ struct GuideOptions {
 
 struct EvalOptions {
   CommonOptions common;
-  std::optional<std::string> setting, policy, team, device, op, oracle;
+  std::optional<std::string> setting, policy, team, device, op, oracle, shard;
   std::optional<long> threads;
   std::optional<long> seeds, episodes, first_seed;
   std::optional<std::string> out;
@@ -113,6 +113,13 @@ struct AnalyzeTargetsOptions {
   bool all_episodes = false;
 };
 
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+  bool overwrite = false;
+};
+
+int run_merge(const MergeOptions& o);
 int run_gradcam(const GradcamOptions& o);
 int run_analyze_targets(const AnalyzeTargetsOptions& o);
 int run_collect(const CollectOptions& o);

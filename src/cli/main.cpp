@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   c->add_option("--policy", collect.policy, "heuristic, or a run folder whose policy drives every seeker (aggregation)");
   c->add_option("--team", collect.team, "k+m split when --policy names several runs");
   c->add_option("--label", collect.label, "none, or rollout: store the heuristic team's rollout from every state");
+  c->add_option("--shard", collect.shard, "K/N: only the episodes of shard K of N (K in 0..N-1); hns merge joins them");
 
   EvalOptions eval;
   auto* e = app.add_subcommand("eval", "success rates over evaluation seeds");
@@ -66,6 +67,7 @@ int main(int argc, char** argv) {
   e->add_option("--out", eval.out, "output .json");
   e->add_option("--device", eval.device, "cpu or cuda (learned policies)");
   e->add_option("--operator", eval.op, "scripted: guided teams (the scripted operator intervenes)");
+  e->add_option("--shard", eval.shard, "K/N: only the episodes of shard K of N (K in 0..N-1); hns merge joins the JSONs");
   e->add_option("--oracle", eval.oracle,
                 "rollout:K: every seeker is sent where the heuristic team would be K decision steps later");
 
@@ -173,6 +175,12 @@ int main(int argc, char** argv) {
   at->add_option("--data", targets.data, "hns dataset (its validation episodes, split as hns train does)")->required();
   at->add_flag("--all-episodes", targets.all_episodes, "every episode, not only the held-out ones");
 
+  MergeOptions merge;
+  auto* mg = app.add_subcommand("merge", "join the shards of collect (.h5) or eval (.json) into what one process writes");
+  mg->add_option("inputs", merge.inputs, "the shard files, all .h5 or all .json")->required();
+  mg->add_option("--out", merge.out, "output .h5 or .json")->required();
+  mg->add_flag("--overwrite", merge.overwrite, "replace an existing output (it stays as it was until the new one is complete)");
+
   CommonOptions config;
   auto* cf = app.add_subcommand("config", "print the resolved config as YAML");
   add_common(cf, config);
@@ -213,6 +221,7 @@ int main(int argc, char** argv) {
     if (bi->parsed()) return run_bench_infer(bench_infer);
     if (rp->parsed()) return run_replay(replay);
     if (ex->parsed()) return run_export(exp);
+    if (mg->parsed()) return run_merge(merge);
     return 2;
   };
   reclaim_overrides(train.data, train.common.overrides);

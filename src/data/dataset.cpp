@@ -162,6 +162,13 @@ class ReadWatchdog {
 // process, a forked child reads every string it holds; if the child dies or hangs,
 // the file is reported corrupt instead of taking the command down.
 void preflight_strings(const std::string& path) {
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan's allocator does not survive fork() in a process with threads (the child
+  // deadlocks): a sanitizer build reads in this process, and its test run leaves out
+  // the files made to crash HDF5 (scripts/test --sanitize).
+  (void)path;
+  return;
+#endif
   std::fflush(nullptr);
   const pid_t child = ::fork();
   if (child < 0) return;  // no fork: read it directly

@@ -16,18 +16,42 @@ EpisodeRecord collect_episode(const Config& cfg, const Setting& setting, uint64_
   return play(episode, perturber.get());
 }
 
-CollectSummary collect(const Config& cfg, const std::string& out, bool resume) {
+Shard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("");
+    size_t used = 0;
+    const int index = std::stoi(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument("");
+    const std::string rest = text.substr(slash + 1);
+    const int count = std::stoi(rest, &used);
+    if (used != rest.size()) throw std::invalid_argument("");
+    if (count < 1 || index < 0 || index >= count)
+      throw std::invalid_argument("--shard " + text + ": K must be in 0..N-1 and N at least 1");
+    return {index, count};
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(*e.what() ? e.what() : "--shard '" + text + "': give K/N, e.g. 0/4");
+  } catch (const std::out_of_range&) {
+    throw std::invalid_argument("--shard '" + text + "': out of range");
+  }
+}
+
+CollectSummary collect(const Config& cfg, const std::string& out, bool resume, const Shard& shard) {
   if (cfg.collect.policy != "heuristic")
     throw std::invalid_argument("collect.policy: learned seekers are collected by the learning module");
   const std::vector<Setting> settings = parse_settings(cfg.collect.settings);
   const std::string config_yaml = to_yaml(cfg);
   DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
   CollectSummary summary;
-  Progress progress("collect", static_cast<long>(settings.size()) * cfg.collect.episodes);
+  long mine = 0;
+  for (long p = 0; p < static_cast<long>(settings.size()) * cfg.collect.episodes; ++p) mine += shard.contains(p);
+  Progress progress("collect", mine);
+  long position = 0;  // in the whole run, for --shard
   for (const Setting& setting : settings) {
     // The episodes this call still has to make.
     std::vector<int> todo;
-    for (int i = 0; i < cfg.collect.episodes; ++i) {
+    for (int i = 0; i < cfg.collect.episodes; ++i, ++position) {
+      if (!shard.contains(position)) continue;
       if (writer.has(episode_name(setting, i))) {
         ++summary.skipped;
         progress.tick();

@@ -11,7 +11,11 @@
 namespace hns {
 
 EpisodeOutcome outcome_of(const EpisodeRecord& rec) {
-  EpisodeOutcome o{rec.success, rec.last_capture_s, 0, rec.controller.size()};
+  EpisodeOutcome o;
+  o.episode = rec.index;
+  o.success = rec.success;
+  o.last_capture_s = rec.last_capture_s;
+  o.seeker_steps = rec.controller.size();
   for (uint8_t c : rec.controller) o.human_steps += c == 1 ? 1 : 0;
   return o;
 }
@@ -36,6 +40,7 @@ SeedResult summarise_seed(int seed, const std::vector<EpisodeOutcome>& outcomes)
   r.success_rate = r.episodes ? static_cast<double>(successes) / r.episodes : 0.0;
   r.mean_last_capture_s = successes ? capture_sum / successes : -1.0;
   r.human_share = total ? static_cast<double>(human) / total : 0.0;
+  r.outcomes = outcomes;
   return r;
 }
 
@@ -47,24 +52,32 @@ void summarise_seeds(EvalResult& result) {
   result.success_std = std::sqrt(sq / result.seeds.size());
 }
 
-EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const std::string& policy_name) {
+EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const std::string& policy_name,
+                    const Shard& shard) {
   EvalResult result;
+  result.shard = shard;
   result.setting = parse_setting(cfg.eval.setting);
   result.policy = policy_name;
   result.team = cfg.eval.team.empty() ? "single" : cfg.eval.team;
   const int per_seed = cfg.eval.episodes;
-  Progress progress("eval " + result.setting.name(), static_cast<long>(per_seed) * cfg.eval.seeds);
+  long mine = 0;
+  for (int k = 0; k < cfg.eval.seeds; ++k)
+    for (int i = 0; i < per_seed; ++i) mine += eval_shard_contains(shard, k, per_seed, i);
+  Progress progress("eval " + result.setting.name(), mine);
   for (int k = 0; k < cfg.eval.seeds; ++k) {
     const int seed = cfg.eval.first_seed + k;
-    std::vector<int> items(per_seed);
-    for (int i = 0; i < per_seed; ++i) items[i] = i;
+    std::vector<int> items;
+    for (int i = 0; i < per_seed; ++i)
+      if (eval_shard_contains(shard, k, per_seed, i)) items.push_back(i);
     std::vector<EpisodeOutcome> outcomes;
     parallel_ordered<EpisodeOutcome>(
         items, cfg.run.jobs,
         [&](int i) {
           Episode episode(cfg.sim, result.setting, eval_episode_seed(seed, result.setting, i), i);
           std::unique_ptr<Decider> decider = make_decider ? make_decider(episode) : nullptr;
-          return outcome_of(play(episode, decider.get()));
+          EpisodeOutcome o = outcome_of(play(episode, decider.get()));
+          o.episode = i;
+          return o;
         },
         [&](int, EpisodeOutcome& o) {
           outcomes.push_back(o);
@@ -97,6 +110,22 @@ std::string to_json(const EvalResult& r, const std::string& config_yaml) {
   j["success_mean"] = r.success_mean;
   j["success_std"] = r.success_std;
   if (r.guided) j["human_share"] = share;
+  // Every episode's outcome: what hns merge joins shards from.
+  if (!r.shard.whole()) j["shard"] = r.shard.text();
+  j["episodes"] = nlohmann::ordered_json::array();
+  for (const auto& s : r.seeds)
+    for (const auto& o : s.outcomes) {
+      nlohmann::ordered_json e;
+      e["seed"] = s.seed;
+      e["episode"] = o.episode;
+      e["success"] = o.success;
+      e["last_capture_s"] = o.last_capture_s;
+      if (r.guided) {
+        e["human_steps"] = o.human_steps;
+        e["seeker_steps"] = o.seeker_steps;
+      }
+      j["episodes"].push_back(e);
+    }
   j["config"] = config_yaml;
   return j.dump(2) + "\n";
 }

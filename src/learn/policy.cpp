@@ -310,27 +310,36 @@ long play_team_episodes(const Config& cfg, const TeamSpec& team, const Setting& 
 }
 
 EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider,
-                         LearnedEvalStats* stats) {
+                         LearnedEvalStats* stats, const Shard& shard) {
   set_torch_threads(cfg.train.threads);
   EvalResult result;
   result.setting = parse_setting(cfg.eval.setting);
   result.policy = team.label;
   result.team = team.team;
-  // Job j is episode j % per_seed of seed first_seed + j / per_seed.
+  result.shard = shard;
+  // The episodes of every seed (of the shard), seed by seed; job_seed[j] is job j's seed.
   const int per_seed = cfg.eval.episodes;
   std::vector<EpisodeJob> jobs;
+  std::vector<int> job_seed;
   for (int k = 0; k < cfg.eval.seeds; ++k)
-    for (int i = 0; i < per_seed; ++i) jobs.push_back({eval_episode_seed(cfg.eval.first_seed + k, result.setting, i), i});
+    for (int i = 0; i < per_seed; ++i)
+      if (eval_shard_contains(shard, k, per_seed, i)) {
+        jobs.push_back({eval_episode_seed(cfg.eval.first_seed + k, result.setting, i), i});
+        job_seed.push_back(k);
+      }
   Progress progress("eval " + result.setting.name(), static_cast<long>(jobs.size()));
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<EpisodeOutcome> outcomes(jobs.size());
   const long decisions = play_team_episodes(cfg, team, result.setting, jobs, make_decider, {},
                                             [&](int j, EpisodeRecord& record) {
                                               outcomes[j] = outcome_of(record);
+                                              outcomes[j].episode = jobs[j].index;
                                               progress.tick();
                                             });
   for (int k = 0; k < cfg.eval.seeds; ++k) {
-    const std::vector<EpisodeOutcome> seed_outcomes(outcomes.begin() + k * per_seed, outcomes.begin() + (k + 1) * per_seed);
+    std::vector<EpisodeOutcome> seed_outcomes;
+    for (size_t j = 0; j < jobs.size(); ++j)
+      if (job_seed[j] == k) seed_outcomes.push_back(outcomes[j]);
     result.seeds.push_back(summarise_seed(cfg.eval.first_seed + k, seed_outcomes));
   }
   progress.finish();

@@ -140,19 +140,32 @@ TEST(Distributed, SummedGradientsOfTwoHalvesEqualTheWholeBatchsGradients) {
   }
 }
 
-// A rank that dies mid-run ends the others with one line, not a hang.
-TEST(Distributed, AKilledRankEndsTheOthersWithOneLine) {
+// A rank that dies mid-run ends the others with one line, not a hang; the
+// group then resumes the run from its last epoch.
+TEST(Distributed, AKilledRankEndsTheOthersWithOneLineAndTheGroupResumes) {
   const std::string out = scratch("killed");
   const std::string master = " --world-size 2 --dist-timeout 30 --master 127.0.0.1:" + std::to_string(free_port(2));
   const std::string err = scratch("killed0.err");
-  const std::string run = "(" + train_command(out, master + " --rank 1 train.epochs=50") + " > /dev/null 2>&1 & p=$!; sleep 12; kill -9 $p) & " +
-                          "timeout 120 " + train_command(out, master + " --rank 0 train.epochs=50") + " > /dev/null 2> " + err +
+  // Rank 1 is killed once rank 0 has logged its second epoch.
+  const std::string run = "(" + train_command(out, master + " --rank 1 train.epochs=8") +
+                          " > /dev/null 2>&1 & p=$!; until grep -qs \"epoch 1 \" " + out +
+                          "/log.txt; do sleep 0.1; done; kill -9 $p) & " + "timeout 120 " +
+                          train_command(out, master + " --rank 0 train.epochs=8") + " > /dev/null 2> " + err +
                           "; r=$?; wait; exit $r";
   const int status = exit_status(std::system(("bash -c '" + run + "'").c_str()));
   const std::string text = read_text(err);
   EXPECT_EQ(status, 2) << text;  // not 124 (the timeout), not a crash
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
   EXPECT_NE(text.find("another rank stopped"), std::string::npos) << text;
+  const std::string again = " --resume" + master;
+  const std::string resume = train_command(out, again + " --rank 1 train.epochs=8") + " > /dev/null 2>&1 & " +
+                             "timeout 300 " + train_command(out, again + " --rank 0 train.epochs=8") + " > " +
+                             scratch("resumed.log") + " 2>&1; r=$?; wait; exit $r";
+  ASSERT_EQ(exit_status(std::system(("bash -c '" + resume + "'").c_str())), 0) << read_text(scratch("resumed.log"));
+  const std::string log = read_text(out + "/log.txt");
+  EXPECT_NE(log.find("stage il: resumed after epoch"), std::string::npos) << log;
+  EXPECT_NE(log.find("stage il epoch 7 "), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(out + "/policy.pt"));
 }
 
 // A rank whose peers never come gives up after --dist-timeout with one line.

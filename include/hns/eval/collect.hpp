@@ -15,6 +15,18 @@ inline uint64_t setting_run_seed(uint64_t run_seed, const Setting& s) {
   return derive_seed(run_seed, static_cast<uint64_t>(s.seekers * 100 + s.hiders));
 }
 
+// Shard `index` of `count` ("K/N", K in 0..N-1): the episodes whose position in
+// the run (settings in order, then episode index) is K modulo N. Episode seeds and
+// names do not change, so `hns merge` of every shard is the one-process file.
+struct Shard {
+  int index = 0, count = 1;
+  bool contains(long position) const { return position % count == index; }
+  bool whole() const { return count == 1; }
+  std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
+};
+// Throws std::invalid_argument naming the problem.
+Shard parse_shard(const std::string& text);
+
 struct CollectSummary {
   int written = 0;   // episodes simulated and written by this call
   int skipped = 0;   // already complete in a resumed file
@@ -32,6 +44,6 @@ EpisodeRecord collect_episode(const Config& cfg, const Setting& setting, uint64_
 
 // Collects cfg.collect.{settings, episodes, seed} into `out`. With `resume`, keeps
 // the complete episodes of an interrupted file made with the same config.
-CollectSummary collect(const Config& cfg, const std::string& out, bool resume);
+CollectSummary collect(const Config& cfg, const std::string& out, bool resume, const Shard& shard = {});
 
 }  // namespace hns

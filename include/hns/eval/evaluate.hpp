@@ -6,9 +6,18 @@
 #include <vector>
 
 #include "hns/config/config.hpp"
+#include "hns/eval/collect.hpp"
 #include "hns/eval/episode.hpp"
 
 namespace hns {
+
+// What evaluation keeps of one finished episode.
+struct EpisodeOutcome {
+  int episode = 0;  // index within its seed
+  bool success = false;
+  double last_capture_s = -1.0;
+  size_t human_steps = 0, seeker_steps = 0;
+};
 
 struct SeedResult {
   int seed = 0;
@@ -16,6 +25,7 @@ struct SeedResult {
   double success_rate = 0.0;         // fraction in [0, 1]
   double mean_last_capture_s = 0.0;  // over successful episodes; -1 if none
   double human_share = 0.0;          // human-controlled share of seeker-steps
+  std::vector<EpisodeOutcome> outcomes;  // in episode order
 };
 
 struct EvalResult {
@@ -26,14 +36,9 @@ struct EvalResult {
   double success_mean = 0.0;  // over seeds
   double success_std = 0.0;   // population std over seeds (numpy's default)
   bool guided = false;
+  Shard shard;  // a part of the evaluation (hns eval --shard), for hns merge
 };
 
-// What evaluation keeps of one finished episode.
-struct EpisodeOutcome {
-  bool success = false;
-  double last_capture_s = -1.0;
-  size_t human_steps = 0, seeker_steps = 0;
-};
 EpisodeOutcome outcome_of(const EpisodeRecord& record);
 
 // One seed's rates from its episodes, and the mean and std over seeds.
@@ -43,8 +48,14 @@ void summarise_seeds(EvalResult& result);
 // Episode i of evaluation seed `seed` (the eval seed stream).
 uint64_t eval_episode_seed(int seed, const Setting& setting, int i);
 
+// Whether episode i of the k-th seed is in the shard (positions k * per_seed + i).
+inline bool eval_shard_contains(const Shard& shard, int k, int per_seed, int i) {
+  return shard.contains(static_cast<long>(k) * per_seed + i);
+}
+
 // Evaluates cfg.eval.{setting, seeds, first_seed, episodes} with `jobs` threads.
-EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const std::string& policy_name);
+EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const std::string& policy_name,
+                    const Shard& shard = {});
 
 std::string to_json(const EvalResult& result, const std::string& config_yaml);
 // A human-readable table of one or more results.

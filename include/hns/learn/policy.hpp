@@ -55,8 +55,9 @@ struct LearnedEvalStats {
 // Evaluates a team over cfg.eval's seeds; `make_decider` (may be null) adds an
 // operator on top. Episodes run in lockstep so all learned seekers of a decision
 // step share one forward pass per policy.
+// `shard` plays only its part (hns eval --shard).
 EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider,
-                         LearnedEvalStats* stats = nullptr);
+                         LearnedEvalStats* stats = nullptr, const Shard& shard = {});
 
 // One episode to play: its seed and its index in the run.
 struct EpisodeJob {
