@@ -6,6 +6,7 @@ add_executable(hns_tests
   policy/rollout_test.cpp
   data/dataset_test.cpp
   cli/cli_test.cpp
+  cli/shard_test.cpp
   render/render_test.cpp
   guide/guide_test.cpp
 )

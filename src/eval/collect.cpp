@@ -1,5 +1,7 @@
 #include "hns/eval/collect.hpp"
 
+#include <cstdlib>
+
 #include "hns/data/dataset.hpp"
 #include "hns/eval/episode.hpp"
 #include "hns/eval/teachers.hpp"
@@ -17,23 +19,19 @@ EpisodeRecord collect_episode(const Config& cfg, const Setting& setting, uint64_
 }
 
 Shard parse_shard(const std::string& text) {
+  // K/N with whole numbers only: strtol on each side, nothing left over.
+  const auto number = [&](const std::string& part, long& value) {
+    char* end = nullptr;
+    value = std::strtol(part.c_str(), &end, 10);
+    return !part.empty() && *end == '\0' && part.size() < 10;
+  };
   const auto slash = text.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("");
-    size_t used = 0;
-    const int index = std::stoi(text.substr(0, slash), &used);
-    if (used != slash) throw std::invalid_argument("");
-    const std::string rest = text.substr(slash + 1);
-    const int count = std::stoi(rest, &used);
-    if (used != rest.size()) throw std::invalid_argument("");
-    if (count < 1 || index < 0 || index >= count)
-      throw std::invalid_argument("--shard " + text + ": K must be in 0..N-1 and N at least 1");
-    return {index, count};
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(*e.what() ? e.what() : "--shard '" + text + "': give K/N, e.g. 0/4");
-  } catch (const std::out_of_range&) {
-    throw std::invalid_argument("--shard '" + text + "': out of range");
-  }
+  long index = 0, count = 0;
+  if (slash == std::string::npos || !number(text.substr(0, slash), index) || !number(text.substr(slash + 1), count))
+    throw std::invalid_argument("--shard '" + text + "': give K/N, e.g. 0/4");
+  if (count < 1 || index < 0 || index >= count)
+    throw std::invalid_argument("--shard " + text + ": K must be in 0..N-1 and N at least 1");
+  return {static_cast<int>(index), static_cast<int>(count)};
 }
 
 CollectSummary collect(const Config& cfg, const std::string& out, bool resume, const Shard& shard) {
