@@ -28,6 +28,9 @@ if(HNS_WITH_TORCH)
     add_dependencies(hns_distributed_tests hns)
     target_compile_definitions(hns_distributed_tests PRIVATE HNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HNS_BINARY="$<TARGET_FILE:hns>")
     gtest_discover_tests(hns_distributed_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+    add_test(NAME cluster_train_rank
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/learn/cluster_test.sh $<TARGET_FILE:hns> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cluster_train_rank PROPERTIES TIMEOUT 400)
   endif()
   # The whole pipeline on the smoke profile: collect, guide, train every method, evaluate a mixed team.
   add_test(NAME smoke_pipeline

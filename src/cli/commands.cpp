@@ -448,6 +448,8 @@ DistSpec distributed_spec(const TrainOptions& o) {
   d.world_size = static_cast<int>(flag_or_env(o.world_size, "WORLD_SIZE").value_or(1));
   d.rank = static_cast<int>(flag_or_env(o.rank, "RANK").value_or(0));
   d.timeout_s = o.dist_timeout;
+  // torchrun's static rendezvous keeps the store in its agent: every rank is a client.
+  if (const char* agent = std::getenv("TORCHELASTIC_USE_AGENT_STORE")) d.external_store = std::string(agent) == "True";
   if (const char* addr = std::getenv("MASTER_ADDR"); addr && *addr) d.master_addr = addr;
   if (const auto port = flag_or_env(std::nullopt, "MASTER_PORT")) d.master_port = static_cast<int>(*port);
   if (o.master) {

@@ -57,7 +57,7 @@ ProcessGroup::ProcessGroup(const DistSpec& spec)
     // Rank 0 hosts the store and waits for the others, as torchrun's rendezvous does.
     c10d::TCPStoreOptions options;
     options.port = static_cast<uint16_t>(spec.master_port);
-    options.isServer = rank_ == 0;
+    options.isServer = rank_ == 0 && !spec.external_store;
     options.numWorkers = size_;
     options.waitWorkers = true;
     options.timeout = timeout;

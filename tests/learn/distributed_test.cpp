@@ -64,9 +64,12 @@ TEST(Distributed, TwoRanksReachTheWeightsOfOneProcessWithTheWholeBatch) {
   const std::string single = scratch("single"), pair = scratch("pair");
   ASSERT_EQ(std::system((train_command(single, "") + " > " + scratch("single.log") + " 2>&1").c_str()), 0)
       << read_text(scratch("single.log"));
-  const std::string master = " --world-size 2 --master 127.0.0.1:" + std::to_string(free_port(1));
-  const std::string both = train_command(pair, master + " --rank 1") + " > " + scratch("rank1.log") + " 2>&1 & " +
-                           train_command(pair, master + " --rank 0") + " > " + scratch("rank0.log") + " 2>&1; r=$?; wait; exit $r";
+  // Rank 1 is set up as torchrun does it (environment variables), rank 0 by flags.
+  const std::string port = std::to_string(free_port(1));
+  const std::string both = "WORLD_SIZE=2 RANK=1 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + port + " " + train_command(pair, "") +
+                           " > " + scratch("rank1.log") + " 2>&1 & " +
+                           train_command(pair, " --world-size 2 --rank 0 --master 127.0.0.1:" + port) + " > " +
+                           scratch("rank0.log") + " 2>&1; r=$?; wait; exit $r";
   ASSERT_EQ(exit_status(std::system(("bash -c '" + both + "'").c_str())), 0)
       << read_text(scratch("rank0.log")) << read_text(scratch("rank1.log"));
   // Rank 1 wrote nothing and printed nothing.
@@ -126,11 +129,13 @@ TEST(Distributed, SummedGradientsOfTwoHalvesEqualTheWholeBatchsGradients) {
   other.join();
 
   const auto expected = whole->named_parameters();
+  double worst = 0;
   for (int rank = 0; rank < 2; ++rank) {
     const auto got = halves[rank]->named_parameters();
     for (const auto& item : expected) {
       const torch::Tensor g = item.value().grad(), h = got[item.key()].grad();
       const double scale = g.abs().max().item<double>() + 1e-12;
+      worst = std::max(worst, (g - h).abs().max().item<double>() / scale);
       EXPECT_LT((g - h).abs().max().item<double>() / scale, 1e-4) << item.key() << " on rank " << rank;
     }
     const auto stats = whole->named_buffers(), synced = halves[rank]->named_buffers();
@@ -138,6 +143,7 @@ TEST(Distributed, SummedGradientsOfTwoHalvesEqualTheWholeBatchsGradients) {
       if (item.value().is_floating_point())
         EXPECT_TRUE(torch::allclose(item.value(), synced[item.key()], 1e-4, 1e-6)) << item.key() << " on rank " << rank;
   }
+  std::printf("gradients: largest difference %.3g of the tensor's largest gradient\n", worst);
 }
 
 // A rank that dies mid-run ends the others with one line, not a hang; the

@@ -30,6 +30,7 @@ struct DistSpec {
   std::string master_addr = "127.0.0.1";
   int master_port = 29500;
   double timeout_s = 120;  // for the rendezvous and every collective
+  bool external_store = false;  // the launcher hosts the store (torchrun's static rendezvous)
   bool active() const { return world_size > 1; }
   bool writer() const { return rank == 0; }
 };
