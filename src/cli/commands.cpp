@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <new>
 #include <fstream>
 #include <iostream>
@@ -333,6 +334,106 @@ int run_merge(const MergeOptions& o) {
       std::cout << " (the config's collect has " << s.expected << ": " << s.expected - s.episodes << " not in the inputs)";
     std::cout << "\n";
     return 0;
+  });
+}
+
+namespace {
+
+// A dataset's episodes by setting: counts, successes, human share, steps.
+void print_dataset_info(const std::string& path) {
+  const DatasetReader reader(path);
+  struct Tally {
+    int episodes = 0, successes = 0, truncated = 0;
+    long steps = 0, seeker_steps = 0, human_steps = 0;
+  };
+  std::map<std::string, Tally> by_setting;
+  Tally all;
+  for (const auto& name : reader.episodes()) {
+    const EpisodeRecord r = reader.read(name);
+    for (Tally* t : {&by_setting[r.setting.name()], &all}) {
+      ++t->episodes;
+      t->successes += r.success;
+      t->truncated += r.truncated;
+      t->steps += r.num_steps;
+      t->seeker_steps += static_cast<long>(r.controller.size());
+      for (uint8_t c : r.controller) t->human_steps += c == 1;
+    }
+  }
+  auto line = [](const std::string& label, const Tally& t) {
+    std::printf("  %-6s %5d episodes, %5.1f%% successful, %7ld decision steps, human share %.1f%%%s\n", label.c_str(),
+                t.episodes, t.episodes ? 100.0 * t.successes / t.episodes : 0.0, t.steps,
+                t.seeker_steps ? 100.0 * t.human_steps / t.seeker_steps : 0.0,
+                t.truncated ? (", " + std::to_string(t.truncated) + " truncated").c_str() : "");
+  };
+  std::printf("dataset: %s (%.1f MiB, format hns-dataset v%d)\n", path.c_str(),
+              static_cast<double>(fs::file_size(path)) / (1 << 20), kDatasetVersion);
+  for (const auto& [setting, t] : by_setting) line(setting, t);
+  if (by_setting.size() > 1) line("all", all);
+}
+
+// A train run folder: its method, each stage's progress and best validation loss.
+void print_run_info(const std::string& dir) {
+  Config cfg;
+  apply_yaml(cfg, read_file(dir + "/config.yaml").value_or(""), dir + "/config.yaml");
+  std::printf("run: %s (method %s)\n", dir.c_str(), cfg.train.method.c_str());
+  // Epochs logged per stage, from metrics.csv.
+  std::map<std::string, int> epochs;
+  std::ifstream metrics(dir + "/metrics.csv");
+  for (std::string row; std::getline(metrics, row);)
+    if (row.rfind("stage,", 0) != 0 && !row.empty()) ++epochs[row.substr(0, row.find(','))];
+  std::error_code ec;
+  std::vector<std::string> stages;
+  for (const auto& entry : fs::directory_iterator(dir + "/stages", ec)) stages.push_back(entry.path().filename());
+  std::sort(stages.begin(), stages.end());
+#ifdef HNS_WITH_TORCH
+  // In the method's order.
+  const auto order = method_stages(cfg.train.method, true);
+  auto rank = [&](const std::string& st) { return std::find(order.begin(), order.end(), st) - order.begin(); };
+  std::stable_sort(stages.begin(), stages.end(), [&](const auto& a, const auto& b) { return rank(a) < rank(b); });
+#endif
+  for (const auto& stage : stages) {
+    const std::string sdir = dir + "/stages/" + stage;
+    const bool done = fs::exists(sdir + "/done");
+    std::string best = "-";
+#ifdef HNS_WITH_TORCH
+    if (fs::exists(sdir + "/best.pt")) {
+      // The header's best_val, from its one-line JSON.
+      const std::string header = checkpoint_summary(sdir + "/best.pt");
+      const auto at = header.find("\"best_val\":");
+      if (at != std::string::npos) best = header.substr(at + 11, header.find_first_of(",}", at) - at - 11);
+    }
+#endif
+    std::printf("  stage %-10s %-9s %3d epochs logged, best validation %s\n", stage.c_str(), done ? "done" : "unfinished",
+                epochs[stage], best.c_str());
+  }
+  if (fs::exists(dir + "/distributed.csv")) std::printf("  trained with several ranks (distributed.csv)\n");
+  std::printf("  policy: %s\n", fs::exists(dir + "/policy.pt") ? (dir + "/policy.pt").c_str() : "(not yet)");
+}
+
+}  // namespace
+
+int run_info(const InfoOptions& o) {
+  return guarded([&]() -> int {
+    if (!fs::exists(o.path)) return fail(o.path + ": no such file or folder");
+    if (fs::is_directory(o.path)) {
+      if (!fs::exists(o.path + "/config.yaml")) return fail(o.path + ": not a train run folder (no config.yaml)");
+      print_run_info(o.path);
+      return 0;
+    }
+    // HDF5's signature opens every dataset file.
+    std::ifstream probe(o.path, std::ios::binary);
+    std::string signature(8, '\0');
+    probe.read(signature.data(), 8);
+    if (signature == std::string("\x89HDF\r\n\x1a\n", 8)) {
+      print_dataset_info(o.path);
+      return 0;
+    }
+#ifdef HNS_WITH_TORCH
+    std::printf("checkpoint: %s\n  %s\n", o.path.c_str(), checkpoint_summary(o.path).c_str());
+    return 0;
+#else
+    return fail(o.path + ": not an hns dataset (checkpoints need a build with LibTorch)");
+#endif
   });
 }
 

@@ -120,6 +120,11 @@ struct MergeOptions {
 };
 
 int run_merge(const MergeOptions& o);
+
+struct InfoOptions {
+  std::string path;
+};
+int run_info(const InfoOptions& o);
 int run_gradcam(const GradcamOptions& o);
 int run_analyze_targets(const AnalyzeTargetsOptions& o);
 int run_collect(const CollectOptions& o);

@@ -181,6 +181,10 @@ int main(int argc, char** argv) {
   mg->add_option("--out", merge.out, "output .h5 or .json")->required();
   mg->add_flag("--overwrite", merge.overwrite, "replace an existing output (it stays as it was until the new one is complete)");
 
+  InfoOptions info;
+  auto* in = app.add_subcommand("info", "what a dataset, a run folder or a checkpoint holds");
+  in->add_option("path", info.path, "an hns dataset (.h5), a train run folder or a checkpoint (.pt)")->required();
+
   CommonOptions config;
   auto* cf = app.add_subcommand("config", "print the resolved config as YAML");
   add_common(cf, config);
@@ -222,6 +226,7 @@ int main(int argc, char** argv) {
     if (rp->parsed()) return run_replay(replay);
     if (ex->parsed()) return run_export(exp);
     if (mg->parsed()) return run_merge(merge);
+    if (in->parsed()) return run_info(info);
     return 2;
   };
   reclaim_overrides(train.data, train.common.overrides);

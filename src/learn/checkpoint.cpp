@@ -89,6 +89,8 @@ PolicyNet load_checkpoint(const std::string& path, CheckpointMeta* meta_out) {
   return net;
 }
 
+std::string checkpoint_summary(const std::string& path) { return read_checkpoint_meta(path).to_json().dump(); }
+
 std::string policy_file(const std::string& where) {
   return std::filesystem::is_directory(where) ? where + "/policy.pt" : where;
 }

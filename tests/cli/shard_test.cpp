@@ -136,4 +136,18 @@ TEST(Shards, MergeRefusesOverlapsOtherConfigsAndMissingParts) {
   EXPECT_FALSE(fs::exists(dir / "r.json"));
 }
 
+// hns info on a dataset: episodes and successes per setting, one line each.
+TEST(Info, ADatasetIsSummarisedPerSetting) {
+  const fs::path dir = scratch();
+  const std::string data = (dir / "info.h5").string(), text = (dir / "info.txt").string();
+  ASSERT_EQ(hns(kCollect + " --out " + data).status, 0);
+  ASSERT_EQ(std::system((std::string(HNS_BINARY) + " info " + data + " > " + text).c_str()), 0);
+  const std::string out = read_text(text);
+  EXPECT_NE(out.find("  2v1        3 episodes"), std::string::npos) << out;
+  EXPECT_NE(out.find("  3v3        3 episodes"), std::string::npos) << out;
+  EXPECT_NE(out.find("  all        6 episodes"), std::string::npos) << out;
+  expect_one_line_error(hns("info " + (dir / "nothing.h5").string()), "no such file");
+  expect_one_line_error(hns("info " + text), "not");
+}
+
 }  // namespace

@@ -88,6 +88,12 @@ TEST(Distributed, TwoRanksReachTheWeightsOfOneProcessWithTheWholeBatch) {
     diff2 += (item.value() - pb[item.key()]).square().sum().item<double>();
     norm2 += item.value().square().sum().item<double>();
   }
+  // hns info reads the run folder back.
+  ASSERT_EQ(std::system((kHns + " info " + pair + " > " + scratch("info.txt")).c_str()), 0);
+  const std::string info = read_text(scratch("info.txt"));
+  EXPECT_NE(info.find("run: " + pair + " (method il)"), std::string::npos) << info;
+  EXPECT_NE(info.find("stage il         done"), std::string::npos) << info;
+  EXPECT_NE(info.find("trained with several ranks"), std::string::npos) << info;
   const double relative = std::sqrt(diff2 / norm2);
   EXPECT_LT(relative, 5e-3);
   std::printf("weights: relative L2 difference %.3g\n", relative);

@@ -61,6 +61,10 @@ std::string train(const TrainRequest& request);
 // constant, or cosine from train.lr to 0).
 double scheduled_lr(const TrainConfig& t, long step, long total);
 
+// A checkpoint's header (method, stage, network, input spec, epoch, best
+// validation loss) as one line of JSON; throws TrainError for a file that is not one.
+std::string checkpoint_summary(const std::string& path);
+
 // Throws TrainError unless the device can be used ("cpu", or "cuda" with CUDA).
 void check_device(const std::string& device);
 
