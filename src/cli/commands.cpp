@@ -277,20 +277,47 @@ int run_eval(const EvalOptions& o) {
     } catch (const std::invalid_argument& e) {
       return fail(std::string("eval.setting: ") + e.what());
     }
-    std::optional<OutputLock> lock;
+    std::optional<OutputLock> lock, rollouts_lock;
     if (o.out) {
       check_file_output(*o.out, spec_inputs(o.common, cfg.eval.policy), o.common.overwrite);
       check_writable(*o.out);
       lock.emplace(*o.out);
     }
+    // --save-rollouts: every evaluated episode, written as it ends (OUT.partial,
+    // renamed when the evaluation is complete).
+    // A failed or interrupted eval leaves no partial file.
+    struct PartialFile {
+      std::string path;
+      bool committed = false;
+      ~PartialFile() {
+        std::error_code ec;
+        if (!committed && !path.empty()) fs::remove(path, ec);
+      }
+    } rollouts;
+    std::optional<DatasetWriter> rollout_writer;
+    EpisodeSink keep;
+    if (o.save_rollouts) {
+      if (o.out && fs::weakly_canonical(*o.out) == fs::weakly_canonical(*o.save_rollouts))
+        return fail("--save-rollouts and --out name the same file");
+      check_file_output(*o.save_rollouts, spec_inputs(o.common, cfg.eval.policy), o.common.overwrite);
+      check_writable(*o.save_rollouts);
+      rollouts_lock.emplace(*o.save_rollouts);
+      rollouts.path = *o.save_rollouts + ".partial";
+      rollout_writer.emplace(DatasetWriter::create(rollouts.path, to_yaml(cfg)));
+      // Episode names are per setting: seed k's episode i is number k * episodes + i.
+      keep = [&](EpisodeRecord& record, int k) {
+        record.index += k * cfg.eval.episodes;
+        rollout_writer->write(record);
+      };
+    }
     EvalResult result;
     if (cfg.eval.policy == "heuristic" && cfg.eval.team.empty()) {
-      result = evaluate(cfg, guided, o.oracle ? "oracle " + *o.oracle : cfg.eval.policy, shard);
+      result = evaluate(cfg, guided, o.oracle ? "oracle " + *o.oracle : cfg.eval.policy, shard, keep);
     } else {
 #ifdef HNS_WITH_TORCH
       const TeamSpec team = parse_team(cfg.eval.policy, cfg.eval.team, parse_setting(cfg.eval.setting), cfg);
       LearnedEvalStats stats;
-      result = evaluate_team(cfg, team, guided, &stats, shard);
+      result = evaluate_team(cfg, team, guided, &stats, shard, keep);
       std::printf("learned decisions: %ld in %.1f s = %.0f decisions/s\n", stats.decisions, stats.seconds,
                   stats.decisions / stats.seconds);
 #else
@@ -305,6 +332,12 @@ int run_eval(const EvalOptions& o) {
       std::printf("guided by the scripted operator: human-controlled share of seeker-steps %.1f%%\n", 100 * share);
     }
     if (o.out) write_atomically(*o.out, to_json(result, to_yaml(cfg)));
+    if (rollout_writer) {
+      rollout_writer->close();
+      fs::rename(rollouts.path, *o.save_rollouts);
+      rollouts.committed = true;
+      std::cout << "rollouts: " << *o.save_rollouts << " (hns replay " << *o.save_rollouts << " --episode K --video v.mp4)\n";
+    }
     return 0;
   });
 }

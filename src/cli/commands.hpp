@@ -33,7 +33,7 @@ struct GuideOptions {
 
 struct EvalOptions {
   CommonOptions common;
-  std::optional<std::string> setting, policy, team, device, op, oracle, shard;
+  std::optional<std::string> setting, policy, team, device, op, oracle, shard, save_rollouts;
   std::optional<long> threads;
   std::optional<long> seeds, episodes, first_seed;
   std::optional<std::string> out;

@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
   e->add_option("--out", eval.out, "output .json");
   e->add_option("--device", eval.device, "cpu or cuda (learned policies)");
   e->add_option("--operator", eval.op, "scripted: guided teams (the scripted operator intervenes)");
+  e->add_option("--save-rollouts", eval.save_rollouts,
+                 "write the evaluated episodes as an hns dataset (learned seekers: controller 2) for hns replay");
   e->add_option("--shard", eval.shard, "K/N: only the episodes of shard K of N (K in 0..N-1); hns merge joins the JSONs");
   e->add_option("--oracle", eval.oracle,
                 "rollout:K: every seeker is sent where the heuristic team would be K decision steps later");

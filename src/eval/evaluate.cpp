@@ -53,7 +53,7 @@ void summarise_seeds(EvalResult& result) {
 }
 
 EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const std::string& policy_name,
-                    const Shard& shard) {
+                    const Shard& shard, const EpisodeSink& keep) {
   EvalResult result;
   result.shard = shard;
   result.setting = parse_setting(cfg.eval.setting);
@@ -70,17 +70,16 @@ EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const
     for (int i = 0; i < per_seed; ++i)
       if (eval_shard_contains(shard, k, per_seed, i)) items.push_back(i);
     std::vector<EpisodeOutcome> outcomes;
-    parallel_ordered<EpisodeOutcome>(
+    parallel_ordered<EpisodeRecord>(
         items, cfg.run.jobs,
         [&](int i) {
           Episode episode(cfg.sim, result.setting, eval_episode_seed(seed, result.setting, i), i);
           std::unique_ptr<Decider> decider = make_decider ? make_decider(episode) : nullptr;
-          EpisodeOutcome o = outcome_of(play(episode, decider.get()));
-          o.episode = i;
-          return o;
+          return play(episode, decider.get());
         },
-        [&](int, EpisodeOutcome& o) {
-          outcomes.push_back(o);
+        [&](int, EpisodeRecord& record) {
+          outcomes.push_back(outcome_of(record));
+          if (keep) keep(record, k);
           progress.tick();
         });
     result.seeds.push_back(summarise_seed(seed, outcomes));

@@ -310,7 +310,7 @@ long play_team_episodes(const Config& cfg, const TeamSpec& team, const Setting& 
 }
 
 EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider,
-                         LearnedEvalStats* stats, const Shard& shard) {
+                         LearnedEvalStats* stats, const Shard& shard, const EpisodeSink& keep) {
   set_torch_threads(cfg.train.threads);
   EvalResult result;
   result.setting = parse_setting(cfg.eval.setting);
@@ -330,11 +330,22 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
   Progress progress("eval " + result.setting.name(), static_cast<long>(jobs.size()));
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<EpisodeOutcome> outcomes(jobs.size());
+  // Kept episodes go out in job order, whatever order they finish in.
+  std::map<int, EpisodeRecord> finished;
+  int next_keep = 0;
   const long decisions = play_team_episodes(cfg, team, result.setting, jobs, make_decider, {},
                                             [&](int j, EpisodeRecord& record) {
                                               outcomes[j] = outcome_of(record);
                                               outcomes[j].episode = jobs[j].index;
                                               progress.tick();
+                                              if (!keep) return;
+                                              finished.emplace(j, std::move(record));
+                                              for (auto it = finished.find(next_keep); it != finished.end();
+                                                   it = finished.find(next_keep)) {
+                                                keep(it->second, job_seed[next_keep]);
+                                                finished.erase(it);
+                                                ++next_keep;
+                                              }
                                             });
   for (int k = 0; k < cfg.eval.seeds; ++k) {
     std::vector<EpisodeOutcome> seed_outcomes;

@@ -136,6 +136,31 @@ TEST(Shards, MergeRefusesOverlapsOtherConfigsAndMissingParts) {
   EXPECT_FALSE(fs::exists(dir / "r.json"));
 }
 
+// eval --save-rollouts: every evaluated episode, in seed then episode order, with
+// the outcome the JSON gives it.
+TEST(Rollouts, EvalSavesEveryEpisodeItScores) {
+  const fs::path dir = scratch();
+  const std::string json = (dir / "scored.json").string(), data = (dir / "rollouts.h5").string();
+  ASSERT_EQ(hns("eval --config " + kSmoke + " --setting 2v1 --seeds 2 --episodes 3 --out " + json + " --save-rollouts " + data)
+                .status,
+            0);
+  const hns::DatasetReader reader(data);
+  ASSERT_EQ(reader.episodes().size(), 6u);
+  const std::string text = read_text(json);
+  for (size_t k = 0; k < 6; ++k) {
+    const hns::EpisodeRecord r = reader.read(k);
+    EXPECT_EQ(r.index, static_cast<int>(k));
+    const std::string entry = "\"seed\": " + std::to_string(1000 + k / 3) + ",\n      \"episode\": " +
+                              std::to_string(k % 3) + ",\n      \"success\": " + (r.success ? "true" : "false");
+    EXPECT_NE(text.find(entry), std::string::npos) << entry;
+  }
+  EXPECT_FALSE(fs::exists(data + ".partial"));
+  // An existing file is kept without --overwrite.
+  expect_one_line_error(hns("eval --config " + kSmoke + " --setting 2v1 --seeds 1 --episodes 1 --save-rollouts " + data),
+                        "--overwrite");
+  EXPECT_EQ(hns::DatasetReader(data).episodes().size(), 6u);
+}
+
 // hns info on a dataset: episodes and successes per setting, one line each.
 TEST(Info, ADatasetIsSummarisedPerSetting) {
   const fs::path dir = scratch();

@@ -12,6 +12,7 @@
 
 #include "../../src/learn/checkpoint.hpp"
 #include "../../src/learn/distributed.hpp"
+#include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
 
 namespace fs = std::filesystem;
@@ -88,6 +89,14 @@ TEST(Distributed, TwoRanksReachTheWeightsOfOneProcessWithTheWholeBatch) {
     diff2 += (item.value() - pb[item.key()]).square().sum().item<double>();
     norm2 += item.value().square().sum().item<double>();
   }
+  // The trained policy's episodes, saved by eval: learned seekers are controller 2.
+  const std::string rollouts = scratch("rollouts.h5");
+  ASSERT_EQ(std::system((kHns + " eval --config " + kSmoke + " --setting 2v1 --seeds 1 --episodes 2 --policy " + pair +
+                         " --save-rollouts " + rollouts + " > /dev/null 2>&1").c_str()),
+            0);
+  const DatasetReader saved(rollouts);
+  ASSERT_EQ(saved.episodes().size(), 2u);
+  for (uint8_t c : saved.read(0).controller) EXPECT_EQ(c, 2);
   // hns info reads the run folder back.
   ASSERT_EQ(std::system((kHns + " info " + pair + " > " + scratch("info.txt")).c_str()), 0);
   const std::string info = read_text(scratch("info.txt"));

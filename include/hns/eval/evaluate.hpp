@@ -54,8 +54,11 @@ inline bool eval_shard_contains(const Shard& shard, int k, int per_seed, int i) 
 }
 
 // Evaluates cfg.eval.{setting, seeds, first_seed, episodes} with `jobs` threads.
+// Each finished episode, in seed then episode order (hns eval --save-rollouts).
+using EpisodeSink = std::function<void(EpisodeRecord& record, int seed_k)>;
+
 EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const std::string& policy_name,
-                    const Shard& shard = {});
+                    const Shard& shard = {}, const EpisodeSink& keep = {});
 
 std::string to_json(const EvalResult& result, const std::string& config_yaml);
 // A human-readable table of one or more results.

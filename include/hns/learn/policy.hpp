@@ -57,7 +57,7 @@ struct LearnedEvalStats {
 // step share one forward pass per policy.
 // `shard` plays only its part (hns eval --shard).
 EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider,
-                         LearnedEvalStats* stats = nullptr, const Shard& shard = {});
+                         LearnedEvalStats* stats = nullptr, const Shard& shard = {}, const EpisodeSink& keep = {});
 
 // One episode to play: its seed and its index in the run.
 struct EpisodeJob {
