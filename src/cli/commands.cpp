@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 #include <new>
+#include <sstream>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -48,7 +49,7 @@ int fail(const std::string& message, int status = kBadInput) {
 Config resolve(const CommonOptions& common, std::vector<std::string> flag_overrides) {
   if (common.jobs >= 0) flag_overrides.push_back("run.jobs=" + std::to_string(common.jobs));
   flag_overrides.insert(flag_overrides.end(), common.overrides.begin(), common.overrides.end());
-  return load_config(common.config, flag_overrides);
+  return load_configs(Config{}, common.configs, flag_overrides);
 }
 
 // Fails before any work if the output's folder cannot be made or written.
@@ -111,7 +112,7 @@ int guarded(Body&& body) {
 // named by a policy spec ("run", "name=run,...").
 std::vector<std::string> spec_inputs(const CommonOptions& common, const std::string& policy_spec = "") {
   std::vector<std::string> inputs;
-  if (common.config) inputs.push_back(*common.config);
+  inputs.insert(inputs.end(), common.configs.begin(), common.configs.end());
   for (const auto& part : split_list(policy_spec)) {
     const std::string run = part.substr(part.find('=') == std::string::npos ? 0 : part.find('=') + 1);
     if (run.empty() || run == "heuristic") continue;
@@ -256,6 +257,7 @@ int run_eval(const EvalOptions& o) {
     if (o.team) flags.push_back("eval.team=" + *o.team);
     if (o.device) flags.push_back("train.device=" + *o.device);
     if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
+    if (o.precision) flags.push_back("eval.precision=" + *o.precision);
     if (o.op && *o.op != "scripted") return fail("--operator '" + *o.op + "': eval supports only scripted");
     const Config cfg = resolve(o.common, flags);
     if (o.op && o.oracle) return fail("give --operator or --oracle, not both");
@@ -492,7 +494,7 @@ int run_bench_sim(const BenchSimOptions& o) {
 Config dataset_config(const DatasetReader& reader, const CommonOptions& common) {
   Config base;
   apply_yaml(base, reader.config_yaml(), "the dataset's config");
-  return load_config(base, common.config, common.overrides);
+  return load_configs(base, common.configs, common.overrides);
 }
 
 int run_replay(const ReplayCliOptions& o) {
@@ -611,6 +613,14 @@ int run_train(const TrainOptions& o) {
     if (o.device) flags.push_back("train.device=" + *o.device);
     if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
     if (o.epochs) flags.push_back("train.epochs=" + std::to_string(*o.epochs));
+    if (o.finetune_epochs) flags.push_back("train.finetune_epochs=" + std::to_string(*o.finetune_epochs));
+    if (o.batch) flags.push_back("train.batch=" + std::to_string(*o.batch));
+    if (o.lr) {
+      std::ostringstream lr;
+      lr.precision(17);
+      lr << *o.lr;
+      flags.push_back("train.lr=" + lr.str());
+    }
     TrainRequest request;
     request.cfg = resolve(o.common, flags);
     request.overrides = flags;

@@ -8,7 +8,7 @@ namespace hns::cli {
 
 // Options every command shares: --config FILE and trailing key.path=value overrides.
 struct CommonOptions {
-  std::optional<std::string> config;
+  std::vector<std::string> configs;  // --config, repeatable: composed in order
   std::vector<std::string> overrides;
   int jobs = -1;  // -1: keep the config's run.jobs
   bool overwrite = false;  // an existing output may be replaced (commands that write one)
@@ -33,7 +33,7 @@ struct GuideOptions {
 
 struct EvalOptions {
   CommonOptions common;
-  std::optional<std::string> setting, policy, team, device, op, oracle, shard, save_rollouts;
+  std::optional<std::string> setting, policy, team, device, op, oracle, shard, save_rollouts, precision;
   std::optional<long> threads;
   std::optional<long> seeds, episodes, first_seed;
   std::optional<std::string> out;
@@ -75,7 +75,8 @@ struct TrainOptions {
   std::vector<std::string> data, human;
   std::optional<std::string> from;
   std::string out;
-  std::optional<long> threads, epochs;
+  std::optional<long> threads, epochs, batch, finetune_epochs;
+  std::optional<double> lr;
   bool resume = false;
   bool no_finetune = false;
   // Distributed training (else from torchrun's WORLD_SIZE, RANK, MASTER_ADDR, MASTER_PORT).

@@ -11,7 +11,10 @@ using namespace hns::cli;
 namespace {
 
 void add_common(CLI::App* cmd, CommonOptions& c) {
-  cmd->add_option("--config", c.config, "YAML experiment config");
+  cmd->add_option("--config", c.configs, "YAML experiment config; repeat it to compose files in order (later keys win)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("--jobs", c.jobs, "worker threads (0 = all cores)");
 }
 
@@ -66,6 +69,7 @@ int main(int argc, char** argv) {
   e->add_option("--team", eval.team, "k+m split of a mixed team");
   e->add_option("--out", eval.out, "output .json");
   e->add_option("--device", eval.device, "cpu or cuda (learned policies)");
+  e->add_option("--precision", eval.precision, "fp32 or bf16 forward passes of learned policies (eval.precision, fp32)");
   e->add_option("--operator", eval.op, "scripted: guided teams (the scripted operator intervenes)");
   e->add_option("--save-rollouts", eval.save_rollouts,
                  "write the evaluated episodes as an hns dataset (learned seekers: controller 2) for hns replay");
@@ -98,7 +102,10 @@ int main(int argc, char** argv) {
   tr->add_flag("--no-finetune", train.no_finetune, "a PE method's D_heuristic stages only (no --human)");
   tr->add_option("--device", train.device, "cpu or cuda");
   tr->add_option("--threads", train.threads, "torch intra-op threads (0 = all cores)");
-  tr->add_option("--epochs", train.epochs, "epochs of the D_heuristic stages");
+  tr->add_option("--epochs", train.epochs, "epochs of the D_heuristic stages (train.epochs, 150)");
+  tr->add_option("--finetune-epochs", train.finetune_epochs, "epochs of the fine-tuning stage (train.finetune_epochs, 50)");
+  tr->add_option("--lr", train.lr, "Adam learning rate (train.lr, 0.001)");
+  tr->add_option("--batch", train.batch, "global batch size; fine-tuning: per half (train.batch, 128)");
   tr->add_option("--world-size", train.world_size, "processes of a distributed run (default: $WORLD_SIZE, else 1)");
   tr->add_option("--rank", train.rank, "this process's rank, 0 writes the run folder (default: $RANK, else 0)");
   tr->add_option("--master", train.master,

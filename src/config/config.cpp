@@ -88,6 +88,13 @@ Config load_config(Config cfg, const std::optional<std::string>& file, const std
   return cfg;
 }
 
+Config load_configs(Config cfg, const std::vector<std::string>& files, const std::vector<std::string>& overrides) {
+  for (const auto& file : files) apply_yaml(cfg, read_text_file(file), file);
+  for (const auto& item : overrides) apply_node(cfg, override_node(item), "override '" + item + "'");
+  validate(cfg, files.empty() ? std::string("config") : files.back());
+  return cfg;
+}
+
 std::string to_yaml(const Config& cfg) {
   Config copy = cfg;
   YAML::Emitter out;

@@ -161,6 +161,24 @@ TEST(Rollouts, EvalSavesEveryEpisodeItScores) {
   EXPECT_EQ(hns::DatasetReader(data).episodes().size(), 6u);
 }
 
+// --config repeated: the files compose in order (later keys win), then overrides.
+TEST(ConfigFiles, SeveralComposeInOrderThenTheOverrides) {
+  const fs::path dir = scratch();
+  std::ofstream(dir / "first.yaml") << "train:\n  lr: 0.002\n  batch: 64\n";
+  std::ofstream(dir / "second.yaml") << "train:\n  batch: 32\n";
+  const std::string text = (dir / "composed.txt").string();
+  ASSERT_EQ(std::system((std::string(HNS_BINARY) + " config --config " + (dir / "first.yaml").string() + " --config " +
+                         (dir / "second.yaml").string() + " train.epochs=3 > " + text)
+                            .c_str()),
+            0);
+  const std::string out = read_text(text);
+  EXPECT_NE(out.find("  lr: 0.002"), std::string::npos) << out;
+  EXPECT_NE(out.find("  batch: 32"), std::string::npos) << out;
+  EXPECT_NE(out.find("  epochs: 3"), std::string::npos) << out;
+  expect_one_line_error(hns("config --config " + (dir / "first.yaml").string() + " --config " + (dir / "none.yaml").string()),
+                        "none.yaml");
+}
+
 // hns info on a dataset: episodes and successes per setting, one line each.
 TEST(Info, ADatasetIsSummarisedPerSetting) {
   const fs::path dir = scratch();

@@ -403,6 +403,10 @@ Config load_config(const std::optional<std::string>& file, const std::vector<std
 // The same on top of a given base config (e.g. the one stored in a dataset).
 Config load_config(Config base, const std::optional<std::string>& file, const std::vector<std::string>& overrides);
 
+// Several files in order (a later file's keys win, as Hydra composes), then the
+// overrides; validated once, at the end.
+Config load_configs(Config base, const std::vector<std::string>& files, const std::vector<std::string>& overrides);
+
 // Applies one YAML document (text) on top of cfg; `source` names it in errors.
 void apply_yaml(Config& cfg, const std::string& yaml_text, const std::string& source);
 
