@@ -200,7 +200,12 @@ TEST(CliOutputs, SigintKeepsTheGuidanceRecorded) {
   const fs::path out = scratch() / "interrupted.h5";
   fs::remove(out);
   const std::string cmd = std::string(HNS_BINARY) + " guide --operator scripted --setting 2v1 --episodes 100000 --out " +
-                          out.string() + " >/dev/null 2>&1 & pid=$!; sleep 2; kill -INT $pid; wait $pid";
+                          out.string() +
+                          // The signal is sent once the file exists and a second later: a slow start
+                          // (a sanitizer build, a loaded machine) would otherwise get it before the
+                          // handler is in place, while a background job still ignores SIGINT.
+                          " >/dev/null 2>&1 & pid=$!; until [ -e " + out.string() +
+                          " ]; do sleep 0.1; done; sleep 1; kill -INT $pid; wait $pid";
   const int raw = std::system(("bash -c '" + cmd + "'").c_str());
   EXPECT_EQ(WEXITSTATUS(raw), 0);
   size_t before = 0;
