@@ -352,7 +352,7 @@ int run_merge(const MergeOptions& o) {
     size_t json = 0;
     for (const auto& in : o.inputs) json += ends_with(in, ".json");
     if (json != 0 && json != o.inputs.size()) return fail("merge: give all .h5 (collect shards) or all .json (eval parts)");
-    check_distinct_inputs(o.inputs, "merge inputs");
+    check_distinct_inputs(o.inputs, "merge inputs", "given twice, its episodes would be merged twice");
     check_file_output(o.out, o.inputs, o.overwrite);
     check_writable(o.out);
     OutputLock lock(o.out);
@@ -641,7 +641,7 @@ int run_train(const TrainOptions& o) {
     // Inputs distinct, and none of them in or under the run folder.
     std::vector<std::string> inputs = o.data;
     inputs.insert(inputs.end(), o.human.begin(), o.human.end());
-    check_distinct_inputs(inputs, "--data/--human");
+    check_distinct_inputs(inputs, "--data/--human", "given twice, its episodes would be both trained on and validated on");
     for (const auto& extra : spec_inputs(o.common)) inputs.push_back(extra);
     // Only rank 0 writes the run folder: the others neither check nor lock it.
     const bool writer = request.dist.writer();

@@ -37,12 +37,12 @@ void check_file_output(const std::string& out, const std::vector<std::string>& i
                       std::string(resume ? "" : " (or --resume where the command has it)"));
 }
 
-void check_distinct_inputs(const std::vector<std::string>& files, const std::string& what) {
+void check_distinct_inputs(const std::vector<std::string>& files, const std::string& what, const std::string& why) {
   for (size_t i = 0; i < files.size(); ++i)
     for (size_t j = i + 1; j < files.size(); ++j)
       if (same_file(files[i], files[j]))
         throw OutputError(what + ": " + files[i] + " and " + files[j] +
-                          " are the same file (given twice, its episodes would be both trained on and validated on)");
+                          " are the same file (" + why + ")");
 }
 
 void check_folder_output(const std::string& dir, const std::string& marker, const std::vector<std::string>& inputs) {

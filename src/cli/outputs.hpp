@@ -26,7 +26,7 @@ void check_file_output(const std::string& out, const std::vector<std::string>& i
 void check_folder_output(const std::string& dir, const std::string& marker, const std::vector<std::string>& inputs);
 
 // Refuses a list of input files that names one file twice (through links too).
-void check_distinct_inputs(const std::vector<std::string>& files, const std::string& what);
+void check_distinct_inputs(const std::vector<std::string>& files, const std::string& what, const std::string& why);
 
 // Holds an exclusive lock on `out` for the life of the command (an flock on
 // "<out>.lock", released by the kernel if the process dies); a second writer is
