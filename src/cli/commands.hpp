@@ -53,7 +53,7 @@ struct ReplayCliOptions {
   std::string view = "god";
   std::optional<std::string> video, frames;
   long size = 512;
-  long fps = 10;
+  long fps = 5;  // one frame per decision step: real time
 };
 
 struct ExportOptions {

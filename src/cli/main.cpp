@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
   CLI::App app{"hns: multi-robot hide-and-seek from single-human guidance"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hns 0.1.0");
+  // Help shows each flag's default where the flag holds one itself; config-backed
+  // flags name their key and default in the text.
+  app.option_defaults()->always_capture_default();
 
   CollectOptions collect;
   auto* c = app.add_subcommand("collect", "collect heuristic-team episodes into an hns dataset");
@@ -138,7 +141,7 @@ int main(int argc, char** argv) {
   rp->add_option("--video", replay.video, "output .mp4");
   rp->add_option("--frames", replay.frames, "output folder of PNGs");
   rp->add_option("--size", replay.size, "god view size in pixels");
-  rp->add_option("--fps", replay.fps, "video frames per second (5 = real time)");
+  rp->add_option("--fps", replay.fps, "video frames per second (one frame per 0.2 s decision step: 5 plays at real time)");
 
   ExportOptions exp;
   auto* ex = app.add_subcommand("export", "a dataset plus rendered seeker maps (obs/seeker_map)");
