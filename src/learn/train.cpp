@@ -67,7 +67,7 @@ class RunFolder {
   void log(const std::string& line) const {
     if (!writer_) return;
     std::ofstream(path("log.txt"), std::ios::app) << line << "\n";
-    if (isatty(fileno(stderr))) std::cerr << line << "\n";
+    if (isatty(fileno(stderr))) std::cerr << "\r\033[K" << line << "\n";  // over a progress line
   }
   void metric(const std::string& stage, int epoch, double train, double val, double rate) const {
     if (!writer_) return;
@@ -438,7 +438,9 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   const bool mask = c.cfg.train.mask_padding;
   const double own_weight = c.cfg.train.team_own_weight;
   const uint64_t stage_seed = derive_seed(static_cast<uint64_t>(c.cfg.train.seed), std::hash<std::string>{}(s.name));
-  Progress progress("train " + s.name, static_cast<long>(epochs - start_epoch), "epochs", c.run.writer());
+  // Per batch on a terminal: samples/s, ETA and the epoch's running loss.
+  const long per_epoch = static_cast<long>(finetune ? 2 * train_a.size() : train_a.size());
+  Progress progress("train " + s.name, static_cast<long>(epochs - start_epoch) * per_epoch, "samples", c.run.writer());
   for (int epoch = start_epoch; epoch < epochs; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
     const double comm0 = c.group ? c.group->comm_seconds() : 0.0;
@@ -485,6 +487,10 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
       loss_sum += value * batches[k].size();
       seen += static_cast<long>(batches[k].size() * (finetune ? 2 : 1));
       ++steps_done;
+      char note[64];
+      std::snprintf(note, sizeof note, "epoch %d loss %.4g", epoch, loss_sum / std::max<long>(1, seen / (finetune ? 2 : 1)));
+      progress.note(note);
+      progress.tick(static_cast<long>(batches[k].size() * (finetune ? 2 : 1)));
     }
     if (s.mode == Mode::Full)
       recalibrate_batchnorm(net, forward, train_a, c.cfg.train.bn_recalibrate, batch,
@@ -515,7 +521,6 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
     }
     c.run.log("stage " + s.name + " epoch " + std::to_string(epoch) + " train " + std::to_string(train_loss) + " val " +
               std::to_string(val) + comm);
-    progress.tick();
   }
   progress.finish();
   if (c.run.writer()) std::ofstream(dir + "/done") << "best_val " << best_val << "\n";

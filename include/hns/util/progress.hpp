@@ -24,6 +24,8 @@ class Progress {
     last_ = now;
     draw(now);
   }
+  // A short text shown after the rate (e.g. the running loss).
+  void note(std::string text) { note_ = std::move(text); }
   void finish() {
     if (enabled_ && !finished_) {
       draw(Clock::now());
@@ -38,11 +40,11 @@ class Progress {
     const double seconds = std::chrono::duration<double>(now - start_).count();
     const double rate = seconds > 0 ? done_ / seconds : 0.0;
     const long eta = rate > 0 ? static_cast<long>((total_ - done_) / rate) : 0;
-    std::fprintf(stderr, "\r%s %ld/%ld  %.1f %s/s  ETA %ld:%02ld   ", label_.c_str(), done_, total_, rate,
-                 unit_.c_str(), eta / 60, eta % 60);
+    std::fprintf(stderr, "\r%s %ld/%ld  %.1f %s/s  ETA %ld:%02ld  %s   ", label_.c_str(), done_, total_, rate,
+                 unit_.c_str(), eta / 60, eta % 60, note_.c_str());
     std::fflush(stderr);
   }
-  std::string label_, unit_;
+  std::string label_, unit_, note_;
   long total_ = 0, done_ = 0;
   bool enabled_ = false, finished_ = false;
   Clock::time_point start_, last_;
