@@ -122,19 +122,23 @@ std::vector<std::string> spec_inputs(const CommonOptions& common, const std::str
   return inputs;
 }
 
-// Where a dataset command writes. A fresh output is written in place (finished
-// episodes survive a kill, --resume continues). --overwrite of an existing file
-// writes "<out>.partial" and renames it over the old file when complete, so an
-// interrupted run leaves the old file as it was; --resume continues that partial.
+// Where a dataset command writes. A resumable output (collect, guide) is written
+// in place when fresh (finished episodes survive a kill, --resume continues).
+// --overwrite of an existing file, and every output that cannot resume (merge,
+// eval --save-rollouts), is written as "<out>.partial" and renamed over `out`
+// when complete, so an interrupted run leaves no half file and any old file as it
+// was; --resume continues a partial.
+enum class Resumable { Yes, No };
 class DatasetTarget {
  public:
-  DatasetTarget(const std::string& out, bool overwrite, bool resume) : out_(out), path_(out) {
+  DatasetTarget(const std::string& out, bool overwrite, bool resume, Resumable resumable = Resumable::Yes)
+      : out_(out), path_(out) {
     if (overwrite && resume) throw OutputError(out + ": give --overwrite or --resume, not both");
     const std::string partial = out + ".partial";
     if (resume && fs::exists(partial)) {
       path_ = partial;
       replacing_ = true;
-    } else if (overwrite && fs::exists(out)) {
+    } else if (resumable == Resumable::No || (overwrite && fs::exists(out))) {
       fs::remove(partial);
       path_ = partial;
       replacing_ = true;
@@ -287,15 +291,7 @@ int run_eval(const EvalOptions& o) {
     }
     // --save-rollouts: every evaluated episode, written as it ends (OUT.partial,
     // renamed when the evaluation is complete).
-    // A failed or interrupted eval leaves no partial file.
-    struct PartialFile {
-      std::string path;
-      bool committed = false;
-      ~PartialFile() {
-        std::error_code ec;
-        if (!committed && !path.empty()) fs::remove(path, ec);
-      }
-    } rollouts;
+    std::optional<DatasetTarget> rollouts;
     std::optional<DatasetWriter> rollout_writer;
     EpisodeSink keep;
     if (o.save_rollouts) {
@@ -304,8 +300,8 @@ int run_eval(const EvalOptions& o) {
       check_file_output(*o.save_rollouts, spec_inputs(o.common, cfg.eval.policy), o.common.overwrite);
       check_writable(*o.save_rollouts);
       rollouts_lock.emplace(*o.save_rollouts);
-      rollouts.path = *o.save_rollouts + ".partial";
-      rollout_writer.emplace(DatasetWriter::create(rollouts.path, to_yaml(cfg)));
+      rollouts.emplace(*o.save_rollouts, o.common.overwrite, false, Resumable::No);
+      rollout_writer.emplace(DatasetWriter::create(rollouts->path(), to_yaml(cfg)));
       // Episode names are per setting: seed k's episode i is number k * episodes + i.
       keep = [&](EpisodeRecord& record, int k) {
         record.index += k * cfg.eval.episodes;
@@ -336,8 +332,7 @@ int run_eval(const EvalOptions& o) {
     if (o.out) write_atomically(*o.out, to_json(result, to_yaml(cfg)));
     if (rollout_writer) {
       rollout_writer->close();
-      fs::rename(rollouts.path, *o.save_rollouts);
-      rollouts.committed = true;
+      rollouts->commit();
       std::cout << "rollouts: " << *o.save_rollouts << " (hns replay " << *o.save_rollouts << " --episode K --video v.mp4)\n";
     }
     return 0;
@@ -361,7 +356,7 @@ int run_merge(const MergeOptions& o) {
       std::cout << "merge: " << o.inputs.size() << " eval parts -> " << o.out << "\n";
       return 0;
     }
-    DatasetTarget target(o.out, o.overwrite, false);
+    DatasetTarget target(o.out, o.overwrite, false, Resumable::No);
     const DatasetMergeSummary s = merge_datasets(o.inputs, target.path());
     target.commit();
     std::cout << "merge: " << s.episodes << " episodes from " << o.inputs.size() << " files -> " << o.out;

@@ -41,9 +41,7 @@ CollectSummary collect(const Config& cfg, const std::string& out, bool resume, c
   const std::string config_yaml = to_yaml(cfg);
   DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
   CollectSummary summary;
-  long mine = 0;
-  for (long p = 0; p < static_cast<long>(settings.size()) * cfg.collect.episodes; ++p) mine += shard.contains(p);
-  Progress progress("collect", mine);
+  Progress progress("collect", shard.size_of(static_cast<long>(settings.size()) * cfg.collect.episodes));
   long position = 0;  // in the whole run, for --shard
   for (const Setting& setting : settings) {
     // The episodes this call still has to make.

@@ -60,10 +60,7 @@ EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const
   result.policy = policy_name;
   result.team = cfg.eval.team.empty() ? "single" : cfg.eval.team;
   const int per_seed = cfg.eval.episodes;
-  long mine = 0;
-  for (int k = 0; k < cfg.eval.seeds; ++k)
-    for (int i = 0; i < per_seed; ++i) mine += eval_shard_contains(shard, k, per_seed, i);
-  Progress progress("eval " + result.setting.name(), mine);
+  Progress progress("eval " + result.setting.name(), shard.size_of(static_cast<long>(per_seed) * cfg.eval.seeds));
   for (int k = 0; k < cfg.eval.seeds; ++k) {
     const int seed = cfg.eval.first_seed + k;
     std::vector<int> items;

@@ -336,7 +336,6 @@ EvalResult evaluate_team(const Config& cfg, const TeamSpec& team, const DeciderF
   const long decisions = play_team_episodes(cfg, team, result.setting, jobs, make_decider, {},
                                             [&](int j, EpisodeRecord& record) {
                                               outcomes[j] = outcome_of(record);
-                                              outcomes[j].episode = jobs[j].index;
                                               progress.tick();
                                               if (!keep) return;
                                               finished.emplace(j, std::move(record));

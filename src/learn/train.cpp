@@ -70,21 +70,26 @@ class RunFolder {
     if (isatty(fileno(stderr))) std::cerr << "\r\033[K" << line << "\n";  // over a progress line
   }
   void metric(const std::string& stage, int epoch, double train, double val, double rate) const {
-    if (!writer_) return;
-    const bool fresh = !fs::exists(path("metrics.csv"));
-    std::ofstream out(path("metrics.csv"), std::ios::app);
-    if (fresh) out << "stage,epoch,train_loss,val_loss,samples_per_s\n";
-    out << stage << "," << epoch << "," << train << "," << val << "," << rate << "\n";
+    append_row("metrics.csv", "stage,epoch,train_loss,val_loss,samples_per_s", stage, epoch, train, val, rate);
   }
   void distributed_metric(const std::string& stage, int epoch, int world, double rate, double comm_per_step) const {
-    if (!writer_) return;
-    const bool fresh = !fs::exists(path("distributed.csv"));
-    std::ofstream out(path("distributed.csv"), std::ios::app);
-    if (fresh) out << "stage,epoch,world_size,samples_per_s,comm_s_per_step\n";
-    out << stage << "," << epoch << "," << world << "," << rate << "," << comm_per_step << "\n";
+    append_row("distributed.csv", "stage,epoch,world_size,samples_per_s,comm_s_per_step", stage, epoch, world, rate,
+               comm_per_step);
   }
 
  private:
+  // One CSV row, the header first when the file is new.
+  template <class... Values>
+  void append_row(const std::string& name, const char* header, const std::string& stage, const Values&... values) const {
+    if (!writer_) return;
+    const bool fresh = !fs::exists(path(name));
+    std::ofstream out(path(name), std::ios::app);
+    if (fresh) out << header << "\n";
+    out << stage;
+    ((out << "," << values), ...);
+    out << "\n";
+  }
+
   std::string root_;
   bool writer_ = true;
 };
@@ -364,19 +369,25 @@ double allreduce_gradients(ProcessGroup& group, const std::vector<torch::Tensor>
   return flat[offset].item<double>();
 }
 
-// One distributed step's loss on this rank: its slice's squared errors over the
-// global batch's count, so that summing the ranks' gradients gives the gradient of
-// the global mean (fine-tuning: half human, half heuristic, as in one process).
-torch::Tensor distributed_loss(Context& c, Forward& forward, const SampleSet& set, const StageDef& s,
-                               const std::vector<size_t>& mine, const std::vector<size_t>* mine_other) {
+// A step's loss: the mean squared error of the batch (fine-tuning: half human,
+// half heuristic). In a distributed run `mine` is this rank's slice and the counts
+// are the global batch's, so summing the ranks' gradients gives the gradient of
+// the global mean.
+torch::Tensor step_loss(Context& c, Forward& forward, const SampleSet& set, const StageDef& s,
+                        const std::vector<size_t>& mine, const std::vector<size_t>* mine_other) {
   const bool mask = c.cfg.train.mask_padding;
   const SquaredError a = squared_error(forward(mine), set, mine, s.target, mask, c.cfg.train.team_own_weight);
   SquaredError b{torch::zeros({}), 0};
   if (mine_other) b = squared_error(forward(*mine_other), set, *mine_other, s.target, mask);
-  torch::Tensor counts = torch::tensor({a.count, b.count}, torch::kFloat64);
-  c.group->allreduce_sum(counts);
-  torch::Tensor loss = a.sum / std::max(1.0, counts[0].item<double>());
-  if (mine_other) loss = 0.5 * loss + 0.5 * b.sum / std::max(1.0, counts[1].item<double>());
+  double count_a = a.count, count_b = b.count;
+  if (c.group) {
+    torch::Tensor counts = torch::tensor({count_a, count_b}, torch::kFloat64);
+    c.group->allreduce_sum(counts);
+    count_a = counts[0].item<double>();
+    count_b = counts[1].item<double>();
+  }
+  torch::Tensor loss = a.sum / std::max(1.0, count_a);
+  if (mine_other) loss = 0.5 * loss + 0.5 * (b.sum / std::max(1.0, count_b));
   return loss;
 }
 
@@ -436,7 +447,6 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   const int epochs = finetune ? c.cfg.train.finetune_epochs : c.cfg.train.epochs;
   const int batch = c.cfg.train.batch;
   const bool mask = c.cfg.train.mask_padding;
-  const double own_weight = c.cfg.train.team_own_weight;
   const uint64_t stage_seed = derive_seed(static_cast<uint64_t>(c.cfg.train.seed), std::hash<std::string>{}(s.name));
   // Per batch on a terminal: samples/s, ETA and the epoch's running loss.
   const long per_epoch = static_cast<long>(finetune ? 2 * train_a.size() : train_a.size());
@@ -459,27 +469,15 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
     const long steps = static_cast<long>(batches.size());
     for (size_t k = 0; k < batches.size(); ++k) {
       set_learning_rate(optimizer, scheduled_lr(c.cfg.train, epoch * steps + static_cast<long>(k), epochs * steps));
-      double value = 0;
-      if (!c.group) {
-        torch::Tensor loss = mean_squared_error(forward(batches[k]), set, batches[k], s.target, mask, own_weight);
-        if (finetune) {
-          const auto& b = other[k];
-          loss = 0.5 * loss + 0.5 * mean_squared_error(forward(b), set, b, s.target, mask);
-        }
-        optimizer.zero_grad();
-        loss.backward();
-        value = loss.item<double>();
-      } else {
-        // Each rank its slice of the same global batch; gradients summed.
-        const auto mine = local_batch(batches[k], c.group);
-        if (!mine) continue;
-        std::optional<std::vector<size_t>> mine_other;
-        if (finetune) mine_other = rank_slice(other[k], c.rank(), c.world());
-        torch::Tensor loss = distributed_loss(c, forward, set, s, *mine, mine_other ? &*mine_other : nullptr);
-        optimizer.zero_grad();
-        loss.backward();
-        value = allreduce_gradients(*c.group, params, loss);
-      }
+      // Each rank its slice of the same global batch; gradients summed.
+      const auto mine = local_batch(batches[k], c.group);
+      if (!mine) continue;
+      std::optional<std::vector<size_t>> mine_other;
+      if (finetune) mine_other = c.group ? rank_slice(other[k], c.rank(), c.world()) : other[k];
+      torch::Tensor loss = step_loss(c, forward, set, s, *mine, mine_other ? &*mine_other : nullptr);
+      optimizer.zero_grad();
+      loss.backward();
+      const double value = c.group ? allreduce_gradients(*c.group, params, loss) : loss.item<double>();
       optimizer.step();
       if (!std::isfinite(value))
         throw TrainError("stage " + s.name + " epoch " + std::to_string(epoch) + ": the loss is not finite (" +
@@ -603,8 +601,8 @@ std::string train(const TrainRequest& r) {
   }
   if (group) group->barrier();
 
-  Context c{r, cfg, torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU), RunFolder(r.out, writer), {}, {}, {}, {}};
-  c.group = group.get();
+  Context c{r, cfg, torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU), RunFolder(r.out, writer), {}, {}, {}, {}, {},
+            group.get()};
   if (group) c.run.log("distributed: " + std::to_string(group->size()) + " ranks over c10d/Gloo, master " +
                        r.dist.master_addr + ":" + std::to_string(r.dist.master_port));
   const auto stages = method_stages(cfg.train.method, !r.human.empty());

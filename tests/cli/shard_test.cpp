@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "hns/data/dataset.hpp"
+#include "hns/eval/collect.hpp"
 
 namespace fs = std::filesystem;
 
@@ -75,6 +76,18 @@ void expect_same_episode(const hns::EpisodeRecord& a, const hns::EpisodeRecord& 
 }
 
 const std::string kCollect = "collect --config " + kSmoke + " --settings 3v3,2v1 --episodes 3 --jobs 2";
+
+// A shard's size, as the progress bars count it, is its positions counted one by one.
+TEST(Shards, SizeIsTheCountOfItsPositions) {
+  for (int count = 1; count <= 5; ++count)
+    for (int index = 0; index < count; ++index)
+      for (long total = 0; total <= 20; ++total) {
+        const hns::Shard shard{index, count};
+        long mine = 0;
+        for (long p = 0; p < total; ++p) mine += shard.contains(p);
+        EXPECT_EQ(shard.size_of(total), mine) << index << "/" << count << " of " << total;
+      }
+}
 
 TEST(Shards, CollectShardsMergeIntoTheOneProcessDataset) {
   const fs::path dir = scratch();

@@ -21,6 +21,8 @@ inline uint64_t setting_run_seed(uint64_t run_seed, const Setting& s) {
 struct Shard {
   int index = 0, count = 1;
   bool contains(long position) const { return position % count == index; }
+  // How many of positions 0..total-1 are in the shard.
+  long size_of(long total) const { return total > index ? (total - index + count - 1) / count : 0; }
   bool whole() const { return count == 1; }
   std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
 };
