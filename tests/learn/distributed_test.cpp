@@ -29,6 +29,15 @@ std::string scratch(const std::string& name) {
   return (dir / name).string();
 }
 
+// The runs hold checkpoints of 45 MB each: a test process removes its scratch folder.
+struct RemoveScratch : ::testing::Environment {
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(fs::temp_directory_path() / ("hns_dist_" + std::to_string(::getpid())), ec);
+  }
+};
+const auto* const kRemoveScratch = ::testing::AddGlobalTestEnvironment(new RemoveScratch);
+
 // A port of its own per test process (two suites may run at once).
 int free_port(int offset) { return 20000 + (::getpid() * 7 + offset * 101) % 20000; }
 
