@@ -37,6 +37,28 @@ if(HNS_WITH_TORCH)
   find_package(Torch REQUIRED)
 endif()
 
+# The Python package needs pybind11 (Debian: pybind11-dev) and an interpreter
+# with numpy; Debian's own python3 (where python3-numpy and python3-pytest live)
+# is preferred over another python3 earlier on PATH. -DPython3_EXECUTABLE=... picks one.
+option(HNS_WITH_PYTHON "Build the Python package hns (pybind11)" ON)
+if(HNS_WITH_PYTHON)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(HNS_PYTHON_BUILD_DIR ${PROJECT_BINARY_DIR}/python)
+    set(HNS_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
+        CACHE STRING "where cmake --install puts the Python package, under the prefix")
+    message(STATUS "hns: Python package for ${Python3_EXECUTABLE} in ${HNS_PYTHON_BUILD_DIR}")
+  else()
+    message(STATUS "hns: no pybind11 or Python 3 development files: the Python package is not built")
+    set(HNS_WITH_PYTHON OFF)
+  endif()
+endif()
+
 add_subdirectory(src)
 
 if(HNS_BUILD_TESTS)

@@ -55,3 +55,17 @@ endif()
 # The guide window in a real X server (Xvfb), driven by xdotool.
 add_test(NAME guide_window_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide/window_test.sh $<TARGET_FILE:hns>)
 set_tests_properties(guide_window_xvfb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)
+
+# The Python package (pytest from Debian's python3-pytest), against the CLI.
+if(HNS_WITH_PYTHON)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy, h5py"
+                  RESULT_VARIABLE HNS_PYTEST_MISSING OUTPUT_QUIET ERROR_QUIET)
+  if(HNS_PYTEST_MISSING)
+    message(STATUS "hns: ${Python3_EXECUTABLE} lacks pytest, numpy or h5py: the Python tests are not registered")
+  else()
+    add_test(NAME python_api
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_api PROPERTIES TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${HNS_PYTHON_BUILD_DIR};HNS_BIN=$<TARGET_FILE:hns>")
+  endif()
+endif()

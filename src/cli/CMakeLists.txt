@@ -1,7 +1,8 @@
 add_executable(hns main.cpp commands.cpp outputs.cpp)
-target_link_libraries(hns PRIVATE hns_guide CLI11::CLI11 fmt::fmt)
+target_link_libraries(hns PRIVATE hns_guide hns_env CLI11::CLI11 fmt::fmt)
 if(HNS_WITH_TORCH)
   # The learning module's headers are torch-free; only its library links LibTorch.
   target_link_libraries(hns PRIVATE hns_learn)
   target_compile_definitions(hns PRIVATE HNS_WITH_TORCH)
 endif()
+install(TARGETS hns RUNTIME DESTINATION bin)

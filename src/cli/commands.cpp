@@ -12,6 +12,7 @@
 #include "hns/config/config.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/eval/bench.hpp"
+#include "hns/env/env.hpp"
 #include "hns/eval/collect.hpp"
 #include "hns/eval/evaluate.hpp"
 #include "hns/eval/merge.hpp"
@@ -27,6 +28,7 @@
 #ifdef HNS_WITH_TORCH
 #include "hns/learn/bench.hpp"
 #include "hns/learn/analyze.hpp"
+#include "hns/learn/export.hpp"
 #include "hns/learn/gradcam.hpp"
 #include "hns/learn/policy.hpp"
 #include "hns/learn/train.hpp"
@@ -523,18 +525,61 @@ int run_replay(const ReplayCliOptions& o) {
   });
 }
 
+// hns train's samples of one dataset in robomimic's layout (needs the learning module).
+int export_robomimic_file(const std::string& data, const std::string& out, const Config& cfg, const std::string& target) {
+#ifdef HNS_WITH_TORCH
+  const RobomimicSummary r = export_robomimic({data}, out, cfg, target);
+  std::cout << "export: " << r.demos << " demos (" << r.train << " train, " << r.valid << " valid), " << r.samples
+            << " samples of " << cfg.observation.frames * 4 << " x " << cfg.observation.size << " x "
+            << cfg.observation.size << " -> " << out << "\n";
+  return 0;
+#else
+  (void)data, (void)out, (void)cfg, (void)target;
+  return fail("--format robomimic needs a build with LibTorch (HNS_WITH_TORCH=ON): it draws hns train's samples");
+#endif
+}
+
 int run_export(const ExportOptions& o) {
   return guarded([&]() -> int {
     DatasetReader reader(o.data);
-    if (o.size < 32 || o.size > 2048) return fail("--size must be in [32, 2048]");
-    const Config cfg = dataset_config(reader, o.common);
+    const bool robomimic = o.format == "robomimic";
+    const long size = o.size.value_or(robomimic ? -1 : 156);
+    if (o.size && (size < 32 || size > 2048)) return fail("--size must be in [32, 2048]");
+    const std::vector<std::string> size_override =
+        robomimic && o.size ? std::vector<std::string>{"observation.size=" + std::to_string(size)} : std::vector<std::string>{};
+    Config cfg = dataset_config(reader, o.common);
+    if (!size_override.empty()) cfg = load_config(cfg, std::nullopt, size_override);
     std::vector<std::string> inputs = spec_inputs(o.common);
     inputs.push_back(o.data);
     check_file_output(o.out, inputs, o.common.overwrite);
     check_writable(o.out);
     OutputLock lock(o.out);
-    export_observations(o.data, o.out, cfg, static_cast<int>(o.size));
+    if (robomimic) return export_robomimic_file(o.data, o.out, cfg, o.target);
+    export_observations(o.data, o.out, cfg, static_cast<int>(size));
     std::cout << "export: " << reader.episodes().size() << " episodes with obs/seeker_map -> " << o.out << "\n";
+    return 0;
+  });
+}
+
+int run_bench_env(const BenchEnvOptions& o) {
+  return guarded([&]() -> int {
+    const Config cfg = resolve(o.common, {});
+    Setting setting;
+    try {
+      setting = parse_setting(o.setting);
+    } catch (const std::invalid_argument& e) {
+      return fail(std::string("--setting: ") + e.what());
+    }
+    if (o.steps <= 0) return fail("--steps must be positive");
+    std::printf("bench env: setting %s, %ldx%ld maps, %d-frame stacks, %ld decision steps per arena\n", o.setting.c_str(),
+                static_cast<long>(cfg.observation.size), static_cast<long>(cfg.observation.size),
+                cfg.observation.frames, o.steps);
+    for (long n : o.envs) {
+      if (n <= 0) return fail("--envs: every count must be positive");
+      const EnvBenchResult r = bench_env(cfg, setting, static_cast<int>(n), static_cast<int>(o.steps), static_cast<int>(o.threads));
+      std::printf("envs=%d threads=%d agent_steps=%ld seconds=%.3f agent_steps_per_s=%.0f\n", r.envs, r.threads,
+                  r.agent_steps, r.seconds, r.agent_steps_per_s());
+    }
     return 0;
   });
 }

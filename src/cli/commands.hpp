@@ -59,7 +59,9 @@ struct ReplayCliOptions {
 struct ExportOptions {
   CommonOptions common;
   std::string data, out;
-  long size = 156;
+  std::string format = "hns";
+  std::optional<long> size;  // hns: 156, robomimic: observation.size
+  std::string target = "long";
 };
 
 struct BenchRenderOptions {
@@ -136,6 +138,15 @@ int run_bench_infer(const BenchInferOptions& o);
 int run_replay(const ReplayCliOptions& o);
 int run_export(const ExportOptions& o);
 int run_bench_render(const BenchRenderOptions& o);
+
+struct BenchEnvOptions {
+  CommonOptions common;
+  std::string setting = "3v3";
+  std::vector<long> envs = {1, 16};
+  long steps = 200;
+  long threads = 0;
+};
+int run_bench_env(const BenchEnvOptions& o);
 int run_eval(const EvalOptions& o);
 int run_bench_sim(const BenchSimOptions& o);
 int run_config(const CommonOptions& o);

@@ -132,6 +132,14 @@ int main(int argc, char** argv) {
   br->add_option("--episodes", bench_render.episodes, "episodes to run");
   br->add_option("--size", bench_render.size, "map size in pixels");
 
+  BenchEnvOptions bench_env;
+  auto* be = bench->add_subcommand("env", "environment agent steps/s of n arenas on C++ threads (Python's VecEnv, no Python)");
+  add_common(be, bench_env.common);
+  be->add_option("--setting", bench_env.setting, "NvM");
+  be->add_option("--envs", bench_env.envs, "arenas stepped together")->delimiter(',');
+  be->add_option("--steps", bench_env.steps, "decision steps of every arena");
+  be->add_option("--threads", bench_env.threads, "worker threads (0 = all cores)");
+
   ReplayCliOptions replay;
   auto* rp = app.add_subcommand("replay", "render a recorded episode as an mp4 or PNG frames");
   add_common(rp, replay.common);
@@ -144,11 +152,15 @@ int main(int argc, char** argv) {
   rp->add_option("--fps", replay.fps, "video frames per second (one frame per 0.2 s decision step: 5 plays at real time)");
 
   ExportOptions exp;
-  auto* ex = app.add_subcommand("export", "a dataset plus rendered seeker maps (obs/seeker_map)");
+  auto* ex = app.add_subcommand("export", "a dataset with rendered seeker maps, or hns train's samples in robomimic's layout");
   add_common(ex, exp.common);
   ex->add_option("data", exp.data, "hns dataset (.h5)")->required();
   ex->add_option("--out", exp.out, "output .h5")->required();
-  ex->add_option("--size", exp.size, "map size in pixels");
+  ex->add_option("--format", exp.format, "hns (the dataset plus obs/seeker_map) or robomimic (data/demo_k per episode and seeker)")
+      ->check(CLI::IsMember({"hns", "robomimic"}));
+  ex->add_option("--size", exp.size, "map size in pixels (default: 156 for hns, observation.size for robomimic)");
+  ex->add_option("--target", exp.target, "robomimic actions: long (train.horizon_long ahead) or il (train.horizon_il)")
+      ->check(CLI::IsMember({"il", "long"}));
 
   BenchTrainOptions bench_train;
   auto* bt = bench->add_subcommand("train", "policy training/inference samples/s, dataset to optimizer step");
@@ -202,7 +214,7 @@ int main(int argc, char** argv) {
   add_common(cf, config);
 
   for (auto [cmd, common] : std::initializer_list<std::pair<CLI::App*, CommonOptions*>>{
-           {c, &collect.common}, {e, &eval.common}, {bs, &bench_sim.common}, {br, &bench_render.common},
+           {c, &collect.common}, {e, &eval.common}, {bs, &bench_sim.common}, {br, &bench_render.common}, {be, &bench_env.common},
            {rp, &replay.common}, {ex, &exp.common}, {cf, &config}, {tr, &train.common},
            {bt, &bench_train.common}, {bi, &bench_infer.common}, {gd, &guide.common}, {gc, &gradcam.common},
            {at, &targets.common}})
@@ -229,6 +241,7 @@ int main(int argc, char** argv) {
     if (bs->parsed()) return run_bench_sim(bench_sim);
     if (cf->parsed()) return run_config(config);
     if (br->parsed()) return run_bench_render(bench_render);
+    if (be->parsed()) return run_bench_env(bench_env);
     if (tr->parsed()) return run_train(train);
     if (gd->parsed()) return run_guide(guide);
     if (gc->parsed()) return run_gradcam(gradcam);

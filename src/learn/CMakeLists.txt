@@ -1,5 +1,5 @@
 # The only module that includes LibTorch.
-hns_module(learn SOURCES samples.cpp model.cpp checkpoint.cpp loss.cpp train.cpp policy.cpp bench.cpp gradcam.cpp analyze.cpp
+hns_module(learn SOURCES samples.cpp model.cpp checkpoint.cpp loss.cpp train.cpp policy.cpp bench.cpp gradcam.cpp analyze.cpp export.cpp
   distributed.cpp
   DEPS hns_render ${TORCH_LIBRARIES} opencv_imgproc opencv_imgcodecs)
 target_compile_options(hns_learn PRIVATE -Wno-unused-parameter)
@@ -15,3 +15,5 @@ if(HNS_C10D_GLOO_HEADER AND HNS_GLOO_INCLUDE_DIR)
 else()
   message(STATUS "hns: no c10d/Gloo headers (libgloo-dev): training runs in one process only")
 endif()
+# export.cpp writes robomimic's layout with HDF5's C API.
+target_include_directories(hns_learn PRIVATE ${HDF5_INCLUDE_DIRS})

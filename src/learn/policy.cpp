@@ -81,6 +81,9 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   return std::shared_ptr<LearnedPolicy>(new LearnedPolicy(std::move(impl)));
 }
 
+int LearnedPolicy::input_channels() const { return impl_->meta.channels; }
+int LearnedPolicy::input_size() const { return impl_->meta.size; }
+
 std::vector<Vec2> LearnedPolicy::predict(const uint8_t* stacks, const std::vector<Vec2>& positions) {
   torch::InferenceMode inference;
   const auto& m = impl_->meta;

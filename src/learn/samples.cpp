@@ -104,6 +104,8 @@ void add_episode(const EpisodeRecord& r, int episode_index, const Config& cfg, d
       out.targets.push_back(make_targets(r, t, s, cfg.train));
       out.human.push_back(r.controller_at(t, s) == 1 ? 1 : 0);
       out.episode.push_back(episode_index);
+      out.seeker.push_back(static_cast<uint8_t>(s));
+      out.step.push_back(t);
       const Vec2 now = r.seeker_pose(t, s).position, past = r.seeker_pose(std::max(0, t - cfg.train.horizon_long), s).position;
       out.motion.push_back({float(now.x()), float(now.y()), float(past.x()), float(past.y())});
     }

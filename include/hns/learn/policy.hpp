@@ -22,6 +22,9 @@ class LearnedPolicy {
 
   const std::string& path() const;
   const std::string& method() const;
+  // The input it was trained on: stacks of channels x size x size.
+  int input_channels() const;
+  int input_size() const;
   // n stacks (uint8 [n, frames*4, size, size]) of seekers now at `positions`
   // -> n world positions (a policy trained on relative targets adds them back).
   std::vector<Vec2> predict(const uint8_t* stacks, const std::vector<Vec2>& positions);

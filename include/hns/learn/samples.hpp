@@ -30,6 +30,8 @@ struct SampleSet {
   std::vector<SampleTargets> targets;
   std::vector<uint8_t> human;        // 1 if a human controlled the seeker at t
   std::vector<int> episode;          // index of the source episode (in load order)
+  std::vector<uint8_t> seeker;       // which seeker of it
+  std::vector<int> step;             // its decision step t
   // World x, y of the seeker at t and at t - horizon_long (0 early on): diagnostics.
   std::vector<std::array<float, 4>> motion;
   size_t size_n() const { return targets.size(); }

@@ -1,0 +1,330 @@
+"""hns from Python: the hide-and-seek arena as a PettingZoo-style parallel
+environment, a vectorised environment stepped on C++ threads, hns datasets and
+trained policies.
+
+    import hns
+    env = hns.ParallelEnv(setting="3v3", seed=0)
+    observations, infos = env.reset()
+    while env.agents:
+        actions = {agent: None for agent in env.agents}   # None: the seeker's heuristic
+        observations, rewards, terminations, truncations, infos = env.step(actions)
+
+Observations are the policies' input: uint8 [frames * 4, size, size] frame stacks
+(20 channels by default). An action is a waypoint (x, y) in metres, or None.
+"""
+import os
+
+import numpy as np
+
+from . import _core
+from ._core import ConfigError, DatasetError, RenderError
+
+__version__ = _core.__version__
+__all__ = ["Box", "Config", "ParallelEnv", "VecEnv", "Dataset", "Episode", "Policy", "bench_env",
+           "ConfigError", "DatasetError", "RenderError"]
+
+
+class Box:
+    """A box in R^n, shaped like gymnasium.spaces.Box (shape, dtype, low, high,
+    sample, contains, seed); gymnasium's own is used when it is installed."""
+
+    def __init__(self, low, high, shape, dtype):
+        self.shape = tuple(shape)
+        self.dtype = np.dtype(dtype)
+        self.low = np.full(self.shape, low, dtype=self.dtype)
+        self.high = np.full(self.shape, high, dtype=self.dtype)
+        self._rng = np.random.default_rng()
+
+    def seed(self, seed=None):
+        self._rng = np.random.default_rng(seed)
+        return [seed]
+
+    def sample(self):
+        if np.issubdtype(self.dtype, np.integer):
+            return self._rng.integers(self.low, self.high, endpoint=True, dtype=self.dtype)
+        return self._rng.uniform(self.low, self.high).astype(self.dtype)
+
+    def contains(self, x):
+        x = np.asarray(x)
+        return x.shape == self.shape and bool(np.all(x >= self.low)) and bool(np.all(x <= self.high))
+
+    __contains__ = contains
+
+    def __repr__(self):
+        return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
+
+
+def _box(low, high, shape, dtype):
+    try:
+        import gymnasium
+        return gymnasium.spaces.Box(low=low, high=high, shape=shape, dtype=dtype)
+    except ImportError:
+        return Box(low, high, shape, dtype)
+
+
+def _override_list(overrides):
+    """{"observation.size": 64} or ["observation.size=64"] -> ["observation.size=64"]."""
+    if overrides is None:
+        return []
+    if isinstance(overrides, dict):
+        def text(v):
+            return ("true" if v else "false") if isinstance(v, bool) else str(v)
+        return [f"{k}={text(v)}" for k, v in overrides.items()]
+    return [str(o) for o in overrides]
+
+
+def _file_list(config):
+    if config is None:
+        return []
+    if isinstance(config, (str, os.PathLike)):
+        return [os.fspath(config)]
+    return [os.fspath(c) for c in config]
+
+
+def Config(config=None, overrides=None, base_yaml=None):
+    """The resolved config of `hns --config F... key=value...`: defaults, the YAML
+    files in order, then the overrides (a dict or key=value strings)."""
+    if isinstance(config, _core.Config):
+        if overrides:
+            return _core.Config([], _override_list(overrides), config.yaml)
+        return config
+    return _core.Config(_file_list(config), _override_list(overrides), base_yaml)
+
+
+def _agent_names(seekers):
+    return [f"seeker_{i}" for i in range(seekers)]
+
+
+class ParallelEnv:
+    """The arena with the PettingZoo Parallel API: agents are the seekers, the
+    hiders run their heuristic. Episode k after reset(seed=s) is episode k of
+    `hns collect --setting S --seed s` (identical with all actions None).
+
+    Rewards: every seeker gets the team's captures of the step (+1 each).
+    Infos: pose (x, y, yaw), hiders_left, time, decision_step, episode_seed."""
+
+    metadata = {"render_modes": ["rgb_array"], "name": "hns_hide_and_seek_v0", "is_parallelizable": True}
+
+    def __init__(self, config=None, setting="3v3", seed=0, overrides=None, render_mode="rgb_array",
+                 render_size=312):
+        self.config = Config(config, overrides)
+        self.setting = setting
+        self.render_mode = render_mode
+        self.render_size = int(render_size)
+        self._env = _core.Env(self.config, setting, int(seed))
+        self.possible_agents = _agent_names(self._env.seekers)
+        self.agents = []
+        half = self.config.arena_half_size
+        c, n = self.config.channels, self.config.observation_size
+        self._observation_space = _box(0, 255, (c, n, n), np.uint8)
+        self._action_space = _box(-half, half, (2,), np.float32)
+        self._started = False
+
+    @property
+    def num_agents(self):
+        return len(self.agents)
+
+    @property
+    def max_num_agents(self):
+        return len(self.possible_agents)
+
+    def observation_space(self, agent):
+        return self._observation_space
+
+    def action_space(self, agent):
+        return self._action_space
+
+    def reset(self, seed=None, options=None):
+        # The first reset plays episode 0 of the constructor's seed; later ones go on.
+        if seed is not None:
+            self._env.reset(int(seed))
+        elif self._started:
+            self._env.reset()
+        self._started = True
+        self.agents = list(self.possible_agents)
+        return self._observations(), self._infos()
+
+    def step(self, actions):
+        if not self.agents:
+            raise RuntimeError("step() after the episode ended: call reset()")
+        waypoints = []
+        for agent in self.possible_agents:
+            a = actions.get(agent) if actions else None
+            if a is not None:
+                a = np.asarray(a, dtype=np.float64).reshape(-1)
+                if a.shape != (2,) or not np.all(np.isfinite(a)):
+                    raise ValueError(f"{agent}: an action is a finite waypoint (x, y) in metres or None, got {a}")
+                a = (float(a[0]), float(a[1]))
+            waypoints.append(a)
+        r = self._env.step(waypoints)
+        observations, infos = self._observations(), self._infos()
+        rewards = {a: float(r["captures"]) for a in self.agents}
+        terminations = {a: bool(r["terminated"]) for a in self.agents}
+        truncations = {a: bool(r["truncated"]) for a in self.agents}
+        if r["terminated"] or r["truncated"]:
+            self.agents = []
+        return observations, rewards, terminations, truncations, infos
+
+    def render(self):
+        """The god view of the current step: RGB uint8 [render_size, render_size, 3]."""
+        return self._env.render(self.render_size)
+
+    def state(self):
+        """Seekers' and hiders' poses, [S + H, 3] (x, y, yaw)."""
+        return np.concatenate([self._env.seeker_poses(), self._env.hider_poses()])
+
+    def close(self):
+        pass
+
+    def _observations(self):
+        stacks = self._env.observe()
+        return {a: stacks[i] for i, a in enumerate(self.possible_agents)}
+
+    def _infos(self):
+        poses = self._env.seeker_poses()
+        common = {"hiders_left": self._env.hiders_left, "time": self._env.time,
+                  "decision_step": self._env.decision_step, "episode_seed": self._env.episode_seed}
+        return {a: dict(common, pose=poses[i]) for i, a in enumerate(self.possible_agents)}
+
+
+class VecEnv:
+    """n arenas of one setting stepped together in C++ threads (GIL released).
+
+    reset(seed) -> observations uint8 [n, S, C, H, W].
+    step(actions float32 [n, S, 2], NaN rows or None: heuristic) ->
+      (observations, rewards [n, S], terminations [n], truncations [n], infos);
+    a finished arena restarts at once: its last observation is in
+    infos["final_observation"][i] where infos["_final_observation"][i]."""
+
+    def __init__(self, n, config=None, setting="3v3", seed=0, overrides=None, threads=0):
+        self.config = Config(config, overrides)
+        self._vec = _core.VecEnv(self.config, setting, int(n), int(seed), int(threads))
+        self.num_envs = int(n)
+        probe = _core.Env(self.config, setting, 0)
+        self.num_agents = probe.seekers
+        half = self.config.arena_half_size
+        c, size = self.config.channels, self.config.observation_size
+        self.single_observation_space = _box(0, 255, (self.num_agents, c, size, size), np.uint8)
+        self.single_action_space = _box(-half, half, (self.num_agents, 2), np.float32)
+
+    def reset(self, seed=None, options=None):
+        return self._vec.reset(None if seed is None else int(seed)), {}
+
+    def step(self, actions=None):
+        if actions is not None:
+            actions = np.ascontiguousarray(actions, dtype=np.float32)
+        obs, captures, terminated, truncated, final = self._vec.step(actions)
+        rewards = np.repeat(captures.astype(np.float32)[:, None], self.num_agents, axis=1)
+        done = terminated | truncated
+        return obs, rewards, terminated, truncated, {"final_observation": final, "_final_observation": done}
+
+    def seeker_poses(self, i):
+        return self._vec.seeker_poses(int(i))
+
+    def close(self):
+        pass
+
+
+class Episode:
+    """One recorded episode of a Dataset: attrs, the stored arrays, and the frame
+    stacks the policies see, rendered on demand."""
+
+    def __init__(self, dataset, name):
+        self._dataset = dataset
+        self.name = name
+        self._arrays = None
+
+    @property
+    def attrs(self):
+        return self._dataset._reader.attrs(self.name)
+
+    @property
+    def arrays(self):
+        """seekers_pose [T+1,S,3], hiders_pose [T+1,H,3], hiders_alive [T+1,H],
+        controller [T,S], waypoint [T,S,2], obstacles [K,4]."""
+        if self._arrays is None:
+            self._arrays = self._dataset._reader.arrays(self.name)
+        return self._arrays
+
+    def stacks(self, overrides=None):
+        """uint8 [T+1, S, C, H, W]: every seeker's stack at every decision step,
+        drawn with the dataset's config (plus overrides, e.g. observation.size)."""
+        return self._dataset._reader.stacks(self.name, self._dataset.config_with(overrides))
+
+    def __repr__(self):
+        return f"Episode({self.name!r})"
+
+
+class Dataset:
+    """An hns dataset (.h5): dataset.episodes (names), len(dataset), dataset[i]
+    or dataset["3v3_0000"] -> Episode, dataset.config (its stored config)."""
+
+    def __init__(self, path):
+        self.path = os.fspath(path)
+        self._reader = _core.DatasetReader(self.path)
+        self.config = _core.Config([], [], self._reader.config_yaml)
+
+    @property
+    def episodes(self):
+        return list(self._reader.episodes)
+
+    @property
+    def attrs(self):
+        return {"format": "hns-dataset", "config": self._reader.config_yaml}
+
+    def config_with(self, overrides=None):
+        return Config(self.config, overrides)
+
+    def __len__(self):
+        return len(self._reader.episodes)
+
+    def __getitem__(self, key):
+        names = self._reader.episodes
+        if isinstance(key, str):
+            if key not in names:
+                raise KeyError(f"{self.path}: no episode {key!r}")
+            return Episode(self, key)
+        if not -len(names) <= key < len(names):
+            raise IndexError(f"{self.path}: episode {key} out of range ({len(names)} episodes)")
+        return Episode(self, names[key])
+
+    def __iter__(self):
+        return (Episode(self, n) for n in self._reader.episodes)
+
+
+class Policy:
+    """A trained policy: a run folder (its policy.pt and config.yaml) or a
+    checkpoint. predict(stacks uint8 [n, C, H, W], positions [n, 2]) -> the
+    waypoints [n, 2] in metres that hns eval would give those seekers."""
+
+    def __init__(self, run, config=None, overrides=None):
+        if not _core.has_torch:
+            raise RuntimeError("this hns was built without LibTorch (HNS_WITH_TORCH=OFF)")
+        run = os.fspath(run)
+        folder = run if os.path.isdir(run) else os.path.dirname(run)
+        stored = os.path.join(folder, "config.yaml")
+        base = open(stored).read() if config is None and os.path.isfile(stored) else None
+        self.config = _core.Config(_file_list(config), _override_list(overrides), base)
+        self._policy = _core.LearnedPolicy(run, self.config)
+        self.method = self._policy.method
+        self.path = run
+
+    def predict(self, stacks, positions):
+        stacks = np.ascontiguousarray(stacks, dtype=np.uint8)
+        positions = np.ascontiguousarray(positions, dtype=np.float32)
+        if stacks.ndim == 3:
+            return self._policy.predict(stacks[None], positions.reshape(1, 2))[0]
+        return self._policy.predict(stacks, positions)
+
+    def act(self, observations, infos):
+        """ParallelEnv observations and infos -> an action for every seeker."""
+        agents = list(observations)
+        stacks = np.stack([observations[a] for a in agents])
+        positions = np.stack([infos[a]["pose"][:2] for a in agents])
+        targets = self.predict(stacks, positions)
+        return {a: targets[i] for i, a in enumerate(agents)}
+
+
+def bench_env(n, steps=50, config=None, setting="3v3", overrides=None, threads=0):
+    """The C++ loop alone (no Python between steps), for comparison with VecEnv."""
+    return _core.bench_env(Config(config, overrides), setting, int(n), int(steps), int(threads))
