@@ -56,6 +56,12 @@ endif()
 add_test(NAME guide_window_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide/window_test.sh $<TARGET_FILE:hns>)
 set_tests_properties(guide_window_xvfb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)
 
+# cmake --install into a scratch prefix: the binary and the Python package work from there.
+if(HNS_WITH_PYTHON)
+  set(HNS_INSTALL_TEST_PYTHON ${Python3_EXECUTABLE})
+endif()
+add_test(NAME install_tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${CMAKE_BINARY_DIR} ${HNS_INSTALL_TEST_PYTHON})
+
 # The Python package (pytest from Debian's python3-pytest), against the CLI.
 if(HNS_WITH_PYTHON)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy, h5py"

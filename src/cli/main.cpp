@@ -42,7 +42,7 @@ void reclaim_overrides(std::vector<std::string>& values, std::vector<std::string
 int main(int argc, char** argv) {
   CLI::App app{"hns: multi-robot hide-and-seek from single-human guidance"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "hns 0.1.0");
+  app.set_version_flag("--version", "hns " HNS_VERSION);
   // Help shows each flag's default where the flag holds one itself; config-backed
   // flags name their key and default in the text.
   app.option_defaults()->always_capture_default();

@@ -152,10 +152,14 @@ std::vector<EnvStep> VecEnv::step(const float* actions, uint8_t* obs, uint8_t* f
   return results;
 }
 
+constexpr int kBenchWarmupSteps = 5;
+
 EnvBenchResult bench_env(const Config& cfg, const Setting& setting, int n, int steps, int threads) {
-  VecEnv env(cfg, setting, n, cfg.collect.seed, threads);
+  VecEnv env(cfg, setting, n, 0, threads);
   const size_t per_env = env.env(0).stack_bytes() * setting.seekers;
   std::vector<uint8_t> obs(per_env * n);
+  // Warm-up: first touches of buffers and caches stay out of the timing.
+  for (int k = 0; k < kBenchWarmupSteps; ++k) env.step(nullptr, obs.data(), nullptr);
   EnvBenchResult r;
   r.envs = n;
   r.threads = VecEnv::resolve_threads(threads) < n ? VecEnv::resolve_threads(threads) : n;

@@ -64,10 +64,15 @@ class RunFolder {
   bool writer() const { return writer_; }
   std::string stage_dir(const std::string& stage) const { return root_ + "/stages/" + stage; }
   std::string path(const std::string& name) const { return root_ + "/" + name; }
-  void log(const std::string& line) const {
+  // Off a terminal only `always` lines (one per epoch) reach stderr: logs of batch
+  // jobs stay short, and the run folder's log.txt has every line.
+  void log(const std::string& line, bool always = false) const {
     if (!writer_) return;
     std::ofstream(path("log.txt"), std::ios::app) << line << "\n";
-    if (isatty(fileno(stderr))) std::cerr << "\r\033[K" << line << "\n";  // over a progress line
+    if (isatty(fileno(stderr)))
+      std::cerr << "\r\033[K" << line << "\n";  // over a progress line
+    else if (always)
+      std::cerr << line << "\n";
   }
   void metric(const std::string& stage, int epoch, double train, double val, double rate) const {
     append_row("metrics.csv", "stage,epoch,train_loss,val_loss,samples_per_s", stage, epoch, train, val, rate);
@@ -518,7 +523,9 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
       comm = " comm " + std::to_string(per_step * 1000) + " ms/step";
     }
     c.run.log("stage " + s.name + " epoch " + std::to_string(epoch) + " train " + std::to_string(train_loss) + " val " +
-              std::to_string(val) + comm);
+                  std::to_string(val) + " (" + std::to_string(static_cast<long>(seen / seconds)) + " samples/s, " +
+                  std::to_string(epochs - 1 - epoch) + " epochs left)" + comm,
+              true);
   }
   progress.finish();
   if (c.run.writer()) std::ofstream(dir + "/done") << "best_val " << best_val << "\n";

@@ -143,6 +143,12 @@ void bind_config(py::module_& m) {
       .def_property_readonly("episode_seconds", [](const Config& c) { return c.sim.time.episode_seconds; });
 }
 
+// VecEnv with its two output buffers, handed to Python without copies.
+struct PyVecEnv {
+  std::unique_ptr<VecEnv> env;
+  Bytes obs, final_obs;
+};
+
 void bind_env(py::module_& m) {
   py::class_<SeekerEnv>(m, "Env", "One arena episode at a time (hns.ParallelEnv wraps it)")
       .def(py::init([](const Config& cfg, const std::string& setting, uint64_t seed) {
@@ -195,45 +201,48 @@ void bind_env(py::module_& m) {
       .def_property_readonly("seekers", &SeekerEnv::seekers)
       .def_property_readonly("hiders", [](const SeekerEnv& e) { return e.setting().hiders; });
 
-  py::class_<VecEnv>(m, "VecEnv", "n arenas stepped together on C++ threads, GIL released")
+  py::class_<PyVecEnv>(m, "VecEnv", "n arenas stepped together on C++ threads, GIL released")
       .def(py::init([](const Config& cfg, const std::string& setting, int n, uint64_t seed, int threads) {
-             return new VecEnv(cfg, parse_setting(setting), n, seed, threads);
+             auto* v = new PyVecEnv{std::make_unique<VecEnv>(cfg, parse_setting(setting), n, seed, threads), {}, {}};
+             v->obs = stacks_array(n, v->env->env(0).seekers(), cfg);
+             v->final_obs = stacks_array(n, v->env->env(0).seekers(), cfg);
+             return v;
            }),
            py::arg("config"), py::arg("setting"), py::arg("n"), py::arg("seed"), py::arg("threads") = 0)
-      .def_property_readonly("num_envs", &VecEnv::size)
-      .def("reset", [](VecEnv& v, std::optional<uint64_t> seed) {
-             const Config& cfg = v.env(0).config();
-             Bytes obs = stacks_array(v.size(), v.env(0).seekers(), cfg);
+      .def_property_readonly("num_envs", [](const PyVecEnv& v) { return v.env->size(); })
+      // The observations are VecEnv's own buffer, rewritten by every reset and step.
+      .def("reset", [](PyVecEnv& v, std::optional<uint64_t> seed) {
+             uint8_t* obs = v.obs.mutable_data();
              {
                py::gil_scoped_release release;
-               v.reset(seed);
-               v.observe(obs.mutable_data());
+               v.env->reset(seed);
+               v.env->observe(obs);
              }
-             return obs;
+             return v.obs;
            }, py::arg("seed") = std::nullopt)
       // actions: float32 [n, S, 2] (NaN: that seeker's heuristic) or None (all heuristic).
-      .def("step", [](VecEnv& v, std::optional<Floats> actions) {
-             const int n = v.size(), S = v.env(0).seekers();
+      .def("step", [](PyVecEnv& v, std::optional<Floats> actions) {
+             const int n = v.env->size(), S = v.env->env(0).seekers();
              if (actions && (actions->ndim() != 3 || actions->shape(0) != n || actions->shape(1) != S ||
                              actions->shape(2) != 2))
                throw py::value_error("actions must be float32 [" + std::to_string(n) + ", " + std::to_string(S) + ", 2]");
-             const Config& cfg = v.env(0).config();
-             Bytes obs = stacks_array(n, S, cfg), final_obs = stacks_array(n, S, cfg);
              py::array_t<int> captures(n);
              py::array_t<bool> terminated(n), truncated(n);
              std::vector<EnvStep> r;
+             uint8_t* obs = v.obs.mutable_data();
+             uint8_t* final_obs = v.final_obs.mutable_data();
              {
                py::gil_scoped_release release;
-               r = v.step(actions ? actions->data() : nullptr, obs.mutable_data(), final_obs.mutable_data());
+               r = v.env->step(actions ? actions->data() : nullptr, obs, final_obs);
              }
              for (int i = 0; i < n; ++i) {
                captures.mutable_data()[i] = r[i].captures;
                terminated.mutable_data()[i] = r[i].terminated;
                truncated.mutable_data()[i] = r[i].truncated;
              }
-             return py::make_tuple(obs, captures, terminated, truncated, final_obs);
+             return py::make_tuple(v.obs, captures, terminated, truncated, v.final_obs);
            }, py::arg("actions") = std::nullopt)
-      .def("seeker_poses", [](VecEnv& v, int i) { return poses_array(v.env(i).world().seekers()); });
+      .def("seeker_poses", [](PyVecEnv& v, int i) { return poses_array(v.env->env(i).world().seekers()); });
 
   m.def("bench_env", [](const Config& cfg, const std::string& setting, int n, int steps, int threads) {
     EnvBenchResult r;

@@ -1,4 +1,5 @@
 #include "hns/render/views.hpp"
+#include "hns/util/progress.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -164,6 +165,7 @@ void export_observations(const std::string& in, const std::string& out, const Co
   RemoveOnFailure cleanup{tmp};
   {
     DatasetWriter writer = DatasetWriter::create(tmp, reader.config_yaml());
+    Progress progress("export", static_cast<long>(reader.episodes().size()));
     for (const std::string& name : reader.episodes()) {
       const EpisodeRecord r = reader.read(name);
       const size_t frame = static_cast<size_t>(size) * size * 4;
@@ -174,7 +176,9 @@ void export_observations(const std::string& in, const std::string& out, const Co
                     all.begin() + (static_cast<size_t>(t) * r.seekers() + s) * frame);
       });
       writer.write(r, &all, size);
+      progress.tick();
     }
+    progress.finish();
   }
   fs::rename(tmp, out);
   cleanup.done = true;

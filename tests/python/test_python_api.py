@@ -5,6 +5,7 @@ Run by ctest (python_api) with HNS_BIN (the hns executable) and PYTHONPATH set.
 """
 import os
 import subprocess
+import sys
 
 import h5py
 import numpy as np
@@ -202,3 +203,18 @@ def test_robomimic_export_is_trainable_without_hns(scratch, collected):
         poses = hns.Dataset(collected)[0].arrays["seekers_pose"]
         future = poses[np.minimum(t + 5, len(poses) - 1), 1, :2]
         assert np.allclose(demo["actions"][()], future)
+
+
+@pytest.mark.skipif(not __import__("importlib").util.find_spec("torch"), reason="needs python3-torch")
+def test_train_pytorch_learns_from_the_export(scratch, collected):
+    out = scratch / "robomimic_train.h5"
+    run_hns("export", str(collected), "--out", str(out), "--format", "robomimic", "train.val_fraction=0.5",
+            "train.subset=0.5")
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "train_pytorch.py")
+    result = subprocess.run([sys.executable, script, str(out), "--epochs", "2", "--batch", "32",
+                             "--bn-recalibrate", "2", "--threads", "1", "--out", str(scratch / "pt.pt")],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    values = dict(line.split("=") for line in result.stdout.splitlines() if "=" in line)
+    assert np.isfinite(float(values["best_val"])) and values["best_epoch"] in ("1", "2")
+    assert (scratch / "pt.pt").stat().st_size > 1_000_000

@@ -94,7 +94,8 @@ struct EnvBenchResult {
   double seconds = 0;
   double agent_steps_per_s() const { return seconds > 0 ? agent_steps / seconds : 0; }
 };
-// Steps a VecEnv of n environments with heuristic actions for `steps` decision steps.
+// Steps a VecEnv of n environments (seed 0) with heuristic actions for `steps`
+// decision steps, after 5 untimed ones.
 EnvBenchResult bench_env(const Config& cfg, const Setting& setting, int n, int steps, int threads);
 
 }  // namespace hns

@@ -194,9 +194,13 @@ class VecEnv:
     step(actions float32 [n, S, 2], NaN rows or None: heuristic) ->
       (observations, rewards [n, S], terminations [n], truncations [n], infos);
     a finished arena restarts at once: its last observation is in
-    infos["final_observation"][i] where infos["_final_observation"][i]."""
+    infos["final_observation"][i] where infos["_final_observation"][i].
 
-    def __init__(self, n, config=None, setting="3v3", seed=0, overrides=None, threads=0):
+    The observation arrays are VecEnv's own buffers, rewritten by the next
+    reset or step (no copy per step); copy=True hands out copies instead."""
+
+    def __init__(self, n, config=None, setting="3v3", seed=0, overrides=None, threads=0, copy=False):
+        self.copy = copy
         self.config = Config(config, overrides)
         self._vec = _core.VecEnv(self.config, setting, int(n), int(seed), int(threads))
         self.num_envs = int(n)
@@ -208,7 +212,8 @@ class VecEnv:
         self.single_action_space = _box(-half, half, (self.num_agents, 2), np.float32)
 
     def reset(self, seed=None, options=None):
-        return self._vec.reset(None if seed is None else int(seed)), {}
+        obs = self._vec.reset(None if seed is None else int(seed))
+        return (obs.copy() if self.copy else obs), {}
 
     def step(self, actions=None):
         if actions is not None:
@@ -216,6 +221,8 @@ class VecEnv:
         obs, captures, terminated, truncated, final = self._vec.step(actions)
         rewards = np.repeat(captures.astype(np.float32)[:, None], self.num_agents, axis=1)
         done = terminated | truncated
+        if self.copy:
+            obs, final = obs.copy(), final.copy()
         return obs, rewards, terminated, truncated, {"final_observation": final, "_final_observation": done}
 
     def seeker_poses(self, i):
