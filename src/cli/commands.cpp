@@ -519,8 +519,9 @@ int run_replay(const ReplayCliOptions& o) {
     if (o.video) check_writable(*o.video);
     if (o.frames) check_writable(*o.frames + "/x");
     OutputLock lock(o.video ? *o.video : *o.frames);
-    replay_episode(reader.read(static_cast<size_t>(o.episode)), cfg, options);
-    std::cout << "replay: " << reader.episodes()[o.episode] << " -> " << (o.video ? *o.video : *o.frames) << "\n";
+    const std::string codec = replay_episode(reader.read(static_cast<size_t>(o.episode)), cfg, options);
+    std::cout << "replay: " << reader.episodes()[o.episode] << " -> " << (o.video ? *o.video : *o.frames) << " ("
+              << codec << ", " << o.fps << " frames/s)\n";
     return 0;
   });
 }

@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   add_common(c, collect.common);
   c->add_option("--setting", collect.setting, "one setting, e.g. 3v3");
   c->add_option("--settings", collect.settings, "comma list (2v1,3v3) or 'all' (the 10 settings)");
-  c->add_option("--episodes", collect.episodes, "episodes per setting");
+  c->add_option("--episodes", collect.episodes, "episodes per setting (collect.episodes; eval's --episodes counts per seed)");
   c->add_option("--seed", collect.seed, "run seed");
   c->add_option("--out", collect.out, "output .h5")->required();
   c->add_flag("--resume", collect.resume, "complete an interrupted dataset");
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   e->add_option("--setting", eval.setting, "NvM");
   e->add_option("--seeds", eval.seeds, "number of seeds");
   e->add_option("--first-seed", eval.first_seed, "first evaluation seed");
-  e->add_option("--episodes", eval.episodes, "episodes per seed");
+  e->add_option("--episodes", eval.episodes, "episodes per seed (eval.episodes; collect's --episodes counts per setting)");
   e->add_option("--policy", eval.policy, "heuristic");
   e->add_option("--team", eval.team, "k+m split of a mixed team");
   e->add_option("--out", eval.out, "output .json");
@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   auto* gd = app.add_subcommand("guide", "record single-human guidance (D_human) in a real-time window");
   add_common(gd, guide.common);
   gd->add_option("--setting", guide.setting, "NvM");
-  gd->add_option("--episodes", guide.episodes, "episodes to record");
+  gd->add_option("--episodes", guide.episodes, "episodes to record, of the one setting (guide.episodes)");
   gd->add_option("--seed", guide.seed, "run seed");
   gd->add_option("--operator", guide.op, "human (the window) or scripted (headless)");
   gd->add_option("--policy", guide.policy, "the other seekers' policy: heuristic (default) or a run folder");

@@ -108,7 +108,16 @@ void install_frames(const std::string& tmp, const std::string& dir) {
 
 }  // namespace
 
-void replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptions& o) {
+// H.264 where OpenCV's FFmpeg has an encoder for it, else MPEG-4 part 2: the codec's name.
+std::string open_video(cv::VideoWriter& writer, const std::string& tmp, const std::string& video, int fps, cv::Size size) {
+  const std::pair<const char*, int> codecs[] = {{"H.264", cv::VideoWriter::fourcc('a', 'v', 'c', '1')},
+                                                {"MPEG-4 part 2", cv::VideoWriter::fourcc('m', 'p', '4', 'v')}};
+  for (const auto& [name, fourcc] : codecs)
+    if (writer.open(tmp, cv::CAP_FFMPEG, fourcc, fps, size)) return name;
+  throw RenderError(video + ": cannot open the video writer (neither H.264 nor MPEG-4 part 2)");
+}
+
+std::string replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptions& o) {
   const View view = parse_view(o.view, r.seekers(), r.hiders());
   if (o.video.has_value() == o.frames_dir.has_value()) throw RenderError("give one of --video or --frames");
   SceneRenderer god(cfg.sim, o.size);
@@ -123,6 +132,7 @@ void replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptio
   const std::string tmp = o.video ? *o.video + ".partial.mp4" : frames_dir + ".partial";
   RemoveOnFailure cleanup{tmp};
   cv::VideoWriter writer;
+  std::string codec = "PNG";
   if (o.frames_dir) fs::create_directories(tmp);
   replay_maps(r, maps, [&](int t, SeekerMaps& m) {
     cv::Mat frame;
@@ -138,8 +148,7 @@ void replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptio
       cv::resize(to_bgr(pixels, n, 3), frame, cv::Size(o.size, o.size), 0, 0, cv::INTER_NEAREST);
     }
     if (o.video) {
-      if (!writer.isOpened() && !writer.open(tmp, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), o.fps, frame.size()))
-        throw RenderError(*o.video + ": cannot open the video writer");
+      if (!writer.isOpened()) codec = open_video(writer, tmp, *o.video, o.fps, frame.size());
       writer.write(frame);
     } else {
       char name[32];
@@ -153,6 +162,7 @@ void replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptio
   else
     install_frames(tmp, frames_dir);
   cleanup.done = true;
+  return codec;
 }
 
 void export_observations(const std::string& in, const std::string& out, const Config& cfg, int size) {

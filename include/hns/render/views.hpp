@@ -22,7 +22,9 @@ struct ReplayOptions {
 
 // Renders every decision step of a recorded episode. Throws RenderError on bad
 // options or an output that cannot be written (nothing half-written is left).
-void replay_episode(const EpisodeRecord& record, const Config& cfg, const ReplayOptions& options);
+// Returns the codec used: "H.264" where OpenCV's FFmpeg can encode it, else
+// "MPEG-4 part 2"; "PNG" for frames.
+std::string replay_episode(const EpisodeRecord& record, const Config& cfg, const ReplayOptions& options);
 
 // Copies a dataset and adds obs/seeker_map uint8 [T+1, S, H, W, 4] (gzip) to every episode.
 void export_observations(const std::string& in, const std::string& out, const Config& cfg, int size);
