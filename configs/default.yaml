@@ -3,6 +3,10 @@ sim:  # simulation domain (environment.md)
     half_size: 25  # m, half-width of the usable square
     wall_thickness: 0.5  # m, boundary wall thickness
   obstacles:  # the five random obstacles
+    layout: quadrants  # quadrants: 4 quadrant obstacles + a centre one (simulation); scatter: the scatter_kinds anywhere (real arena)
+    scatter_kinds: "cross,wall"  # scatter: comma list of obstacle kinds, each placed once (wall, cylinder, l, cross)
+    scatter_extent: 1.2  # m, scatter: centres in [-e, e] in x and y
+    scatter_separation: 1.4  # m, scatter: least distance between centres
     placement: grid  # grid: cell centres 8.5..11.5 (public code); uniform: any value in the range
     quadrant_min: 8.5  # m, min |x|,|y| of a quadrant obstacle centre
     quadrant_max: 11.5  # m, max |x|,|y| of a quadrant obstacle centre
@@ -63,6 +67,13 @@ sim:  # simulation domain (environment.md)
     ray_step: 9  # deg, candidate heading step over 360
     ray_range: 5  # m, obstacle ray range
     ray_clearance: 0.3  # m, obstacles are grown by this for rays
+  noise:  # pose and actuation noise of the robot domain (off: the simulation)
+    pose_position_std: 0  # m, motion-capture position jitter (Gaussian std)
+    pose_yaw_std: 0  # deg, motion-capture yaw jitter (Gaussian std)
+    pose_dropout: 0  # chance per agent and decision step that the last pose is held
+    actuation_speed_std: 0  # speed error per decision step, fraction (Gaussian std)
+    actuation_heading_std: 0  # deg, heading error per decision step (Gaussian std)
+    actuation_lag: 0  # s, first-order lag of the velocity on its command (0: none)
 observation:  # seeker maps and policy input (learning.md)
   size: 156  # pixels, width = height of a seeker's map
   view_half: 14.5  # m, half-size of the refreshed square
@@ -108,7 +119,8 @@ train:  # hns train (learning.md)
   horizon_long: 5  # decision steps ahead for IL-Long and team targets
   pad_sentinel: -30  # m, padding of absent seekers in team targets
   max_seekers: 4  # team targets padded to this many seekers
-  targets: world  # world positions (paper), or offsets from the seeker's position
+  targets: world  # world positions (paper's simulation), offsets from the seeker's position, or the unit direction to the position (paper's robots; acted on as a waypoint direction_step along it)
+  direction_step: 0.5  # m, targets=direction: how far along the direction the waypoint is
   mask_padding: true  # leave absent seekers' padded pairs out of the team losses
   team_own_weight: 1  # weight of the seeker's own pair in PE-T's team loss (1: the paper's plain MSE)
   head_encoders: frozen  # PE-T/PE-H head stage: encoders frozen (paper) or trained with the new head from their pretrained weights

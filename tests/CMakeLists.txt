@@ -2,6 +2,7 @@ include(GoogleTest)
 add_executable(hns_tests
   config/config_test.cpp
   sim/sim_test.cpp
+  sim/noise_test.cpp
   policy/policy_test.cpp
   policy/rollout_test.cpp
   data/dataset_test.cpp

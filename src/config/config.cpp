@@ -123,6 +123,30 @@ void validate(const Config& cfg, const std::string& source) {
   if (s.spawn.ring_inner > s.spawn.ring_outer) fail("sim.spawn.ring_inner", "must not exceed sim.spawn.ring_outer");
   if (s.spawn.ring_outer + s.agents.radius > s.arena.half_size)
     fail("sim.spawn.ring_outer", "spawn ring reaches outside the arena");
+  if (s.obstacles.layout == "scatter") {
+    const auto kinds = obstacle_kinds(s.obstacles.scatter_kinds);
+    if (!kinds) fail("sim.obstacles.scatter_kinds", "'" + s.obstacles.scatter_kinds + "': give wall, cylinder, l or cross, comma-separated");
+    if (s.obstacles.scatter_extent + s.agents.radius > s.arena.half_size)
+      fail("sim.obstacles.scatter_extent", "obstacle centres would reach outside the arena");
+  }
+}
+
+std::optional<std::vector<int>> obstacle_kinds(const std::string& list) {
+  std::vector<int> kinds;
+  std::string item;
+  std::stringstream in(list);
+  while (std::getline(in, item, ',')) {
+    item.erase(0, item.find_first_not_of(' '));
+    item.erase(item.find_last_not_of(' ') + 1);
+    const char* names[] = {"wall", "cylinder", "l", "cross"};
+    int found = -1;
+    for (int k = 0; k < 4; ++k)
+      if (item == names[k]) found = k;
+    if (found < 0) return std::nullopt;
+    kinds.push_back(found);
+  }
+  if (kinds.empty()) return std::nullopt;
+  return kinds;
 }
 
 }  // namespace hns

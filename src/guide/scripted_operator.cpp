@@ -47,7 +47,7 @@ void ScriptedOperator::decide(Episode& episode) {
 
   // The best cut-off: a hider being chased, and the other seeker nearest to the
   // point ahead of it on its escape line.
-  const double limit = world.scene().half_size - 1.5;
+  const double limit = world.scene().half_size - 2 * world.config().agents.radius;  // 1.5 m in the simulation
   double best_cost = std::numeric_limits<double>::infinity();
   int best_seeker = -1;
   Vec2 best_point;

@@ -29,7 +29,6 @@ TargetReport analyze_targets(const std::string& policy_path, const std::string& 
     std::iota(pool.begin(), pool.end(), 0);
   }
   const bool il = policy->method() == "il" || policy->method() == "il-ft";
-  const bool relative = cfg.train.targets == "relative";
   TargetReport r;
   std::set<int> episodes;
   std::vector<uint8_t> stacks;
@@ -47,7 +46,7 @@ TargetReport analyze_targets(const std::string& policy_path, const std::string& 
     for (size_t k = 0; k < n; ++k) {
       const size_t i = pool[start + k];
       const float* label = il ? set.targets[i].own_il : set.targets[i].own_long;
-      const Vec2 truth = Vec2(label[0], label[1]) + (relative ? now[k] : Vec2::Zero());
+      const Vec2 truth = waypoint_of(Vec2(label[0], label[1]), now[k], cfg.train.targets, cfg.train.direction_step);
       const Vec2 past_motion = now[k] - Vec2(set.motion[i][2], set.motion[i][3]);
       const Vec2 move = predicted[k] - now[k], true_move = truth - now[k];
       r.error_m += (predicted[k] - truth).norm();

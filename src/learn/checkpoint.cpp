@@ -17,9 +17,12 @@ NetKind kind_of(const std::string& s) {
 }  // namespace
 
 nlohmann::json CheckpointMeta::to_json() const {
-  return {{"format", "hns-checkpoint"}, {"method", method}, {"stage", stage},   {"kind", kind_name(kind)},
-          {"outputs", outputs},         {"frames", frames}, {"size", size},     {"channels", channels},
-          {"frame_spacing", frame_spacing}, {"targets", targets}, {"epoch", epoch}, {"best_val", best_val}};
+  nlohmann::json j = {{"format", "hns-checkpoint"}, {"method", method}, {"stage", stage},   {"kind", kind_name(kind)},
+                      {"outputs", outputs},         {"frames", frames}, {"size", size},     {"channels", channels},
+                      {"frame_spacing", frame_spacing}, {"targets", targets}, {"epoch", epoch}, {"best_val", best_val}};
+  // Only direction policies carry their step (older headers stay byte for byte).
+  if (targets == "direction") j["direction_step"] = direction_step;
+  return j;
 }
 
 CheckpointMeta CheckpointMeta::from_json(const nlohmann::json& j) {
@@ -34,12 +37,15 @@ CheckpointMeta CheckpointMeta::from_json(const nlohmann::json& j) {
   m.channels = j.at("channels");
   m.frame_spacing = j.value("frame_spacing", 5);
   m.targets = j.value("targets", "world");
+  m.direction_step = j.value("direction_step", 0.5);
   m.epoch = j.value("epoch", 0);
   m.best_val = j.value("best_val", 0.0);
   // Checked before a network is built from it: a forged header must not allocate.
   auto in = [](long v, long lo, long hi) { return v >= lo && v <= hi; };
   if (!in(m.outputs, 1, 64) || !in(m.frames, 1, 64) || !in(m.size, 8, 4096) || m.channels != 4 * m.frames ||
-      !in(m.frame_spacing, 1, 1000) || (m.targets != "world" && m.targets != "relative"))
+      !in(m.frame_spacing, 1, 1000) ||
+      (m.targets != "world" && m.targets != "relative" && m.targets != "direction") ||
+      !(m.direction_step > 0 && m.direction_step <= 100))
     throw TrainError("checkpoint header out of range (outputs " + std::to_string(m.outputs) + ", frames " +
                      std::to_string(m.frames) + ", size " + std::to_string(m.size) + ", channels " +
                      std::to_string(m.channels) + ", targets " + m.targets + ")");

@@ -81,6 +81,14 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   return std::shared_ptr<LearnedPolicy>(new LearnedPolicy(std::move(impl)));
 }
 
+Vec2 waypoint_of(const Vec2& output, const Vec2& position, const std::string& targets, double direction_step) {
+  if (targets == "relative") return position + output;
+  if (targets != "direction") return output;
+  // A direction is followed direction_step along it (the paper's robots: 0.5 m).
+  const double n = output.norm();
+  return n > 1e-6 ? Vec2(position + output * (direction_step / n)) : position;
+}
+
 int LearnedPolicy::input_channels() const { return impl_->meta.channels; }
 int LearnedPolicy::input_size() const { return impl_->meta.size; }
 
@@ -97,10 +105,9 @@ std::vector<Vec2> LearnedPolicy::predict(const uint8_t* stacks, const std::vecto
     out = impl_->net->forward(input);
   }
   out = out.to(torch::kCPU, torch::kFloat32).contiguous();
-  const bool relative = m.targets == "relative";
   std::vector<Vec2> targets(n);
   const float* p = out.data_ptr<float>();
-  for (int i = 0; i < n; ++i) targets[i] = Vec2(p[2 * i], p[2 * i + 1]) + (relative ? positions[i] : Vec2::Zero());
+  for (int i = 0; i < n; ++i) targets[i] = waypoint_of(Vec2(p[2 * i], p[2 * i + 1]), positions[i], m.targets, m.direction_step);
   return targets;
 }
 

@@ -62,6 +62,20 @@ SampleTargets make_targets(const EpisodeRecord& r, int t, int s, const TrainConf
     for (int k = 0; k < 4; ++k)
       if (out.present[k]) shift(out.team + 2 * k);
   }
+  // Direction targets (the paper's robots): the unit vector from each seeker's
+  // position now to its future one; (0, 0) for one that does not move.
+  if (cfg.targets == "direction") {
+    const auto towards = [](float* xy, const Vec2& from) {
+      const Vec2 d(xy[0] - from.x(), xy[1] - from.y());
+      const double n = d.norm();
+      xy[0] = n > 1e-6 ? float(d.x() / n) : 0.f;
+      xy[1] = n > 1e-6 ? float(d.y() / n) : 0.f;
+    };
+    towards(out.own_il, r.seeker_pose(t, s).position);
+    towards(out.own_long, r.seeker_pose(t, s).position);
+    for (int k = 0; k < 4; ++k)
+      if (out.present[k]) towards(out.team + 2 * k, r.seeker_pose(t, order[k]).position);
+  }
   std::memcpy(out.mates, out.team + 2, sizeof out.mates);
   return out;
 }

@@ -125,6 +125,7 @@ CheckpointMeta meta_for(const Context& c, const StageDef& s) {
   m.channels = c.channels();
   m.frame_spacing = c.cfg.observation.frame_spacing;
   m.targets = c.cfg.train.targets;
+  m.direction_step = c.cfg.train.direction_step;
   return m;
 }
 

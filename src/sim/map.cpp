@@ -79,8 +79,35 @@ MapLayout make_layout(std::vector<Obstacle> obstacles, const SimConfig& cfg) {
   return layout;
 }
 
+namespace {
+
+// The robot arena: each listed kind once, centres uniform in the scatter square and
+// at least scatter_separation apart (the last try is kept if none is).
+std::vector<Obstacle> scatter_obstacles(const ObstacleConfig& oc, Rng& rng) {
+  std::vector<Obstacle> obstacles;
+  const std::vector<int> kinds = obstacle_kinds(oc.scatter_kinds).value_or(std::vector<int>{});
+  for (int kind : kinds) {
+    Vec2 p;
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+      p = Vec2(rng.uniform(-oc.scatter_extent, oc.scatter_extent), rng.uniform(-oc.scatter_extent, oc.scatter_extent));
+      bool apart = true;
+      for (const Obstacle& o : obstacles) apart = apart && (o.position - p).norm() >= oc.scatter_separation;
+      if (apart) break;
+    }
+    Obstacle o;
+    o.type = static_cast<ObstacleType>(kind);
+    o.position = p;
+    o.yaw = rng.uniform(0.0, 2.0 * kPi);
+    obstacles.push_back(o);
+  }
+  return obstacles;
+}
+
+}  // namespace
+
 MapLayout generate_map(const SimConfig& cfg, Rng& rng) {
   const auto& oc = cfg.obstacles;
+  if (oc.layout == "scatter") return make_layout(scatter_obstacles(oc, rng), cfg);
   const bool grid = oc.placement == "grid";
   std::vector<Obstacle> obstacles;
   // One obstacle per quadrant, centred at about (+-10, +-10).

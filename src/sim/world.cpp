@@ -49,11 +49,37 @@ World::World(const SimConfig& cfg, Setting setting, uint64_t episode_seed) : cfg
   seekers_ = agents_at({spawns.begin(), spawns.begin() + setting.seekers});
   hiders_ = agents_at({spawns.begin() + setting.seekers, spawns.end()});
   build_bodies();
+  start_noise();
 }
 
 World::World(const SimConfig& cfg, MapLayout map, const std::vector<Pose>& seekers, const std::vector<Pose>& hiders)
     : cfg_(cfg), map_(std::move(map)), seekers_(agents_at(seekers)), hiders_(agents_at(hiders)) {
   build_bodies();
+  start_noise();
+}
+
+// The noise streams of this episode, and the first measurement.
+void World::start_noise() {
+  const int agents = static_cast<int>(seekers_.size() + hiders_.size());
+  if (cfg_.noise.any_pose()) sensor_ = PoseSensor(cfg_.noise, seed_);
+  if (cfg_.noise.any_actuation()) actuation_ = Actuation(cfg_.noise, seed_, agents);
+  measure();
+}
+
+void World::measure() {
+  if (!cfg_.noise.any_pose()) return;
+  std::vector<Pose> truth;
+  for (const Agent& a : seekers_) truth.push_back(a.pose);
+  for (const Agent& a : hiders_) truth.push_back(a.pose);
+  sensor_.measure(truth);
+}
+
+Pose World::observed_seeker(int i) const {
+  return cfg_.noise.any_pose() ? sensor_.measured()[i] : seekers_[i].pose;
+}
+
+Pose World::observed_hider(int i) const {
+  return cfg_.noise.any_pose() ? sensor_.measured()[seekers_.size() + i] : hiders_[i].pose;
 }
 
 World::~World() = default;
@@ -69,6 +95,13 @@ std::unique_ptr<World> World::clone() const {
   copy->steps_ = steps_;
   copy->seeker_contacts_ = seeker_contacts_;
   copy->hider_contacts_ = hider_contacts_;
+  copy->sensor_ = sensor_;
+  copy->actuation_ = actuation_;
+  // The lag filters on the bodies' velocities: they carry over too.
+  for (size_t i = 0; i < seeker_bodies_.size(); ++i)
+    copy->seeker_bodies_[i]->SetLinearVelocity(seeker_bodies_[i]->GetLinearVelocity());
+  for (size_t i = 0; i < hider_bodies_.size(); ++i)
+    copy->hider_bodies_[i]->SetLinearVelocity(hider_bodies_[i]->GetLinearVelocity());
   // Caught hiders leave the physics, as capture() does.
   for (size_t h = 0; h < hiders_.size(); ++h)
     if (!hiders_[h].alive) copy->hider_bodies_[h]->SetEnabled(false);
@@ -138,21 +171,32 @@ void World::step(const std::vector<double>& seeker_headings, const std::vector<d
   capture();
   sense_contacts();
   ++steps_;
+  if (steps_ % cfg_.time.decision_every == 0) measure();
 }
 
 // Move: turn each agent toward its desired heading at its turn rate; constant speed along it.
+// With actuation noise, the velocity is Actuation's: this decision step's errors,
+// through the lag from the body's velocity now.
 void World::move(const std::vector<double>& seeker_headings, const std::vector<double>& hider_headings) {
   const auto& ac = cfg_.agents;
+  const bool noisy = cfg_.noise.any_actuation();
+  if (noisy && steps_ % cfg_.time.decision_every == 0) actuation_.new_command();
   auto drive = [&](std::vector<Agent>& agents, std::vector<b2Body*>& bodies, const std::vector<double>& headings,
-                   double turn_rate_deg, double speed) {
+                   double turn_rate_deg, double speed, int first) {
     for (size_t i = 0; i < agents.size(); ++i) {
       if (!agents[i].alive) continue;
       agents[i].pose.yaw = turn_toward(agents[i].pose.yaw, headings[i], deg2rad(turn_rate_deg) * dt_);
-      bodies[i]->SetLinearVelocity(to_b2(unit(agents[i].pose.yaw) * speed));
+      if (!noisy) {
+        bodies[i]->SetLinearVelocity(to_b2(unit(agents[i].pose.yaw) * speed));
+        continue;
+      }
+      const b2Vec2 now = bodies[i]->GetLinearVelocity();
+      const Vec2 v = actuation_.velocity(first + static_cast<int>(i), agents[i].pose.yaw, speed, Vec2(now.x, now.y), dt_);
+      bodies[i]->SetLinearVelocity(to_b2(v));
     }
   };
-  drive(seekers_, seeker_bodies_, seeker_headings, ac.seeker_turn_rate, ac.seeker_speed);
-  drive(hiders_, hider_bodies_, hider_headings, ac.hider_turn_rate, ac.hider_speed);
+  drive(seekers_, seeker_bodies_, seeker_headings, ac.seeker_turn_rate, ac.seeker_speed, 0);
+  drive(hiders_, hider_bodies_, hider_headings, ac.hider_turn_rate, ac.hider_speed, static_cast<int>(seekers_.size()));
 }
 
 // Collide: Box2D resolves contacts with walls, obstacles and between seekers.

@@ -185,8 +185,13 @@ TEST(Distributed, AKilledRankEndsTheOthersWithOneLineAndTheGroupResumes) {
   const int status = exit_status(std::system(("bash -c '" + run + "'").c_str()));
   const std::string text = read_text(err);
   EXPECT_EQ(status, 2) << text;  // not 124 (the timeout), not a crash
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
-  EXPECT_NE(text.find("another rank stopped"), std::string::npos) << text;
+  // Off a terminal, rank 0 prints one line per finished epoch; then the one error line.
+  std::istringstream lines(text);
+  std::vector<std::string> other;
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("stage il epoch ", 0) != 0) other.push_back(line);
+  ASSERT_EQ(other.size(), 1u) << text;
+  EXPECT_NE(other[0].find("another rank stopped"), std::string::npos) << text;
   const std::string again = " --resume" + master;
   const std::string resume = train_command(out, again + " --rank 1 train.epochs=8") + " > /dev/null 2>&1 & " +
                              "timeout 300 " + train_command(out, again + " --rank 0 train.epochs=8") + " > " +

@@ -92,6 +92,43 @@ TEST(Targets, RelativeTargetsAreOffsetsFromNowAndKeepThePadding) {
   for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(t.mates[k], t.team[k + 2]);
 }
 
+// The paper's robots: the unit direction to the position horizon_long ahead, acted
+// on as a waypoint direction_step along it.
+TEST(Targets, DirectionTargetsAreUnitVectorsFollowedHalfAMetre) {
+  EpisodeRecord r = hand_made_episode(20);
+  TrainConfig cfg;
+  cfg.targets = "direction";
+  cfg.horizon_long = 15;
+  const SampleTargets t = make_targets(r, 3, 1, cfg);  // seeker 1 moves +x at 2 m per step
+  EXPECT_FLOAT_EQ(t.own_long[0], 1);
+  EXPECT_FLOAT_EQ(t.own_long[1], 0);
+  EXPECT_FLOAT_EQ(t.own_il[0], 1);
+  // Team directions: every present seeker moves +x; padding stays the sentinel.
+  for (int k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(t.team[2 * k], 1) << k;
+  EXPECT_FLOAT_EQ(t.team[6], -30);
+  // A diagonal move gives a unit vector at 45 degrees; standing still gives (0, 0).
+  for (int u = 0; u <= 20; ++u) {
+    float* p = &r.seekers_pose[(static_cast<size_t>(u) * 3 + 0) * 3];
+    p[0] = float(u), p[1] = float(u);
+    float* q = &r.seekers_pose[(static_cast<size_t>(u) * 3 + 2) * 3];
+    q[0] = 5.f, q[1] = 5.f;
+  }
+  const SampleTargets diagonal = make_targets(r, 2, 0, cfg);
+  EXPECT_NEAR(diagonal.own_long[0], std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR(diagonal.own_long[1], std::sqrt(0.5), 1e-6);
+  const SampleTargets still = make_targets(r, 2, 2, cfg);
+  EXPECT_FLOAT_EQ(still.own_long[0], 0);
+  EXPECT_FLOAT_EQ(still.own_long[1], 0);
+  // Acting: the output's direction (not its length) from the seeker, 0.5 m out.
+  const Vec2 at(1.0, -2.0);
+  const Vec2 w = waypoint_of(Vec2(0.0, 3.0), at, "direction", 0.5);
+  EXPECT_NEAR(w.x(), 1.0, 1e-12);
+  EXPECT_NEAR(w.y(), -1.5, 1e-12);
+  EXPECT_EQ(waypoint_of(Vec2(0, 0), at, "direction", 0.5), at);
+  EXPECT_EQ(waypoint_of(Vec2(3, 4), at, "relative", 0.5), Vec2(4, 2));
+  EXPECT_EQ(waypoint_of(Vec2(3, 4), at, "world", 0.5), Vec2(3, 4));
+}
+
 TEST(Targets, RolloutLabelsReplaceTheRecordedFuture) {
   EpisodeRecord r = hand_made_episode(20);
   r.rollout_horizons = {1, 5};
@@ -295,6 +332,15 @@ TEST(Checkpoint, ForgedHeadersAreRefusedBeforeAllocating) {
   meta.size = 32;
   meta.channels = 20;
   EXPECT_NO_THROW(CheckpointMeta::from_json(meta.to_json()));
+  // Direction policies keep their step; other headers do not carry one.
+  EXPECT_FALSE(meta.to_json().contains("direction_step"));
+  CheckpointMeta direction = meta;
+  direction.targets = "direction";
+  direction.direction_step = 0.25;
+  EXPECT_DOUBLE_EQ(CheckpointMeta::from_json(direction.to_json()).direction_step, 0.25);
+  nlohmann::json bad_step = direction.to_json();
+  bad_step["direction_step"] = -1.0;
+  EXPECT_THROW(CheckpointMeta::from_json(bad_step), TrainError);
   for (const auto& [key, value] : std::vector<std::pair<std::string, long>>{
            {"channels", 2000000000}, {"size", 100000}, {"outputs", 0}, {"frames", -1}}) {
     nlohmann::json j = meta.to_json();

@@ -16,12 +16,19 @@ struct ArenaConfig {
   double wall_thickness = 0.5;  // boundary walls centred at +-(half_size + thickness/2)
   template <class V>
   void visit(V& v) {
-    v.number("half_size", half_size, 5.0, 500.0, "m, half-width of the usable square");
+    v.number("half_size", half_size, 1.0, 500.0, "m, half-width of the usable square");
     v.number("wall_thickness", wall_thickness, 0.01, 10.0, "m, boundary wall thickness");
   }
 };
 
 struct ObstacleConfig {
+  // quadrants: one random obstacle per quadrant plus one near the centre (simulation);
+  // scatter: exactly the obstacles of scatter_kinds, anywhere in the scatter square
+  // (the paper's real arena: a cross and a rectangle).
+  std::string layout = "quadrants";
+  std::string scatter_kinds = "cross,wall";
+  double scatter_extent = 1.2;      // centres in [-extent, extent]^2
+  double scatter_separation = 1.4;  // between obstacle centres
   std::string placement = "grid";  // grid: 1 m cell centres (public code); uniform: continuous
   double quadrant_min = 8.5;       // each coordinate of a quadrant obstacle, from the origin
   double quadrant_max = 11.5;
@@ -36,6 +43,11 @@ struct ObstacleConfig {
   double cross_bar_thickness = 0.26;
   template <class V>
   void visit(V& v) {
+    v.choice("layout", layout, {"quadrants", "scatter"},
+             "quadrants: 4 quadrant obstacles + a centre one (simulation); scatter: the scatter_kinds anywhere (real arena)");
+    v.text("scatter_kinds", scatter_kinds, "scatter: comma list of obstacle kinds, each placed once (wall, cylinder, l, cross)");
+    v.number("scatter_extent", scatter_extent, 0.0, 500.0, "m, scatter: centres in [-e, e] in x and y");
+    v.number("scatter_separation", scatter_separation, 0.0, 500.0, "m, scatter: least distance between centres");
     v.choice("placement", placement, {"grid", "uniform"},
              "grid: cell centres 8.5..11.5 (public code); uniform: any value in the range");
     v.number("quadrant_min", quadrant_min, 0.0, 100.0, "m, min |x|,|y| of a quadrant obstacle centre");
@@ -83,6 +95,36 @@ struct AgentConfig {
     v.number("seeker_turn_rate", seeker_turn_rate, 0.0, 100000.0, "deg/s, 0 = instant");
     v.number("hider_turn_rate", hider_turn_rate, 0.0, 100000.0, "deg/s, 0 = instant");
     v.number("capture_distance", capture_distance, 0.0, 100.0, "m, centre distance of a capture");
+  }
+};
+
+// What makes the robot domain noisy (environment.md "Real-world domain"), all off by
+// default. Each has its own seeded stream per episode, so turning one on changes
+// nothing else's draws.
+struct NoiseConfig {
+  // Motion capture: every decision step each agent's pose is measured with Gaussian
+  // position and yaw jitter, or the frame is dropped and the last measurement held.
+  // Observations (maps) and datasets hold the measured poses; the heuristics and
+  // physics use the true ones.
+  double pose_position_std = 0.0;  // m
+  double pose_yaw_std = 0.0;       // deg
+  double pose_dropout = 0.0;       // chance per agent and decision step
+  // Actuation: each decision step every agent's speed is scaled by 1 + N(0, speed_std)
+  // and its heading offset by N(0, heading_std); the velocity follows the command
+  // through a first-order lag of time constant `lag`.
+  double actuation_speed_std = 0.0;    // fraction of the speed
+  double actuation_heading_std = 0.0;  // deg
+  double actuation_lag = 0.0;          // s, 0: the velocity is the command at once
+  bool any_pose() const { return pose_position_std > 0 || pose_yaw_std > 0 || pose_dropout > 0; }
+  bool any_actuation() const { return actuation_speed_std > 0 || actuation_heading_std > 0 || actuation_lag > 0; }
+  template <class V>
+  void visit(V& v) {
+    v.number("pose_position_std", pose_position_std, 0.0, 10.0, "m, motion-capture position jitter (Gaussian std)");
+    v.number("pose_yaw_std", pose_yaw_std, 0.0, 180.0, "deg, motion-capture yaw jitter (Gaussian std)");
+    v.number("pose_dropout", pose_dropout, 0.0, 1.0, "chance per agent and decision step that the last pose is held");
+    v.number("actuation_speed_std", actuation_speed_std, 0.0, 1.0, "speed error per decision step, fraction (Gaussian std)");
+    v.number("actuation_heading_std", actuation_heading_std, 0.0, 180.0, "deg, heading error per decision step (Gaussian std)");
+    v.number("actuation_lag", actuation_lag, 0.0, 10.0, "s, first-order lag of the velocity on its command (0: none)");
   }
 };
 
@@ -182,6 +224,7 @@ struct SimConfig {
   SeekerConfig seeker;
   HiderConfig hider;
   NavigatorConfig navigator;
+  NoiseConfig noise;
   template <class V>
   void visit(V& v) {
     v.section("arena", arena, "arena square and boundary walls");
@@ -192,6 +235,7 @@ struct SimConfig {
     v.section("seeker", seeker, "heuristic seeker");
     v.section("hider", hider, "heuristic hider");
     v.section("navigator", navigator, "waypoint navigator (policies and the human)");
+    v.section("noise", noise, "pose and actuation noise of the robot domain (off: the simulation)");
   }
 };
 
@@ -303,6 +347,7 @@ struct TrainConfig {
   // world: targets are world positions (paper); relative: the same positions minus
   // the seeker's own position at t (world axes), added back when acting.
   std::string targets = "world";
+  double direction_step = 0.5;  // m, targets = direction: waypoint distance along it
   bool mask_padding = true;    // leave absent seekers' padded pairs out of the loss
   double team_own_weight = 1.0;  // weight of the seeker's own pair in the team loss (paper: 1)
   // PE-T's and PE-H's new head: on frozen encoders (paper) or training them too.
@@ -326,7 +371,10 @@ struct TrainConfig {
     v.number("horizon_long", horizon_long, 1, 100, "decision steps ahead for IL-Long and team targets");
     v.number("pad_sentinel", pad_sentinel, -1000.0, 1000.0, "m, padding of absent seekers in team targets");
     v.number("max_seekers", max_seekers, 1, 8, "team targets padded to this many seekers");
-    v.choice("targets", targets, {"world", "relative"}, "world positions (paper), or offsets from the seeker's position");
+    v.choice("targets", targets, {"world", "relative", "direction"},
+             "world positions (paper's simulation), offsets from the seeker's position, or the unit direction to the "
+             "position (paper's robots; acted on as a waypoint direction_step along it)");
+    v.number("direction_step", direction_step, 0.01, 100.0, "m, targets=direction: how far along the direction the waypoint is");
     v.flag("mask_padding", mask_padding, "leave absent seekers' padded pairs out of the team losses");
     v.number("team_own_weight", team_own_weight, 0.0, 1000.0,
              "weight of the seeker's own pair in PE-T's team loss (1: the paper's plain MSE)");
@@ -415,6 +463,10 @@ std::string to_yaml(const Config& cfg);
 
 // Every field's dotted path, kind and doc.
 std::vector<FieldInfo> config_schema();
+
+// sim.obstacles.scatter_kinds as obstacle type numbers (0 wall, 1 cylinder, 2 L,
+// 3 cross, as ObstacleType), or none when an item is not one of them.
+std::optional<std::vector<int>> obstacle_kinds(const std::string& list);
 
 // Cross-field checks (ranges that depend on each other); throws ConfigError.
 void validate(const Config& cfg, const std::string& source);

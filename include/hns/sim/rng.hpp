@@ -4,6 +4,7 @@
 // No std::random_device and no std:: distributions (their output differs between
 // standard libraries): xoshiro256** seeded through SplitMix64, with our own
 // uniform mapping, gives the same numbers on every platform.
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -51,6 +52,12 @@ class Rng {
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   // Uniform integer in [0, n).
   int below(int n) { return static_cast<int>(uniform() * n); }
+  // Standard normal (Box-Muller on our own uniforms; two draws per value).
+  double normal() {
+    const double u1 = 1.0 - uniform();  // (0, 1]: the log stays finite
+    const double u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
 
  private:
   static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

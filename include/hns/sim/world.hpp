@@ -10,6 +10,7 @@
 
 #include "hns/config/config.hpp"
 #include "hns/sim/map.hpp"
+#include "hns/sim/noise.hpp"
 #include "hns/sim/setting.hpp"
 
 class b2World;
@@ -64,6 +65,11 @@ class World {
   bool done() const { return all_caught() || time_up(); }
   double last_capture_time() const;
 
+  // What the motion capture saw at the latest decision-step boundary (sim.noise):
+  // the true pose when pose noise is off. Observations and datasets use these.
+  Pose observed_seeker(int i) const;
+  Pose observed_hider(int i) const;
+
   // FNV-1a over every agent's pose and liveness: equal states, equal hashes.
   uint64_t state_hash() const;
 
@@ -74,6 +80,8 @@ class World {
   void collide();
   void capture();
   void sense_contacts();
+  void start_noise();
+  void measure();
 
   SimConfig cfg_;
   MapLayout map_;
@@ -85,6 +93,8 @@ class World {
   std::vector<Contacts> seeker_contacts_, hider_contacts_;
   std::unique_ptr<b2World> physics_;
   std::vector<b2Body*> seeker_bodies_, hider_bodies_;
+  PoseSensor sensor_;     // seekers then hiders
+  Actuation actuation_;   // seekers then hiders
 };
 
 }  // namespace hns
