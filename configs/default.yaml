@@ -2,7 +2,7 @@ sim:  # simulation domain (environment.md)
   arena:  # arena square and boundary walls
     half_size: 25  # m, half-width of the usable square
     wall_thickness: 0.5  # m, boundary wall thickness
-  obstacles:  # the five random obstacles
+  obstacles:  # random obstacles (the simulation: five, one per quadrant and one near the centre)
     layout: quadrants  # quadrants: 4 quadrant obstacles + a centre one (simulation); scatter: the scatter_kinds anywhere (real arena)
     scatter_kinds: "cross,wall"  # scatter: comma list of obstacle kinds, each placed once (wall, cylinder, l, cross)
     scatter_extent: 1.2  # m, scatter: centres in [-e, e] in x and y
@@ -70,7 +70,7 @@ sim:  # simulation domain (environment.md)
   noise:  # pose and actuation noise of the robot domain (off: the simulation)
     pose_position_std: 0  # m, motion-capture position jitter (Gaussian std)
     pose_yaw_std: 0  # deg, motion-capture yaw jitter (Gaussian std)
-    pose_dropout: 0  # chance per agent and decision step that the last pose is held
+    pose_dropout: 0  # chance per agent and motion-capture frame (physics step) that the last pose is held
     actuation_speed_std: 0  # speed error per decision step, fraction (Gaussian std)
     actuation_heading_std: 0  # deg, heading error per decision step (Gaussian std)
     actuation_lag: 0  # s, first-order lag of the velocity on its command (0: none)

@@ -61,12 +61,12 @@ sim:
     ray_range: 0.5
     ray_clearance: 0.05
   noise:
-    # Motion capture. Marker jitter of an optical system is sub-millimetre (OptiTrack
+    # Motion capture, one frame per physics step (50 Hz); every controller reads it. Marker jitter of an optical system is sub-millimetre (OptiTrack
     # and Vicon quote 0.1-0.5 mm), but a robot's pose passes through a rigid-body fit
     # and 20-30 ms of latency at 0.34-0.68 m/s: assumption 1 cm and 1 degree.
     pose_position_std: 0.01
     pose_yaw_std: 1.0
-    pose_dropout: 0.02        # assumption: markers occluded by robots or obstacles, 1 frame in 50
+    pose_dropout: 0.02        # assumption: markers occluded by robots or obstacles, 1 frame in 50 (50 Hz frames)
     # Actuation. Assumptions: wheel-speed control on a floor mat within 10%, a
     # heading error of 5 degrees per command, and a chassis reaching its commanded
     # velocity with a 0.3 s time constant.

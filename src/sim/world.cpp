@@ -66,20 +66,17 @@ void World::start_noise() {
   measure();
 }
 
+// One motion-capture frame: the seen agents are the true ones with measured poses.
 void World::measure() {
   if (!cfg_.noise.any_pose()) return;
   std::vector<Pose> truth;
   for (const Agent& a : seekers_) truth.push_back(a.pose);
   for (const Agent& a : hiders_) truth.push_back(a.pose);
   sensor_.measure(truth);
-}
-
-Pose World::observed_seeker(int i) const {
-  return cfg_.noise.any_pose() ? sensor_.measured()[i] : seekers_[i].pose;
-}
-
-Pose World::observed_hider(int i) const {
-  return cfg_.noise.any_pose() ? sensor_.measured()[seekers_.size() + i] : hiders_[i].pose;
+  seen_seekers_ = seekers_;
+  seen_hiders_ = hiders_;
+  for (size_t i = 0; i < seekers_.size(); ++i) seen_seekers_[i].pose = sensor_.measured()[i];
+  for (size_t i = 0; i < hiders_.size(); ++i) seen_hiders_[i].pose = sensor_.measured()[seekers_.size() + i];
 }
 
 World::~World() = default;
@@ -96,6 +93,8 @@ std::unique_ptr<World> World::clone() const {
   copy->seeker_contacts_ = seeker_contacts_;
   copy->hider_contacts_ = hider_contacts_;
   copy->sensor_ = sensor_;
+  copy->seen_seekers_ = seen_seekers_;
+  copy->seen_hiders_ = seen_hiders_;
   copy->actuation_ = actuation_;
   // The lag filters on the bodies' velocities: they carry over too.
   for (size_t i = 0; i < seeker_bodies_.size(); ++i)
@@ -171,7 +170,7 @@ void World::step(const std::vector<double>& seeker_headings, const std::vector<d
   capture();
   sense_contacts();
   ++steps_;
-  if (steps_ % cfg_.time.decision_every == 0) measure();
+  measure();
 }
 
 // Move: turn each agent toward its desired heading at its turn rate; constant speed along it.

@@ -19,10 +19,10 @@ SMALL = {"observation.size": 32, "sim.time.episode_seconds": 20}
 SMALL_ARGS = [f"{k}={v}" for k, v in SMALL.items()]
 
 
-def run_hns(*args):
+def run_hns(*args, stderr=False):
     result = subprocess.run([HNS, *args], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
-    return result.stdout
+    return (result.stdout, result.stderr) if stderr else result.stdout
 
 
 @pytest.fixture(scope="module")
@@ -42,8 +42,11 @@ def collected(scratch):
 def smoke_run(scratch, collected):
     """A one-epoch IL policy trained on the collected episodes."""
     run = scratch / "run"
-    run_hns("train", "--method", "il", "--data", str(collected), "--out", str(run), "train.epochs=1",
-            "train.batch=16", "train.val_fraction=0.5", "observation.size=32")
+    _, err = run_hns("train", "--method", "il", "--data", str(collected), "--out", str(run), "train.epochs=2",
+                     "train.batch=16", "train.val_fraction=0.5", "observation.size=32", stderr=True)
+    # Off a terminal, train is quiet but for one line per epoch on stderr.
+    lines = err.splitlines()
+    assert len(lines) == 2 and lines[0].startswith("stage il epoch 0 train ") and "epochs left" in lines[1], err
     return run
 
 
@@ -218,3 +221,10 @@ def test_train_pytorch_learns_from_the_export(scratch, collected):
     values = dict(line.split("=") for line in result.stdout.splitlines() if "=" in line)
     assert np.isfinite(float(values["best_val"])) and values["best_epoch"] in ("1", "2")
     assert (scratch / "pt.pt").stat().st_size > 1_000_000
+
+
+def test_replay_names_its_codec(scratch, collected):
+    video = scratch / "v.mp4"
+    out = run_hns("replay", str(collected), "--episode", "0", "--video", str(video))
+    assert "(H.264, 5 frames/s)" in out or "(MPEG-4 part 2, 5 frames/s)" in out, out
+    assert video.stat().st_size > 1000

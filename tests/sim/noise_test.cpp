@@ -25,7 +25,7 @@ Trace trace(const SimConfig& cfg, uint64_t seed, int decisions) {
   for (int k = 0; k < decisions && !episode.done(); ++k) {
     for (int s = 0; s < 2; ++s) {
       t.observed.push_back(episode.world().observed_seeker(s));
-      t.truth.push_back(episode.world().seekers()[s].pose);
+      t.truth.push_back(episode.world().true_seekers()[s].pose);
     }
     episode.step();
   }
@@ -112,6 +112,21 @@ TEST(Noise, ActuationLagSpeedAndHeadingErrors) {
   EXPECT_NEAR(std::sqrt(heading2 / n), deg2rad(5.0), deg2rad(0.2));
 }
 
+// With pose noise every controller reads the motion capture: the heuristic team
+// plays differently, and what it reads is the measurement, not the truth.
+TEST(Noise, ControllersReadTheMotionCapture) {
+  Config noisy = real_domain(), clean = real_domain();
+  clean.sim.noise = NoiseConfig{};
+  clean.sim.noise.actuation_lag = noisy.sim.noise.actuation_lag;
+  clean.sim.noise.actuation_speed_std = noisy.sim.noise.actuation_speed_std;
+  clean.sim.noise.actuation_heading_std = noisy.sim.noise.actuation_heading_std;
+  const Trace a = trace(noisy.sim, 12, 80), b = trace(clean.sim, 12, 80);
+  EXPECT_NE(a.hash, b.hash);
+  World world(noisy.sim, {2, 2}, 12);
+  EXPECT_NE(world.seekers()[0].pose.position, world.true_seekers()[0].pose.position);
+  EXPECT_EQ(world.hiders()[1].alive, world.true_hiders()[1].alive);
+}
+
 // Each noise has its own stream: actuation noise on or off, the motion capture draws
 // the same jitter (measured minus true) at the first measurement.
 TEST(Noise, StreamsAreIndependent) {
@@ -143,7 +158,7 @@ TEST(Noise, ClonesContinueIdentically) {
 TEST(Noise, EpisodesRecordTheObservedPoses) {
   const SimConfig cfg = real_domain().sim;
   Episode episode(cfg, {2, 1}, 33);
-  const Pose seen = episode.world().observed_seeker(0), truth = episode.world().seekers()[0].pose;
+  const Pose seen = episode.world().observed_seeker(0), truth = episode.world().true_seekers()[0].pose;
   ASSERT_NE(seen.position, truth.position);
   episode.step();
   const EpisodeRecord r = episode.finish();

@@ -102,13 +102,13 @@ struct AgentConfig {
 // default. Each has its own seeded stream per episode, so turning one on changes
 // nothing else's draws.
 struct NoiseConfig {
-  // Motion capture: every decision step each agent's pose is measured with Gaussian
-  // position and yaw jitter, or the frame is dropped and the last measurement held.
-  // Observations (maps) and datasets hold the measured poses; the heuristics and
-  // physics use the true ones.
+  // Motion capture: every physics step (a 50 Hz frame) each agent's pose is
+  // measured with Gaussian position and yaw jitter, or the frame is dropped and the
+  // last measurement held. Everything but the physics reads the measured poses
+  // (heuristics, navigator, operator, maps, datasets), as on the paper's robots.
   double pose_position_std = 0.0;  // m
   double pose_yaw_std = 0.0;       // deg
-  double pose_dropout = 0.0;       // chance per agent and decision step
+  double pose_dropout = 0.0;       // chance per agent and frame
   // Actuation: each decision step every agent's speed is scaled by 1 + N(0, speed_std)
   // and its heading offset by N(0, heading_std); the velocity follows the command
   // through a first-order lag of time constant `lag`.
@@ -121,7 +121,7 @@ struct NoiseConfig {
   void visit(V& v) {
     v.number("pose_position_std", pose_position_std, 0.0, 10.0, "m, motion-capture position jitter (Gaussian std)");
     v.number("pose_yaw_std", pose_yaw_std, 0.0, 180.0, "deg, motion-capture yaw jitter (Gaussian std)");
-    v.number("pose_dropout", pose_dropout, 0.0, 1.0, "chance per agent and decision step that the last pose is held");
+    v.number("pose_dropout", pose_dropout, 0.0, 1.0, "chance per agent and motion-capture frame (physics step) that the last pose is held");
     v.number("actuation_speed_std", actuation_speed_std, 0.0, 1.0, "speed error per decision step, fraction (Gaussian std)");
     v.number("actuation_heading_std", actuation_heading_std, 0.0, 180.0, "deg, heading error per decision step (Gaussian std)");
     v.number("actuation_lag", actuation_lag, 0.0, 10.0, "s, first-order lag of the velocity on its command (0: none)");
@@ -228,7 +228,7 @@ struct SimConfig {
   template <class V>
   void visit(V& v) {
     v.section("arena", arena, "arena square and boundary walls");
-    v.section("obstacles", obstacles, "the five random obstacles");
+    v.section("obstacles", obstacles, "random obstacles (the simulation: five, one per quadrant and one near the centre)");
     v.section("spawn", spawn, "spawn ring rules");
     v.section("agents", agents, "disc agents");
     v.section("time", time, "physics and decision rates");

@@ -2,8 +2,8 @@
 // The robot domain's noise (sim.noise): a motion-capture pose sensor and noisy,
 // sluggish actuation. Both are off by default, and then draw nothing.
 //
-// Works with: World, which owns one of each, measures at every decision-step
-// boundary and drives its bodies through Actuation.
+// Works with: World, which owns one of each, measures every physics step (a 50 Hz
+// motion-capture frame) and drives its bodies through Actuation.
 #include <cstdint>
 #include <vector>
 

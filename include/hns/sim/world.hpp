@@ -50,8 +50,15 @@ class World {
   const SimConfig& config() const { return cfg_; }
   const MapLayout& map() const { return map_; }
   const StaticScene& scene() const { return map_.scene; }
-  const std::vector<Agent>& seekers() const { return seekers_; }
-  const std::vector<Agent>& hiders() const { return hiders_; }
+  // The agents as everything outside the physics knows them: with pose noise
+  // (sim.noise), their poses are the motion capture's latest measurement, as on
+  // the paper's robots, where heuristics, navigator, operator and maps all read
+  // motion capture; liveness is always the truth. Without noise: the truth.
+  const std::vector<Agent>& seekers() const { return cfg_.noise.any_pose() ? seen_seekers_ : seekers_; }
+  const std::vector<Agent>& hiders() const { return cfg_.noise.any_pose() ? seen_hiders_ : hiders_; }
+  // The ground truth, whatever the noise.
+  const std::vector<Agent>& true_seekers() const { return seekers_; }
+  const std::vector<Agent>& true_hiders() const { return hiders_; }
   const Contacts& seeker_contacts(int i) const { return seeker_contacts_[i]; }
   const Contacts& hider_contacts(int i) const { return hider_contacts_[i]; }
   uint64_t seed() const { return seed_; }
@@ -65,10 +72,9 @@ class World {
   bool done() const { return all_caught() || time_up(); }
   double last_capture_time() const;
 
-  // What the motion capture saw at the latest decision-step boundary (sim.noise):
-  // the true pose when pose noise is off. Observations and datasets use these.
-  Pose observed_seeker(int i) const;
-  Pose observed_hider(int i) const;
+  // seekers()[i].pose, hiders()[i].pose: what observations and datasets hold.
+  Pose observed_seeker(int i) const { return seekers()[i].pose; }
+  Pose observed_hider(int i) const { return hiders()[i].pose; }
 
   // FNV-1a over every agent's pose and liveness: equal states, equal hashes.
   uint64_t state_hash() const;
@@ -93,7 +99,8 @@ class World {
   std::vector<Contacts> seeker_contacts_, hider_contacts_;
   std::unique_ptr<b2World> physics_;
   std::vector<b2Body*> seeker_bodies_, hider_bodies_;
-  PoseSensor sensor_;     // seekers then hiders
+  PoseSensor sensor_;     // seekers then hiders, one frame per physics step
+  std::vector<Agent> seen_seekers_, seen_hiders_;
   Actuation actuation_;   // seekers then hiders
 };
 
