@@ -71,6 +71,7 @@ sim:  # simulation domain (environment.md)
     pose_position_std: 0  # m, motion-capture position jitter (Gaussian std)
     pose_yaw_std: 0  # deg, motion-capture yaw jitter (Gaussian std)
     pose_dropout: 0  # chance per agent and motion-capture frame (physics step) that the last pose is held
+    pose_agents: all  # whose poses the motion capture measures (the others are read true): all, seekers or hiders
     actuation_speed_std: 0  # speed error per decision step, fraction (Gaussian std)
     actuation_heading_std: 0  # deg, heading error per decision step (Gaussian std)
     actuation_lag: 0  # s, first-order lag of the velocity on its command (0: none)

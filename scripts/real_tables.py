@@ -72,7 +72,9 @@ def main():
 
     sweep = []
     for level in LEVELS:
-        for label, name in (("heuristic", f"sweep{level}_heuristic"), ("il-long+pe-t 2+1", f"sweep{level}_il-long+pe-t_2+1")):
+        for label, name in (("heuristic", f"sweep{level}_heuristic"), ("il-long+pe-t 2+1", f"sweep{level}_il-long+pe-t_2+1"),
+                            ("heuristic, seekers noisy only", f"sweep{level}_heuristic_seekers"),
+                            ("heuristic, hiders noisy only", f"sweep{level}_heuristic_hiders")):
             r = load(results, name, "3v3", "p150")
             if r is not None:
                 sweep.append({"pose_noise_level": level, "policy": label,
@@ -83,9 +85,10 @@ def main():
             writer = csv.DictWriter(f, fieldnames=list(sweep[0]))
             writer.writeheader()
             writer.writerows(sweep)
+        columns = sorted({s["policy"] for s in sweep})
         lines += ["", "## Pose-noise sweep (3v3, 3 x 50 episodes)", "",
                   "Level k: k x the domain's motion-capture noise (1 cm and 1 degree jitter, 2% dropped frames).", "",
-                  "| level | " + " | ".join(sorted({s["policy"] for s in sweep})) + " |", "|---|---|---|"]
+                  "| level | " + " | ".join(columns) + " |", "|---" * (len(columns) + 1) + "|"]
         for level in LEVELS:
             cells = [f"{s['success_mean']} +- {s['success_std']}" for s in sorted(sweep, key=lambda s: s["policy"])
                      if s["pose_noise_level"] == level]

@@ -1,5 +1,7 @@
 #include "hns/config/compare.hpp"
 
+#include "hns/config/config.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -38,9 +40,21 @@ const std::vector<std::string>& resume_free_keys() {
   return keys;
 }
 
+// A stored config as this hns reads it: keys added since the file was written take
+// their defaults, which is what the file's run used. Unreadable text stays as it is.
+std::string with_defaults(const std::string& stored_yaml) {
+  try {
+    Config cfg;
+    apply_yaml(cfg, stored_yaml, "the stored config");
+    return to_yaml(cfg);
+  } catch (const std::exception&) {
+    return stored_yaml;
+  }
+}
+
 std::optional<std::string> first_config_difference(const std::string& stored_yaml, const std::string& current_yaml,
                                                    const std::vector<std::string>& ignored) {
-  const auto stored = leaves(stored_yaml), current = leaves(current_yaml);
+  const auto stored = leaves(with_defaults(stored_yaml)), current = leaves(current_yaml);
   auto skip = [&](const std::string& key) {
     return std::any_of(ignored.begin(), ignored.end(), [&](const std::string& i) {
       return i == key || (!i.empty() && i.back() == '.' && key.compare(0, i.size(), i) == 0);

@@ -75,8 +75,13 @@ void World::measure() {
   sensor_.measure(truth);
   seen_seekers_ = seekers_;
   seen_hiders_ = hiders_;
-  for (size_t i = 0; i < seekers_.size(); ++i) seen_seekers_[i].pose = sensor_.measured()[i];
-  for (size_t i = 0; i < hiders_.size(); ++i) seen_hiders_[i].pose = sensor_.measured()[seekers_.size() + i];
+  // pose_agents limits the noise to one team (the sweep's diagnosis); every agent
+  // still draws, so the other team's jitter is the same either way.
+  const std::string& who = cfg_.noise.pose_agents;
+  if (who != "hiders")
+    for (size_t i = 0; i < seekers_.size(); ++i) seen_seekers_[i].pose = sensor_.measured()[i];
+  if (who != "seekers")
+    for (size_t i = 0; i < hiders_.size(); ++i) seen_hiders_[i].pose = sensor_.measured()[seekers_.size() + i];
 }
 
 World::~World() = default;

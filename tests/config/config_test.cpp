@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "hns/config/compare.hpp"
 #include "hns/config/config.hpp"
 
 namespace hns {
@@ -110,6 +111,30 @@ TEST(Config, OverridesApplyAfterFileAndAreChecked) {
 TEST(Config, CrossFieldChecks) {
   EXPECT_THROW(load_config(std::nullopt, {"sim.spawn.ring_inner=19"}), ConfigError);
   EXPECT_THROW(load_config(std::nullopt, {"sim.obstacles.quadrant_min=12"}), ConfigError);
+}
+
+}  // namespace
+}  // namespace hns
+
+namespace hns {
+namespace {
+
+// A file written before a key existed resumes when the key is at its default, and
+// not when it is not; a differing old key is still named.
+TEST(ConfigCompare, KeysAddedSinceTheFileTakeTheirDefaults) {
+  std::string old_yaml = to_yaml(Config{});
+  const auto line = old_yaml.find("    pose_agents:");
+  ASSERT_NE(line, std::string::npos);
+  old_yaml.erase(line, old_yaml.find('\n', line) - line + 1);
+  EXPECT_FALSE(first_config_difference(old_yaml, to_yaml(Config{}), {}).has_value());
+  Config changed;
+  changed.sim.noise.pose_agents = "hiders";
+  const auto differs = first_config_difference(old_yaml, to_yaml(changed), {});
+  ASSERT_TRUE(differs.has_value());
+  EXPECT_NE(differs->find("sim.noise.pose_agents"), std::string::npos) << *differs;
+  Config seed;
+  seed.collect.seed = 4;
+  EXPECT_NE(first_config_difference(old_yaml, to_yaml(seed), {}).value_or("").find("collect.seed"), std::string::npos);
 }
 
 }  // namespace

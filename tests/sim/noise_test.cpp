@@ -127,6 +127,19 @@ TEST(Noise, ControllersReadTheMotionCapture) {
   EXPECT_EQ(world.hiders()[1].alive, world.true_hiders()[1].alive);
 }
 
+// pose_agents: one team's poses measured, the other's read true.
+TEST(Noise, PoseNoiseCanBeLimitedToOneTeam) {
+  Config cfg = real_domain();
+  cfg.sim.noise.pose_agents = "hiders";
+  World world(cfg.sim, {2, 2}, 13);
+  EXPECT_EQ(world.seekers()[0].pose.position, world.true_seekers()[0].pose.position);
+  EXPECT_NE(world.hiders()[0].pose.position, world.true_hiders()[0].pose.position);
+  cfg.sim.noise.pose_agents = "seekers";
+  World other(cfg.sim, {2, 2}, 13);
+  EXPECT_NE(other.seekers()[0].pose.position, other.true_seekers()[0].pose.position);
+  EXPECT_EQ(other.hiders()[0].pose.position, other.true_hiders()[0].pose.position);
+}
+
 // Each noise has its own stream: actuation noise on or off, the motion capture draws
 // the same jitter (measured minus true) at the first measurement.
 TEST(Noise, StreamsAreIndependent) {

@@ -109,6 +109,7 @@ struct NoiseConfig {
   double pose_position_std = 0.0;  // m
   double pose_yaw_std = 0.0;       // deg
   double pose_dropout = 0.0;       // chance per agent and frame
+  std::string pose_agents = "all";  // whose poses are measured: all, seekers or hiders (the others: true)
   // Actuation: each decision step every agent's speed is scaled by 1 + N(0, speed_std)
   // and its heading offset by N(0, heading_std); the velocity follows the command
   // through a first-order lag of time constant `lag`.
@@ -122,6 +123,8 @@ struct NoiseConfig {
     v.number("pose_position_std", pose_position_std, 0.0, 10.0, "m, motion-capture position jitter (Gaussian std)");
     v.number("pose_yaw_std", pose_yaw_std, 0.0, 180.0, "deg, motion-capture yaw jitter (Gaussian std)");
     v.number("pose_dropout", pose_dropout, 0.0, 1.0, "chance per agent and motion-capture frame (physics step) that the last pose is held");
+    v.choice("pose_agents", pose_agents, {"all", "seekers", "hiders"},
+             "whose poses the motion capture measures (the others are read true): all, seekers or hiders");
     v.number("actuation_speed_std", actuation_speed_std, 0.0, 1.0, "speed error per decision step, fraction (Gaussian std)");
     v.number("actuation_heading_std", actuation_heading_std, 0.0, 180.0, "deg, heading error per decision step (Gaussian std)");
     v.number("actuation_lag", actuation_lag, 0.0, 10.0, "s, first-order lag of the velocity on its command (0: none)");
