@@ -546,10 +546,8 @@ int run_export(const ExportOptions& o) {
     const bool robomimic = o.format == "robomimic";
     const long size = o.size.value_or(robomimic ? -1 : 156);
     if (o.size && (size < 32 || size > 2048)) return fail("--size must be in [32, 2048]");
-    const std::vector<std::string> size_override =
-        robomimic && o.size ? std::vector<std::string>{"observation.size=" + std::to_string(size)} : std::vector<std::string>{};
     Config cfg = dataset_config(reader, o.common);
-    if (!size_override.empty()) cfg = load_config(cfg, std::nullopt, size_override);
+    if (robomimic && o.size) cfg.observation.size = static_cast<int>(size);  // checked above
     std::vector<std::string> inputs = spec_inputs(o.common);
     inputs.push_back(o.data);
     check_file_output(o.out, inputs, o.common.overwrite);

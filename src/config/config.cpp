@@ -6,6 +6,7 @@
 
 #include "hns/config/yaml_io.hpp"
 #include "hns/util/files.hpp"
+#include "hns/util/text.hpp"
 
 namespace hns {
 
@@ -133,9 +134,7 @@ void validate(const Config& cfg, const std::string& source) {
 
 std::optional<std::vector<int>> obstacle_kinds(const std::string& list) {
   std::vector<int> kinds;
-  std::string item;
-  std::stringstream in(list);
-  while (std::getline(in, item, ',')) {
+  for (std::string item : split_list(list)) {
     item.erase(0, item.find_first_not_of(' '));
     item.erase(item.find_last_not_of(' ') + 1);
     const char* names[] = {"wall", "cylinder", "l", "cross"};

@@ -7,6 +7,7 @@
 
 #include "hns/eval/collect.hpp"
 #include "hns/sim/rng.hpp"
+#include "hns/util/parallel.hpp"
 
 namespace hns {
 
@@ -89,14 +90,10 @@ std::vector<uint8_t> SeekerEnv::render(int size) {
 VecEnv::VecEnv(const Config& cfg, Setting setting, int n, uint64_t seed, int threads) {
   if (n < 1) throw std::invalid_argument("VecEnv: n must be at least 1");
   for (int i = 0; i < n; ++i) envs_.push_back(std::make_unique<SeekerEnv>(cfg, setting, derive_seed(seed, i)));
-  threads_ = std::max(1, std::min(n, resolve_threads(threads)));
+  threads_ = std::max(1, std::min(n, resolve_jobs(threads)));
 }
 
 VecEnv::~VecEnv() = default;
-
-int VecEnv::resolve_threads(int threads) {
-  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
 
 // Environment i always runs on worker i % threads, so each OSMesa context is used
 // by one thread at a time.
@@ -162,7 +159,7 @@ EnvBenchResult bench_env(const Config& cfg, const Setting& setting, int n, int s
   for (int k = 0; k < kBenchWarmupSteps; ++k) env.step(nullptr, obs.data(), nullptr);
   EnvBenchResult r;
   r.envs = n;
-  r.threads = VecEnv::resolve_threads(threads) < n ? VecEnv::resolve_threads(threads) : n;
+  r.threads = env.threads();
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < steps; ++k) env.step(nullptr, obs.data(), nullptr);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

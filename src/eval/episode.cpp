@@ -21,17 +21,14 @@ Episode::Episode(const SimConfig& cfg, MapLayout map, const std::vector<Pose>& s
   record_.obstacles = map.obstacles;
 }
 
-// The poses as observed (with sim.noise, the motion capture's), as a real system
-// logs them: replays then draw exactly the maps the seekers saw.
+// World's agents are as observed (with sim.noise, the motion capture's), as a real
+// system logs them: replays then draw exactly the maps the seekers saw.
 void Episode::record_state() {
-  for (int i = 0; i < static_cast<int>(world_->seekers().size()); ++i) {
-    const Pose p = world_->observed_seeker(i);
-    for (double v : {p.position.x(), p.position.y(), p.yaw}) record_.seekers_pose.push_back(float(v));
-  }
-  for (int i = 0; i < static_cast<int>(world_->hiders().size()); ++i) {
-    const Pose p = world_->observed_hider(i);
-    for (double v : {p.position.x(), p.position.y(), p.yaw}) record_.hiders_pose.push_back(float(v));
-    record_.hiders_alive.push_back(world_->hiders()[i].alive ? 1 : 0);
+  for (const Agent& a : world_->seekers())
+    for (double v : {a.pose.position.x(), a.pose.position.y(), a.pose.yaw}) record_.seekers_pose.push_back(float(v));
+  for (const Agent& a : world_->hiders()) {
+    for (double v : {a.pose.position.x(), a.pose.position.y(), a.pose.yaw}) record_.hiders_pose.push_back(float(v));
+    record_.hiders_alive.push_back(a.alive ? 1 : 0);
   }
 }
 

@@ -2,7 +2,6 @@
 
 #include <hdf5.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -10,6 +9,7 @@
 #include "hns/data/dataset.hpp"
 #include "hns/learn/samples.hpp"
 #include "hns/learn/train.hpp"
+#include "hns/util/files.hpp"
 #include "hns/util/progress.hpp"
 
 namespace hns {
@@ -181,13 +181,7 @@ RobomimicSummary export_robomimic(const std::vector<std::string>& datasets, cons
   }
   const std::vector<uint8_t> is_val = validation_episodes(static_cast<int>(episodes.size()), cfg.train);
   const std::string tmp = out + ".partial";
-  struct Cleanup {
-    std::string path;
-    bool done = false;
-    ~Cleanup() {
-      if (!done) std::remove(path.c_str());
-    }
-  } cleanup{tmp};
+  RemoveOnFailure cleanup{tmp};
   RobomimicSummary summary;
   {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);

@@ -170,10 +170,10 @@ void bind_env(py::module_& m) {
              return step_dict(r);
            })
       .def("observe", [](const SeekerEnv& e) {
-             Bytes out = stacks_array(1, e.seekers(), e.config());
+             const int c = e.config().observation.frames * 4, size = e.config().observation.size;
+             Bytes out({e.seekers(), c, size, size});
              e.observe(out.mutable_data());
-             return out.attr("reshape")(py::make_tuple(e.seekers(), e.config().observation.frames * 4,
-                                                       e.config().observation.size, e.config().observation.size));
+             return out;
            })
       .def("render", [](SeekerEnv& e, int size) {
              Bytes out({size, size, 3});
@@ -210,6 +210,7 @@ void bind_env(py::module_& m) {
            }),
            py::arg("config"), py::arg("setting"), py::arg("n"), py::arg("seed"), py::arg("threads") = 0)
       .def_property_readonly("num_envs", [](const PyVecEnv& v) { return v.env->size(); })
+      .def_property_readonly("seekers", [](const PyVecEnv& v) { return v.env->env(0).seekers(); })
       // The observations are VecEnv's own buffer, rewritten by every reset and step.
       .def("reset", [](PyVecEnv& v, std::optional<uint64_t> seed) {
              uint8_t* obs = v.obs.mutable_data();

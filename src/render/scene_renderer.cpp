@@ -46,12 +46,12 @@ StepState state_of(const World& world) {
   auto as_stored = [](const Pose& p) {
     return Pose{Vec2(float(p.position.x()), float(p.position.y())), float(p.yaw)};
   };
-  // Poses as the motion capture saw them (sim.noise; the true ones without it).
+  // World's agents are as the motion capture saw them (sim.noise).
   StepState s;
-  for (size_t i = 0; i < world.seekers().size(); ++i) s.seekers.push_back(as_stored(world.observed_seeker(int(i))));
-  for (size_t i = 0; i < world.hiders().size(); ++i) {
-    s.hiders.push_back(as_stored(world.observed_hider(int(i))));
-    s.hider_alive.push_back(world.hiders()[i].alive ? 1 : 0);
+  for (const Agent& a : world.seekers()) s.seekers.push_back(as_stored(a.pose));
+  for (const Agent& a : world.hiders()) {
+    s.hiders.push_back(as_stored(a.pose));
+    s.hider_alive.push_back(a.alive ? 1 : 0);
   }
   return s;
 }

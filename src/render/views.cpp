@@ -1,4 +1,5 @@
 #include "hns/render/views.hpp"
+#include "hns/util/files.hpp"
 #include "hns/util/progress.hpp"
 
 #include <algorithm>
@@ -80,15 +81,6 @@ View parse_view(const std::string& view, int seekers, int hiders) {
 }
 
 // Removes a temporary output (file or folder) unless the command got to the end.
-struct RemoveOnFailure {
-  std::string path;
-  bool done = false;
-  ~RemoveOnFailure() {
-    std::error_code ec;
-    if (!done) fs::remove_all(path, ec);
-  }
-};
-
 // A replay frame's name: five digits and ".png".
 bool is_frame_name(const std::string& name) {
   return name.size() == 9 && name.substr(5) == ".png" &&

@@ -24,12 +24,14 @@ double place_coordinate(double lo, double hi, bool grid, Rng& rng) {
   return first + rng.below(cells);
 }
 
+// An obstacle of `type` at `position`, turned by a random yaw.
+Obstacle turned_obstacle(ObstacleType type, Vec2 position, Rng& rng) {
+  return {type, position, rng.uniform(0.0, 2.0 * kPi)};
+}
+
 Obstacle random_obstacle(Vec2 position, Rng& rng) {
-  Obstacle o;
-  o.type = static_cast<ObstacleType>(rng.below(4));
-  o.position = position;
-  o.yaw = rng.uniform(0.0, 2.0 * kPi);
-  return o;
+  const auto type = static_cast<ObstacleType>(rng.below(4));
+  return turned_obstacle(type, position, rng);
 }
 
 bool spawn_ok(const Vec2& p, const std::vector<Pose>& placed, const SimConfig& cfg, const StaticScene& scene) {
@@ -94,11 +96,7 @@ std::vector<Obstacle> scatter_obstacles(const ObstacleConfig& oc, Rng& rng) {
       for (const Obstacle& o : obstacles) apart = apart && (o.position - p).norm() >= oc.scatter_separation;
       if (apart) break;
     }
-    Obstacle o;
-    o.type = static_cast<ObstacleType>(kind);
-    o.position = p;
-    o.yaw = rng.uniform(0.0, 2.0 * kPi);
-    obstacles.push_back(o);
+    obstacles.push_back(turned_obstacle(static_cast<ObstacleType>(kind), p, rng));
   }
   return obstacles;
 }

@@ -4,19 +4,19 @@
 
 namespace hns {
 
-void PoseSensor::measure(const std::vector<Pose>& truth) {
-  const bool first = measured_.size() != truth.size();
-  if (first) measured_.assign(truth.size(), Pose{});
-  const double yaw_std = deg2rad(cfg_.pose_yaw_std);
-  for (size_t i = 0; i < truth.size(); ++i) {
-    // Every agent draws the same four numbers each step, dropped or not, so one
-    // agent's dropout never shifts another's jitter.
-    const bool dropped = rng_.uniform() < cfg_.pose_dropout;
-    const double dx = rng_.normal() * cfg_.pose_position_std, dy = rng_.normal() * cfg_.pose_position_std;
-    const double dyaw = rng_.normal() * yaw_std;
-    if (dropped && !first) continue;
-    measured_[i] = Pose{truth[i].position + Vec2(dx, dy), wrap_angle(truth[i].yaw + dyaw)};
+Pose PoseSensor::measure(int i, const Pose& truth) {
+  if (static_cast<size_t>(i) >= measured_.size()) {
+    measured_.resize(i + 1);
+    seen_.resize(i + 1, 0);
   }
+  // Every agent draws the same four numbers each frame, dropped or not, so one
+  // agent's dropout never shifts another's jitter.
+  const bool dropped = rng_.uniform() < cfg_.pose_dropout;
+  const double dx = rng_.normal() * cfg_.pose_position_std, dy = rng_.normal() * cfg_.pose_position_std;
+  const double dyaw = rng_.normal() * deg2rad(cfg_.pose_yaw_std);
+  if (!dropped || !seen_[i]) measured_[i] = Pose{truth.position + Vec2(dx, dy), wrap_angle(truth.yaw + dyaw)};
+  seen_[i] = 1;
+  return measured_[i];
 }
 
 void Actuation::new_command() {

@@ -61,27 +61,31 @@ World::World(const SimConfig& cfg, MapLayout map, const std::vector<Pose>& seeke
 // The noise streams of this episode, and the first measurement.
 void World::start_noise() {
   const int agents = static_cast<int>(seekers_.size() + hiders_.size());
-  if (cfg_.noise.any_pose()) sensor_ = PoseSensor(cfg_.noise, seed_);
-  if (cfg_.noise.any_actuation()) actuation_ = Actuation(cfg_.noise, seed_, agents);
+  pose_noise_ = cfg_.noise.any_pose();
+  actuation_noise_ = cfg_.noise.any_actuation();
+  if (pose_noise_) sensor_ = PoseSensor(cfg_.noise, seed_);
+  if (actuation_noise_) actuation_ = Actuation(cfg_.noise, seed_, agents);
+  seen_seekers_ = seekers_;
+  seen_hiders_ = hiders_;
   measure();
 }
 
 // One motion-capture frame: the seen agents are the true ones with measured poses.
+// pose_agents limits the noise to one team (the sweep's diagnosis); every agent
+// still draws, so the other team's jitter is the same either way. In place: this
+// runs every physics step.
 void World::measure() {
-  if (!cfg_.noise.any_pose()) return;
-  std::vector<Pose> truth;
-  for (const Agent& a : seekers_) truth.push_back(a.pose);
-  for (const Agent& a : hiders_) truth.push_back(a.pose);
-  sensor_.measure(truth);
-  seen_seekers_ = seekers_;
-  seen_hiders_ = hiders_;
-  // pose_agents limits the noise to one team (the sweep's diagnosis); every agent
-  // still draws, so the other team's jitter is the same either way.
+  if (!pose_noise_) return;
   const std::string& who = cfg_.noise.pose_agents;
-  if (who != "hiders")
-    for (size_t i = 0; i < seekers_.size(); ++i) seen_seekers_[i].pose = sensor_.measured()[i];
-  if (who != "seekers")
-    for (size_t i = 0; i < hiders_.size(); ++i) seen_hiders_[i].pose = sensor_.measured()[seekers_.size() + i];
+  auto frame = [&](const std::vector<Agent>& truth, std::vector<Agent>& seen, int first, bool noisy) {
+    for (size_t i = 0; i < truth.size(); ++i) {
+      const Pose measured = sensor_.measure(first + static_cast<int>(i), truth[i].pose);
+      seen[i] = truth[i];
+      if (noisy) seen[i].pose = measured;
+    }
+  };
+  frame(seekers_, seen_seekers_, 0, who != "hiders");
+  frame(hiders_, seen_hiders_, static_cast<int>(seekers_.size()), who != "seekers");
 }
 
 World::~World() = default;
@@ -97,6 +101,8 @@ std::unique_ptr<World> World::clone() const {
   copy->steps_ = steps_;
   copy->seeker_contacts_ = seeker_contacts_;
   copy->hider_contacts_ = hider_contacts_;
+  copy->pose_noise_ = pose_noise_;
+  copy->actuation_noise_ = actuation_noise_;
   copy->sensor_ = sensor_;
   copy->seen_seekers_ = seen_seekers_;
   copy->seen_hiders_ = seen_hiders_;
@@ -183,7 +189,7 @@ void World::step(const std::vector<double>& seeker_headings, const std::vector<d
 // through the lag from the body's velocity now.
 void World::move(const std::vector<double>& seeker_headings, const std::vector<double>& hider_headings) {
   const auto& ac = cfg_.agents;
-  const bool noisy = cfg_.noise.any_actuation();
+  const bool noisy = actuation_noise_;
   if (noisy && steps_ % cfg_.time.decision_every == 0) actuation_.new_command();
   auto drive = [&](std::vector<Agent>& agents, std::vector<b2Body*>& bodies, const std::vector<double>& headings,
                    double turn_rate_deg, double speed, int first) {

@@ -24,7 +24,7 @@ Trace trace(const SimConfig& cfg, uint64_t seed, int decisions) {
   Trace t;
   for (int k = 0; k < decisions && !episode.done(); ++k) {
     for (int s = 0; s < 2; ++s) {
-      t.observed.push_back(episode.world().observed_seeker(s));
+      t.observed.push_back(episode.world().seekers()[s].pose);
       t.truth.push_back(episode.world().true_seekers()[s].pose);
     }
     episode.step();
@@ -55,14 +55,14 @@ TEST(Noise, MotionCaptureJitterHasItsStdAndDroppedFramesHold) {
   cfg.pose_position_std = 0.01;
   cfg.pose_yaw_std = 2.0;
   PoseSensor sensor(cfg, 3);
-  const std::vector<Pose> truth = {{Vec2(1.0, -1.0), 0.5}};
+  const Pose truth{Vec2(1.0, -1.0), 0.5};
   double sum = 0, sum2 = 0, yaw2 = 0;
   const int n = 20000;
   for (int k = 0; k < n; ++k) {
-    sensor.measure(truth);
-    const double dx = sensor.measured()[0].position.x() - 1.0;
+    const Pose seen = sensor.measure(0, truth);
+    const double dx = seen.position.x() - 1.0;
     sum += dx, sum2 += dx * dx;
-    yaw2 += std::pow(sensor.measured()[0].yaw - 0.5, 2);
+    yaw2 += std::pow(seen.yaw - 0.5, 2);
   }
   EXPECT_NEAR(sum / n, 0.0, 0.0005);
   EXPECT_NEAR(std::sqrt(sum2 / n), 0.01, 0.0005);
@@ -70,19 +70,19 @@ TEST(Noise, MotionCaptureJitterHasItsStdAndDroppedFramesHold) {
   // Every frame after the first dropped: the first measurement is held.
   cfg.pose_dropout = 1.0;
   PoseSensor dropping(cfg, 3);
-  dropping.measure(truth);
-  const Pose first = dropping.measured()[0];
-  for (int k = 0; k < 10; ++k) dropping.measure({{Vec2(2.0, 2.0), 1.0}});
-  EXPECT_EQ(dropping.measured()[0].position, first.position);
+  const Pose first = dropping.measure(0, truth);
+  Pose last = first;
+  for (int k = 0; k < 10; ++k) last = dropping.measure(0, {Vec2(2.0, 2.0), 1.0});
+  EXPECT_EQ(last.position, first.position);
   // About the configured share of frames is dropped.
   cfg.pose_dropout = 0.2;
   PoseSensor some(cfg, 4);
-  some.measure(truth);
+  Vec2 before = some.measure(0, truth).position;
   int held = 0;
   for (int k = 0; k < n; ++k) {
-    const Vec2 before = some.measured()[0].position;
-    some.measure({{Vec2(5.0 + k, 0.0), 0.0}});
-    held += some.measured()[0].position == before ? 1 : 0;
+    const Vec2 now = some.measure(0, {Vec2(5.0 + k, 0.0), 0.0}).position;
+    held += now == before ? 1 : 0;
+    before = now;
   }
   EXPECT_NEAR(double(held) / n, 0.2, 0.01);
 }
@@ -164,14 +164,14 @@ TEST(Noise, ClonesContinueIdentically) {
     copy->step(seekers, hiders);
   }
   EXPECT_EQ(world.state_hash(), copy->state_hash());
-  EXPECT_EQ(world.observed_seeker(1).position, copy->observed_seeker(1).position);
+  EXPECT_EQ(world.seekers()[1].pose.position, copy->seekers()[1].pose.position);
 }
 
 // Datasets hold the poses as observed, so replays draw what the seekers saw.
 TEST(Noise, EpisodesRecordTheObservedPoses) {
   const SimConfig cfg = real_domain().sim;
   Episode episode(cfg, {2, 1}, 33);
-  const Pose seen = episode.world().observed_seeker(0), truth = episode.world().true_seekers()[0].pose;
+  const Pose seen = episode.world().seekers()[0].pose, truth = episode.world().true_seekers()[0].pose;
   ASSERT_NE(seen.position, truth.position);
   episode.step();
   const EpisodeRecord r = episode.finish();

@@ -78,8 +78,7 @@ class VecEnv {
   // observation was written to `final_obs` ([n, S, stack] or null).
   std::vector<EnvStep> step(const float* actions, uint8_t* obs, uint8_t* final_obs);
   void observe(uint8_t* obs) const;
-  // 0: one per core.
-  static int resolve_threads(int threads);
+  int threads() const { return threads_; }
 
  private:
   template <class F>

@@ -22,15 +22,15 @@ class PoseSensor {
  public:
   PoseSensor() : rng_(0) {}
   PoseSensor(const NoiseConfig& cfg, uint64_t episode_seed) : cfg_(cfg), rng_(derive_seed(episode_seed, kPoseNoiseStream)) {}
-  // Measures every agent (true poses in, in agent order); the first call has no
-  // frame to hold, so it never drops.
-  void measure(const std::vector<Pose>& truth);
-  const std::vector<Pose>& measured() const { return measured_; }
+  // One frame of agent i (agents in a fixed order, each once per frame): its true
+  // pose jittered, or its last measurement held. An agent's first frame never drops.
+  Pose measure(int i, const Pose& truth);
 
  private:
   NoiseConfig cfg_;
   Rng rng_;
   std::vector<Pose> measured_;
+  std::vector<uint8_t> seen_;  // whether agent i has a measurement to hold
 };
 
 // Actuation: per decision step a speed factor and heading offset per agent; the

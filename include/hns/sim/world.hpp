@@ -54,8 +54,8 @@ class World {
   // (sim.noise), their poses are the motion capture's latest measurement, as on
   // the paper's robots, where heuristics, navigator, operator and maps all read
   // motion capture; liveness is always the truth. Without noise: the truth.
-  const std::vector<Agent>& seekers() const { return cfg_.noise.any_pose() ? seen_seekers_ : seekers_; }
-  const std::vector<Agent>& hiders() const { return cfg_.noise.any_pose() ? seen_hiders_ : hiders_; }
+  const std::vector<Agent>& seekers() const { return pose_noise_ ? seen_seekers_ : seekers_; }
+  const std::vector<Agent>& hiders() const { return pose_noise_ ? seen_hiders_ : hiders_; }
   // The ground truth, whatever the noise.
   const std::vector<Agent>& true_seekers() const { return seekers_; }
   const std::vector<Agent>& true_hiders() const { return hiders_; }
@@ -72,9 +72,6 @@ class World {
   bool done() const { return all_caught() || time_up(); }
   double last_capture_time() const;
 
-  // seekers()[i].pose, hiders()[i].pose: what observations and datasets hold.
-  Pose observed_seeker(int i) const { return seekers()[i].pose; }
-  Pose observed_hider(int i) const { return hiders()[i].pose; }
 
   // FNV-1a over every agent's pose and liveness: equal states, equal hashes.
   uint64_t state_hash() const;
@@ -99,6 +96,8 @@ class World {
   std::vector<Contacts> seeker_contacts_, hider_contacts_;
   std::unique_ptr<b2World> physics_;
   std::vector<b2Body*> seeker_bodies_, hider_bodies_;
+  // Read on every accessor call and physics step: cfg_.noise's checks, once.
+  bool pose_noise_ = false, actuation_noise_ = false;
   PoseSensor sensor_;     // seekers then hiders, one frame per physics step
   std::vector<Agent> seen_seekers_, seen_hiders_;
   Actuation actuation_;   // seekers then hiders

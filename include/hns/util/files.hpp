@@ -9,6 +9,17 @@
 
 namespace hns {
 
+// Removes `path` (a file or a folder) when it goes out of scope unless `done` was
+// set: a temporary output of a step that failed part-way.
+struct RemoveOnFailure {
+  std::string path;
+  bool done = false;
+  ~RemoveOnFailure() {
+    std::error_code ec;
+    if (!done) std::filesystem::remove_all(path, ec);
+  }
+};
+
 // The whole file, or nothing when it cannot be opened.
 inline std::optional<std::string> read_file(const std::string& path) {
   std::ifstream in(path);

@@ -204,8 +204,7 @@ class VecEnv:
         self.config = Config(config, overrides)
         self._vec = _core.VecEnv(self.config, setting, int(n), int(seed), int(threads))
         self.num_envs = int(n)
-        probe = _core.Env(self.config, setting, 0)
-        self.num_agents = probe.seekers
+        self.num_agents = self._vec.seekers
         half = self.config.arena_half_size
         c, size = self.config.channels, self.config.observation_size
         self.single_observation_space = _box(0, 255, (self.num_agents, c, size, size), np.uint8)
