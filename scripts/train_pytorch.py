@@ -1,5 +1,6 @@
 """Train the hns policy network in plain PyTorch from a robomimic export, with no
-hns code: h5py reads `hns export --format robomimic`, and the loop is hns train's
+hns code: h5py reads `hns export --format robomimic` (its frame keys stacked back
+into the policy's input, its actions times action_scale in metres), and the loop is hns train's
 (Adam, shuffled batches, mean squared error on the exported actions, BatchNorm
 statistics re-estimated over 50 training batches after every epoch, validation on
 mask/valid, the best epoch kept).
@@ -24,15 +25,29 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_pytorch import Policy  # noqa: E402  (the same ResNet-18 and head)
 
 
+def demo_stacks(obs):
+    """robomimic's per-frame image keys back to the policy's input, uint8
+    [T, frames*4, N, N]: frame f's three colours then its own-disc mask."""
+    frames = sorted((k for k in obs if k.startswith("frame_") and not k.endswith("_self")),
+                    key=lambda k: int(k.split("_")[1]))
+    parts = []
+    for key in frames:
+        parts.append(np.moveaxis(obs[key][()], -1, 1))            # [T, 3, N, N]
+        parts.append(np.moveaxis(obs[key + "_self"][()], -1, 1))  # [T, 1, N, N]
+    return np.concatenate(parts, axis=1)
+
+
 def load_split(path, mask):
-    """Every sample of the demos named in mask/<mask>: uint8 stacks, float targets."""
+    """Every sample of the demos named in mask/<mask>: uint8 stacks, and the
+    targets in metres (the file's actions times its action_scale)."""
     with h5py.File(path, "r") as f:
+        scale = float(f["data"].attrs.get("action_scale", 1.0))
         names = [n.decode() for n in f["mask"][mask][()]]
-        stacks = [f["data"][n]["obs/stack"][()] for n in names]
+        stacks = [demo_stacks(f["data"][n]["obs"]) for n in names]
         actions = [f["data"][n]["actions"][()] for n in names]
     if not names:
         return np.zeros((0,), np.uint8), np.zeros((0, 2), np.float32)
-    return np.concatenate(stacks), np.concatenate(actions).astype(np.float32)
+    return np.concatenate(stacks), (np.concatenate(actions) * scale).astype(np.float32)
 
 
 def he_init(net):

@@ -527,15 +527,16 @@ int run_replay(const ReplayCliOptions& o) {
 }
 
 // hns train's samples of one dataset in robomimic's layout (needs the learning module).
-int export_robomimic_file(const std::string& data, const std::string& out, const Config& cfg, const std::string& target) {
+int export_robomimic_file(const std::string& data, const std::string& out, const Config& cfg, const ExportOptions& o) {
 #ifdef HNS_WITH_TORCH
-  const RobomimicSummary r = export_robomimic({data}, out, cfg, target);
+  const RobomimicSummary r = export_robomimic({data}, out, cfg, {o.target, o.actions == "metres"});
   std::cout << "export: " << r.demos << " demos (" << r.train << " train, " << r.valid << " valid), " << r.samples
-            << " samples of " << cfg.observation.frames * 4 << " x " << cfg.observation.size << " x "
-            << cfg.observation.size << " -> " << out << "\n";
+            << " samples of " << cfg.observation.frames << " frames of " << cfg.observation.size << " x "
+            << cfg.observation.size << ", actions = metres / " << r.action_scale << " (" << r.clipped
+            << " values clipped) -> " << out << "\n";
   return 0;
 #else
-  (void)data, (void)out, (void)cfg, (void)target;
+  (void)data, (void)out, (void)cfg, (void)o;
   return fail("--format robomimic needs a build with LibTorch (HNS_WITH_TORCH=ON): it draws hns train's samples");
 #endif
 }
@@ -553,7 +554,7 @@ int run_export(const ExportOptions& o) {
     check_file_output(o.out, inputs, o.common.overwrite);
     check_writable(o.out);
     OutputLock lock(o.out);
-    if (robomimic) return export_robomimic_file(o.data, o.out, cfg, o.target);
+    if (robomimic) return export_robomimic_file(o.data, o.out, cfg, o);
     export_observations(o.data, o.out, cfg, static_cast<int>(size));
     std::cout << "export: " << reader.episodes().size() << " episodes with obs/seeker_map -> " << o.out << "\n";
     return 0;

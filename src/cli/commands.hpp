@@ -62,6 +62,7 @@ struct ExportOptions {
   std::string format = "hns";
   std::optional<long> size;  // hns: 156, robomimic: observation.size
   std::string target = "long";
+  std::string actions = "normalized";  // robomimic: normalized ([-1, 1]) or metres
 };
 
 struct BenchRenderOptions {

@@ -161,6 +161,9 @@ int main(int argc, char** argv) {
   ex->add_option("--size", exp.size, "map size in pixels (default: 156 for hns, observation.size for robomimic)");
   ex->add_option("--target", exp.target, "robomimic actions: long (train.horizon_long ahead) or il (train.horizon_il)")
       ->check(CLI::IsMember({"il", "long"}));
+  ex->add_option("--actions", exp.actions,
+                 "robomimic actions: normalized (metres / action_scale, in [-1, 1], robomimic's convention) or metres")
+      ->check(CLI::IsMember({"normalized", "metres"}));
 
   BenchTrainOptions bench_train;
   auto* bt = bench->add_subcommand("train", "policy training/inference samples/s, dataset to optimizer step");

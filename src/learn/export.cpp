@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -99,22 +101,45 @@ std::vector<uint8_t> validation_episodes(int episodes, const TrainConfig& cfg) {
 }
 
 struct DemoArrays {
-  std::vector<uint8_t> stack, human, done;
-  std::vector<float> pose, action, reward;
+  std::vector<uint8_t> stack, next_stack, human, done;
+  std::vector<float> pose, next_pose, action, reward;
   std::vector<int32_t> step;
 };
 
-// The samples of seeker s of one episode as a demo.
-DemoArrays demo_of(const SampleSet& set, const EpisodeRecord& r, int s, bool il) {
+// Metres per unit of the exported actions: world targets by the arena's half
+// size, relative ones by the farthest a seeker goes in the horizon, directions
+// are unit vectors already; raw metres: 1.
+double action_scale(const Config& cfg, const RobomimicOptions& o) {
+  if (o.metres || cfg.train.targets == "direction") return 1.0;
+  if (cfg.train.targets == "world") return cfg.sim.arena.half_size;
+  const int horizon = o.target == "il" ? cfg.train.horizon_il : cfg.train.horizon_long;
+  const double decision_seconds = double(cfg.sim.time.decision_every) / cfg.sim.time.physics_hz;
+  return cfg.sim.agents.seeker_speed * horizon * decision_seconds;
+}
+
+// The samples of seeker s of one episode as a demo; actions divided by scale and
+// with clip, clipped to [-1, 1] (`clipped` counts the values that were outside).
+DemoArrays demo_of(const SampleSet& set, const EpisodeRecord& r, int s, bool il, double scale, bool clip,
+                   long& clipped) {
   DemoArrays d;
+  const auto pose_at = [&](std::vector<float>& out, int t) {
+    const Pose pose = r.seeker_pose(t, s);
+    out.insert(out.end(), {float(pose.position.x()), float(pose.position.y()), float(pose.yaw)});
+  };
   for (size_t i = 0; i < set.size_n(); ++i) {
     if (set.seeker[i] != s) continue;
     const int t = set.step[i];
     d.stack.insert(d.stack.end(), set.stack(i), set.stack(i) + set.stack_bytes);
-    const Pose pose = r.seeker_pose(t, s);
-    d.pose.insert(d.pose.end(), {float(pose.position.x()), float(pose.position.y()), float(pose.yaw)});
+    d.next_stack.insert(d.next_stack.end(), set.next_stacks.data() + i * set.stack_bytes,
+                        set.next_stacks.data() + (i + 1) * set.stack_bytes);
+    pose_at(d.pose, t);
+    pose_at(d.next_pose, t + 1);
     const float* target = il ? set.targets[i].own_il : set.targets[i].own_long;
-    d.action.insert(d.action.end(), {target[0], target[1]});
+    for (int k = 0; k < 2; ++k) {
+      const double a = target[k] / scale;
+      clipped += clip && std::abs(a) > 1.0 ? 1 : 0;
+      d.action.push_back(clip ? float(std::clamp(a, -1.0, 1.0)) : target[k]);
+    }
     int caught = 0;
     for (int h = 0; h < r.hiders(); ++h) caught += r.hider_alive(t, h) && !r.hider_alive(t + 1, h) ? 1 : 0;
     d.reward.push_back(float(caught));
@@ -126,16 +151,46 @@ DemoArrays demo_of(const SampleSet& set, const EpisodeRecord& r, int s, bool il)
   return d;
 }
 
+// One channels-first stack [T, frames*4, n, n] as robomimic image keys: per frame
+// f (oldest first) frame_<f> uint8 [T, n, n, 3] (the map's colours) and
+// frame_<f>_self uint8 [T, n, n, 1] (the seeker's own disc).
+void write_frames(hid_t obs, const std::vector<uint8_t>& stack, hsize_t T, int frames, hsize_t n,
+                  const std::string& path) {
+  const size_t plane = n * n, per_sample = static_cast<size_t>(frames) * 4 * plane;
+  std::vector<uint8_t> rgb(T * plane * 3), self(T * plane);
+  for (int f = 0; f < frames; ++f) {
+    for (hsize_t t = 0; t < T; ++t) {
+      const uint8_t* channels = stack.data() + t * per_sample + static_cast<size_t>(f) * 4 * plane;
+      for (size_t p = 0; p < plane; ++p) {
+        for (int c = 0; c < 3; ++c) rgb[(t * plane + p) * 3 + c] = channels[c * plane + p];
+        self[t * plane + p] = channels[3 * plane + p];
+      }
+    }
+    const std::string key = "frame_" + std::to_string(f);
+    write_array(obs, key, H5T_NATIVE_UINT8, {T, n, n, 3}, rgb.data(), path, true);
+    write_array(obs, key + "_self", H5T_NATIVE_UINT8, {T, n, n, 1}, self.data(), path, true);
+  }
+}
+
+// obs or next_obs of a demo: the network's inputs only (frames and pose), so
+// robomimic can take every key of the group as an observation.
+void write_observations(hid_t demo, const std::string& group, const std::vector<uint8_t>& stack,
+                        const std::vector<float>& pose, const SampleSet& set, const std::string& path) {
+  const hsize_t T = pose.size() / 3, n = static_cast<hsize_t>(set.size);
+  const hid_t obs = make_group(demo, group, path);
+  write_frames(obs, stack, T, set.frames, n, path);
+  write_array(obs, "pose", H5T_NATIVE_FLOAT, {T, 3}, pose.data(), path);
+  H5Gclose(obs);
+}
+
 void write_demo(hid_t data, const std::string& name, const DemoArrays& d, const EpisodeRecord& r, int s,
                 const std::string& episode, const SampleSet& set, const std::string& path) {
   const hsize_t T = d.step.size();
   const hid_t demo = make_group(data, name, path);
-  const hid_t obs = make_group(demo, "obs", path);
-  const hsize_t c = static_cast<hsize_t>(set.frames) * 4, n = static_cast<hsize_t>(set.size);
-  write_array(obs, "stack", H5T_NATIVE_UINT8, {T, c, n, n}, d.stack.data(), path, true);
-  write_array(obs, "pose", H5T_NATIVE_FLOAT, {T, 3}, d.pose.data(), path);
-  write_array(obs, "human", H5T_NATIVE_UINT8, {T}, d.human.data(), path);
-  write_array(obs, "step", H5T_NATIVE_INT32, {T}, d.step.data(), path);
+  write_observations(demo, "obs", d.stack, d.pose, set, path);
+  write_observations(demo, "next_obs", d.next_stack, d.next_pose, set, path);
+  write_array(demo, "human", H5T_NATIVE_UINT8, {T}, d.human.data(), path);
+  write_array(demo, "step", H5T_NATIVE_INT32, {T}, d.step.data(), path);
   write_array(demo, "actions", H5T_NATIVE_FLOAT, {T, 2}, d.action.data(), path);
   write_array(demo, "rewards", H5T_NATIVE_FLOAT, {T}, d.reward.data(), path);
   write_array(demo, "dones", H5T_NATIVE_UINT8, {T}, d.done.data(), path);
@@ -143,20 +198,27 @@ void write_demo(hid_t data, const std::string& name, const DemoArrays& d, const 
   write_attr(demo, "seeker", H5T_NATIVE_INT32, static_cast<int32_t>(s), path);
   write_attr(demo, "episode_seed", H5T_NATIVE_UINT64, static_cast<uint64_t>(r.seed), path);
   write_string_attr(demo, "episode", episode, path);
-  H5Gclose(obs);
   H5Gclose(demo);
 }
 
-std::string env_args(const Config& cfg, const std::string& target) {
+// robomimic's env metadata. type 4 is none of robomimic's EnvType values (1
+// robosuite, 2 gym, 3 iGibson): robomimic trains on the file, but its own
+// rollouts cannot build the env; roll out through hns.ParallelEnv instead.
+std::string env_args(const Config& cfg, const RobomimicOptions& o, double scale) {
   nlohmann::json j;
   j["env_name"] = "hns_hide_and_seek";
-  j["type"] = 4;  // robomimic's EnvType: not one of its simulators
+  j["type"] = 4;
   j["env_kwargs"] = {{"observation_size", cfg.observation.size},
                      {"frames", cfg.observation.frames},
                      {"frame_spacing", cfg.observation.frame_spacing},
                      {"arena_half_size", cfg.sim.arena.half_size},
-                     {"target", target},
-                     {"relative_targets", cfg.train.targets == "relative"}};
+                     {"target", o.target},
+                     {"targets", cfg.train.targets},
+                     {"relative_targets", cfg.train.targets == "relative"},
+                     {"action_scale", scale}};
+  j["note"] = "type 4 is no robomimic EnvType: train with experiment.rollout.enabled=false and roll out "
+              "with hns.ParallelEnv; waypoint = action * action_scale (+ the seeker's position for relative "
+              "targets)";
   return j.dump();
 }
 
@@ -170,9 +232,10 @@ struct FileCloser {
 }  // namespace
 
 RobomimicSummary export_robomimic(const std::vector<std::string>& datasets, const std::string& out, const Config& cfg,
-                                  const std::string& target) {
-  if (target != "il" && target != "long") throw std::invalid_argument("--target must be il or long, not " + target);
-  const bool il = target == "il";
+                                  const RobomimicOptions& o) {
+  if (o.target != "il" && o.target != "long") throw std::invalid_argument("--target must be il or long, not " + o.target);
+  const bool il = o.target == "il";
+  const double scale = action_scale(cfg, o);
   std::vector<std::pair<size_t, std::string>> episodes;
   std::vector<DatasetReader> readers;
   for (const auto& path : datasets) {
@@ -183,6 +246,7 @@ RobomimicSummary export_robomimic(const std::vector<std::string>& datasets, cons
   const std::string tmp = out + ".partial";
   RemoveOnFailure cleanup{tmp};
   RobomimicSummary summary;
+  summary.action_scale = scale;
   {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     FileCloser file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)};
@@ -192,9 +256,9 @@ RobomimicSummary export_robomimic(const std::vector<std::string>& datasets, cons
     Progress progress("export robomimic", static_cast<long>(episodes.size()));
     for (size_t e = 0; e < episodes.size(); ++e) {
       const EpisodeRecord r = readers[episodes[e].first].read(episodes[e].second);
-      const SampleSet set = samples_from_records({r}, cfg, cfg.train.subset);
+      const SampleSet set = samples_from_records({r}, cfg, cfg.train.subset, true);
       for (int s = 0; s < r.seekers(); ++s) {
-        const DemoArrays d = demo_of(set, r, s, il);
+        const DemoArrays d = demo_of(set, r, s, il, scale, !o.metres, summary.clipped);
         const std::string name = "demo_" + std::to_string(summary.demos++);
         write_demo(data, name, d, r, s, episodes[e].second, set, out);
         (is_val[e] ? valid : train).push_back(name);
@@ -204,9 +268,12 @@ RobomimicSummary export_robomimic(const std::vector<std::string>& datasets, cons
     }
     progress.finish();
     write_attr(data, "total", H5T_NATIVE_INT64, static_cast<int64_t>(summary.samples), out);
-    write_string_attr(data, "env_args", env_args(cfg, target), out);
+    write_string_attr(data, "env_args", env_args(cfg, o, scale), out);
     write_string_attr(data, "hns_config", to_yaml(cfg), out);
-    write_string_attr(data, "target", target, out);
+    write_string_attr(data, "target", o.target, out);
+    write_string_attr(data, "targets", cfg.train.targets, out);
+    write_attr(data, "action_scale", H5T_NATIVE_DOUBLE, scale, out);
+    write_attr(data, "actions_clipped", H5T_NATIVE_INT64, static_cast<int64_t>(summary.clipped), out);
     write_attr(data, "horizon", H5T_NATIVE_INT32, static_cast<int32_t>(il ? cfg.train.horizon_il : cfg.train.horizon_long), out);
     write_attr(data, "relative_targets", H5T_NATIVE_INT32, static_cast<int32_t>(cfg.train.targets == "relative"), out);
     write_attr(data, "frames", H5T_NATIVE_INT32, static_cast<int32_t>(cfg.observation.frames), out);

@@ -99,7 +99,7 @@ bool perturbed_window(const EpisodeRecord& r, int t, int horizon) {
 
 // Replays one episode and appends the kept samples' stacks and targets.
 void add_episode(const EpisodeRecord& r, int episode_index, const Config& cfg, double subset, SeekerMaps& maps,
-                 std::vector<FrameHistory>& histories, SampleSet& out) {
+                 std::vector<FrameHistory>& histories, SampleSet& out, bool with_next = false) {
   // Rollout labels exist for every step; recorded futures need t + horizon_il recorded.
   // A truncated episode (guidance stopped) went on after its end: its last
   // horizon_long steps have no recorded future, so they are left out.
@@ -107,14 +107,22 @@ void add_episode(const EpisodeRecord& r, int episode_index, const Config& cfg, d
                      : r.truncated    ? r.num_steps - cfg.train.horizon_long
                                       : r.num_steps - cfg.train.horizon_il;
   for (auto& h : histories) h.clear();
+  // With next stacks: the sample seeker s took at t - 1 gets its stack at t.
+  std::vector<long> waiting(r.seekers(), -1);
   replay_maps(r, maps, [&](int t, SeekerMaps& m) {
     const bool perturbed = !r.has_rollout() && perturbed_window(r, t, cfg.train.horizon_long);
     for (int s = 0; s < r.seekers(); ++s) {
       histories[s].push(m.observation(s));
+      if (waiting[s] >= 0) histories[s].stack(out.next_stacks.data() + waiting[s] * out.stack_bytes);
+      waiting[s] = -1;
       if (t > last_t || perturbed || !in_subset(r.seed, t, s, subset, cfg.train.seed)) continue;
       const size_t offset = out.stacks.size();
       out.stacks.resize(offset + out.stack_bytes);
       histories[s].stack(out.stacks.data() + offset);
+      if (with_next) {
+        out.next_stacks.resize(out.stacks.size());
+        waiting[s] = static_cast<long>(offset / out.stack_bytes);
+      }
       out.targets.push_back(make_targets(r, t, s, cfg.train));
       out.human.push_back(r.controller_at(t, s) == 1 ? 1 : 0);
       out.episode.push_back(episode_index);
@@ -136,12 +144,13 @@ SampleSet empty_set(const Config& cfg) {
 
 }  // namespace
 
-SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const Config& cfg, double subset) {
+SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const Config& cfg, double subset,
+                               bool with_next) {
   SampleSet set = empty_set(cfg);
   SceneRenderer renderer(cfg.sim, cfg.observation.size);
   SeekerMaps maps(cfg.sim, cfg.observation, renderer);
   std::vector<FrameHistory> histories(kMaxAgentsPerTeam, FrameHistory(set.frames, cfg.observation.frame_spacing, set.size));
-  for (size_t i = 0; i < records.size(); ++i) add_episode(records[i], static_cast<int>(i), cfg, subset, maps, histories, set);
+  for (size_t i = 0; i < records.size(); ++i) add_episode(records[i], static_cast<int>(i), cfg, subset, maps, histories, set, with_next);
   return set;
 }
 

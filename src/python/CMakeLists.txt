@@ -2,7 +2,7 @@
 # PYTHONPATH=build/python, and `cmake --install` puts it on the interpreter's path.
 pybind11_add_module(hns_python MODULE bindings.cpp)
 set_target_properties(hns_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HNS_PYTHON_BUILD_DIR}/hns)
-target_link_libraries(hns_python PRIVATE hns_env)
+target_link_libraries(hns_python PRIVATE hns_env opencv_core opencv_imgproc opencv_highgui)
 target_compile_definitions(hns_python PRIVATE HNS_VERSION="${PROJECT_VERSION}")
 if(HNS_WITH_TORCH)
   target_link_libraries(hns_python PRIVATE hns_learn)

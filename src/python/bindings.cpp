@@ -8,6 +8,8 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <opencv2/highgui.hpp>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -312,6 +314,22 @@ void bind_policy(py::module_& m) {
 }
 #endif
 
+// ParallelEnv's render_mode="human": an RGB frame in a window (OpenCV's highgui,
+// as hns guide's window), refreshed without blocking.
+void bind_window(py::module_& m) {
+  m.def("show_image", [](const std::string& title, const Bytes& rgb) {
+    if (rgb.ndim() != 3 || rgb.shape(2) != 3) throw std::invalid_argument("show_image: an RGB array [H, W, 3]");
+    const cv::Mat view(static_cast<int>(rgb.shape(0)), static_cast<int>(rgb.shape(1)), CV_8UC3,
+                       const_cast<uint8_t*>(rgb.data()));
+    cv::Mat bgr;
+    cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
+    cv::namedWindow(title, cv::WINDOW_GUI_NORMAL | cv::WINDOW_AUTOSIZE);
+    cv::imshow(title, bgr);
+    cv::waitKey(1);
+  });
+  m.def("close_window", [](const std::string& title) { cv::destroyWindow(title); });
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -324,6 +342,7 @@ PYBIND11_MODULE(_core, m) {
   bind_config(m);
   bind_env(m);
   bind_dataset(m);
+  bind_window(m);
 #ifdef HNS_WITH_TORCH
   py::register_exception<TrainError>(m, "TrainError", PyExc_ValueError);
   bind_policy(m);

@@ -75,15 +75,69 @@ def test_parallel_env_has_the_pettingzoo_shape():
     assert set(observations) == set(env.agents) and observations["seeker_2"].shape == space.shape
     assert observations["seeker_0"].dtype == np.uint8 and space.contains(observations["seeker_0"])
     assert infos["seeker_0"]["hiders_left"] == 2 and infos["seeker_0"]["pose"].shape == (3,)
-    step = env.step({"seeker_0": (0.0, 0.0), "seeker_1": None})
+    step = env.step({"seeker_0": (0.0, 0.0), "seeker_1": None, "seeker_2": None})
     assert len(step) == 5
     for part in step:
         assert set(part) == set(env.possible_agents)
     assert env.render().shape == (312, 312, 3)
     assert env.state().shape == (5, 3)
     with pytest.raises(ValueError):
-        env.step({"seeker_0": (float("nan"), 0.0)})
+        env.step({"seeker_0": (float("nan"), 0.0), "seeker_1": None, "seeker_2": None})
     env.close()
+
+
+def test_parallel_env_refuses_what_pettingzoo_would_not_accept():
+    env = hns.ParallelEnv(setting="2v1", seed=1, overrides=SMALL)
+    env.reset()
+    # A typo in an agent name, a missing agent and a waypoint outside the arena raise.
+    with pytest.raises(KeyError, match="no agent 'seeker0'"):
+        env.step({"seeker0": None, "seeker_0": None, "seeker_1": None})
+    with pytest.raises(KeyError, match="no action for 'seeker_0'"):
+        env.step({})
+    with pytest.raises(ValueError, match="outside the action space"):
+        env.step({"seeker_0": [1e3, 1e3], "seeker_1": None})
+    with pytest.raises(TypeError):
+        env.step(None)
+    with pytest.raises(KeyError):
+        env.action_space("hider_0")
+    # A waypoint on the edge of the space is inside it.
+    assert env.action_space("seeker_0").contains(np.float32([25.0, -25.0]))
+    env.step({"seeker_0": np.float32([25.0, -25.0]), "seeker_1": None})
+    # Render modes are those of metadata; "human" needs a display.
+    assert env.metadata["render_modes"] == ["human", "rgb_array"]
+    with pytest.raises(ValueError, match="render_mode 'ansi'"):
+        hns.ParallelEnv(setting="2v1", render_mode="ansi", overrides=SMALL)
+    quiet = hns.ParallelEnv(setting="2v1", render_mode=None, overrides=SMALL)
+    with pytest.warns(UserWarning):
+        assert quiet.render() is None
+
+
+def test_parallel_env_human_mode_needs_a_display(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    with pytest.raises(RuntimeError, match="DISPLAY"):
+        hns.ParallelEnv(setting="2v1", render_mode="human", overrides=SMALL)
+
+
+def test_parallel_env_state_space_and_max_cycles():
+    env = hns.parallel_env(setting="3v2", seed=3, overrides=SMALL, max_cycles=4)
+    assert env.unwrapped is env
+    env.reset(seed=3)
+    assert env.state_space.shape == (5, 3) and env.state_space.contains(env.state())
+    rng = np.random.default_rng(0)
+    for cycle in range(4):
+        assert env.agents, cycle
+        _, _, terminations, truncations, _ = env.step({a: rng.uniform(-25, 25, 2) for a in env.agents})
+        assert env.state_space.contains(env.state())
+    # Truncated at max_cycles decision steps (an episode is 100 here), every agent at once.
+    assert all(truncations.values()) and not any(terminations.values()) and env.agents == []
+    env.reset()
+    assert env.agents == env.possible_agents
+
+
+@pytest.mark.skipif(__import__("importlib").util.find_spec("pettingzoo") is not None, reason="pettingzoo importable")
+def test_aec_env_names_what_it_needs():
+    with pytest.raises(ImportError, match="parallel_to_aec"):
+        hns.env(setting="2v1")
 
 
 def test_parallel_env_plays_the_episodes_of_hns_collect(collected):
@@ -179,33 +233,58 @@ def test_policy_from_a_smoke_run_acts(smoke_run):
     assert steps <= 100
 
 
-def test_robomimic_export_is_trainable_without_hns(scratch, collected):
+def test_robomimic_export_has_robomimics_layout(scratch, collected):
     out = scratch / "robomimic.h5"
     run_hns("export", str(collected), "--out", str(out), "--format", "robomimic", "train.val_fraction=0.5")
     with h5py.File(out, "r") as f:
         demos = sorted(f["data"].keys())
         assert len(demos) == 4  # 2 episodes x 2 seekers
+        # robomimic's dataset layout: obs and next_obs with the same keys, image keys
+        # uint8 (H, W, 3) (or (H, W, 1)), actions (T, D) in [-1, 1], dones, rewards.
         demo = f["data"][demos[0]]
-        stack = demo["obs/stack"]
-        assert stack.dtype == np.uint8 and stack.shape[1:] == (20, 32, 32)
-        assert demo["actions"].shape == (stack.shape[0], 2)
+        T = demo.attrs["num_samples"]
+        assert set(demo.keys()) == {"obs", "next_obs", "actions", "rewards", "dones", "human", "step"}
+        frames = [f"frame_{k}" for k in range(5)]
+        assert set(demo["obs"].keys()) == set(frames) | {k + "_self" for k in frames} | {"pose"}
+        assert set(demo["next_obs"].keys()) == set(demo["obs"].keys())
+        assert demo["obs/pose"].shape == (T, 3) and demo["human"].shape == (T,) and demo["step"].shape == (T,)
+        for key in frames:
+            for group in ("obs", "next_obs"):
+                assert demo[group][key].dtype == np.uint8 and demo[group][key].shape == (T, 32, 32, 3)
+                assert demo[group][key + "_self"].shape == (T, 32, 32, 1)
+        assert demo["actions"].shape == (T, 2) and demo["actions"].dtype == np.float32
         assert demo["dones"][-1] == 1 and demo["dones"][:-1].sum() == 0
-        assert demo.attrs["num_samples"] == stack.shape[0]
         assert f["data"].attrs["total"] == sum(f["data"][d].attrs["num_samples"] for d in demos)
+        actions = np.concatenate([f["data"][d]["actions"][()] for d in demos])
+        assert actions.min() >= -1.0 and actions.max() <= 1.0 and np.abs(actions).max() > 0.1
+        env_args = __import__("json").loads(f["data"].attrs["env_args"])
+        assert set(env_args) >= {"env_name", "type", "env_kwargs"} and env_args["env_kwargs"]["action_scale"] == 25.0
         train = {n.decode() for n in f["mask/train"][()]}
         valid = {n.decode() for n in f["mask/valid"][()]}
         assert train and valid and not train & valid and train | valid == set(demos)
-        # Each sample is the dataset's rendered stack of that seeker at that step.
+        # Each sample is the dataset's rendered stack of that seeker at that step,
+        # and next_obs the stack one decision step later.
         demo = f["data/demo_1"]
         assert demo.attrs["seeker"] == 1
-        t = demo["obs/step"][()]
+        t = demo["step"][()]
         rendered = hns.Dataset(collected)[0].stacks()
-        assert np.array_equal(demo["obs/stack"][()], rendered[t, 1])
-        # The default target is IL-Long's world position, horizon_long = 5 steps ahead.
-        # (or where the episode ended, for the last steps).
+        assert np.array_equal(hns.stack_from_robomimic(demo["obs"]), rendered[t, 1])
+        assert np.array_equal(hns.stack_from_robomimic(demo["next_obs"]), rendered[t + 1, 1])
         poses = hns.Dataset(collected)[0].arrays["seekers_pose"]
+        assert np.allclose(demo["next_obs/pose"][()], poses[t + 1, 1])
+        # The default target is IL-Long's world position, horizon_long = 5 steps ahead
+        # (or where the episode ended, for the last steps), over the arena's half size.
         future = poses[np.minimum(t + 5, len(poses) - 1), 1, :2]
-        assert np.allclose(demo["actions"][()], future)
+        assert np.allclose(demo["actions"][()] * 25.0, future, atol=1e-5)
+        assert np.allclose(hns.waypoints_from_robomimic(demo["actions"][()], None, out), future, atol=1e-5)
+        scaled = demo["actions"][()]
+    # --actions metres keeps the raw targets.
+    raw = scratch / "robomimic_metres.h5"
+    run_hns("export", str(collected), "--out", str(raw), "--format", "robomimic", "train.val_fraction=0.5",
+            "--actions", "metres")
+    with h5py.File(raw, "r") as f:
+        assert f["data"].attrs["action_scale"] == 1.0
+        assert np.allclose(f["data/demo_1/actions"][()], scaled * 25.0, atol=1e-5)
 
 
 @pytest.mark.skipif(not __import__("importlib").util.find_spec("torch"), reason="needs python3-torch")

@@ -3,20 +3,27 @@
 // HDF5 layout, so a PyTorch user trains from them with h5py alone.
 //
 //   /data                 attrs total, env_args (JSON), hns_config (YAML), target,
-//                         horizon, relative_targets, frames, size
+//                         targets, action_scale, actions_clipped, horizon,
+//                         relative_targets, frames, size
 //   /data/demo_<k>        one (episode, seeker), in episode then seeker order;
 //                         attrs num_samples, episode, seeker, episode_seed
-//     obs/stack  uint8 [T, frames*4, size, size]   the policy input
+//     obs/frame_<f>       uint8 [T, size, size, 3]  frame f of the stack (0 oldest),
+//                                                  a robomimic rgb key (H, W, C)
+//     obs/frame_<f>_self  uint8 [T, size, size, 1]  its own-disc mask (255 on the disc)
 //     obs/pose   float32 [T, 3]                    x, y, yaw of the seeker at t
-//     obs/human  uint8 [T]                         1 where a human drove it
-//     actions    float32 [T, 2]                    the chosen target (as hns train)
+//     next_obs/  frame_<f>, frame_<f>_self, pose   the same at t + 1
+//     human      uint8 [T]                         1 where a human drove it
+//     step       int32 [T]                         the decision step t
+//     actions    float32 [T, 2]                    the target (as hns train) / action_scale,
+//                                                  in [-1, 1] (robomimic's convention)
 //     rewards    float32 [T]                       captures of the step (team)
 //     dones      uint8 [T]                         1 at the last sample
-//     obs/step   int32 [T]                         the decision step t
 //   /mask/train, /mask/valid  demo names, split by episode exactly as hns train
 //
+// The policy's input is the channels of frames 0..F-1, each frame's 3 colours
+// then its mask: stack[4f + c] = frame_<f>[..., c], stack[4f + 3] = frame_<f>_self.
 // The samples are those hns train draws (train.subset, perturbed windows left
-// out), so T counts kept samples and a demo may skip steps (obs/step says which).
+// out), so T counts kept samples and a demo may skip steps (step says which).
 // No torch in this header.
 #include <string>
 #include <vector>
@@ -25,14 +32,19 @@
 
 namespace hns {
 
-struct RobomimicSummary {
-  int demos = 0, train = 0, valid = 0;
-  long samples = 0;
+struct RobomimicOptions {
+  std::string target = "long";  // il (train.horizon_il) or long (train.horizon_long)
+  bool metres = false;          // actions in metres, unscaled (action_scale 1)
 };
 
-// target: "il" (train.horizon_il) or "long" (train.horizon_long). Writes OUT.partial
-// and renames it when complete.
+struct RobomimicSummary {
+  int demos = 0, train = 0, valid = 0;
+  long samples = 0, clipped = 0;
+  double action_scale = 1.0;
+};
+
+// Writes OUT.partial and renames it when complete.
 RobomimicSummary export_robomimic(const std::vector<std::string>& datasets, const std::string& out, const Config& cfg,
-                                  const std::string& target);
+                                  const RobomimicOptions& options);
 
 }  // namespace hns

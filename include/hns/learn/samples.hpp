@@ -27,6 +27,7 @@ struct SampleSet {
   int frames = 5, size = 64;
   size_t stack_bytes = 0;            // frames * 4 * size * size
   std::vector<uint8_t> stacks;       // [n, frames*4, size, size]
+  std::vector<uint8_t> next_stacks;  // the same seeker's stack at t + 1 (only when asked for)
   std::vector<SampleTargets> targets;
   std::vector<uint8_t> human;        // 1 if a human controlled the seeker at t
   std::vector<int> episode;          // index of the source episode (in load order)
@@ -58,8 +59,10 @@ struct SampleFilter {
 SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg, const SampleFilter& filter,
                        double episode_fraction = 1.0);
 
-// Builds a sample set from in-memory records (tests).
-SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const Config& cfg, double subset);
+// Builds a sample set from in-memory records (tests, the robomimic export);
+// with_next also keeps each sample's stack one decision step later.
+SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const Config& cfg, double subset,
+                               bool with_next = false);
 
 // A seeded 90/10 split by episode (neighbouring frames of one episode are nearly
 // the same, so validation holds out whole episodes): sample indices of each side.

@@ -13,6 +13,8 @@ Observations are the policies' input: uint8 [frames * 4, size, size] frame stack
 (20 channels by default). An action is a waypoint (x, y) in metres, or None.
 """
 import os
+import warnings
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -20,7 +22,7 @@ from . import _core
 from ._core import ConfigError, DatasetError, RenderError
 
 __version__ = _core.__version__
-__all__ = ["Box", "Config", "ParallelEnv", "VecEnv", "Dataset", "Episode", "Policy", "bench_env",
+__all__ = ["Box", "Config", "ParallelEnv", "parallel_env", "env", "stack_from_robomimic", "waypoints_from_robomimic", "VecEnv", "Dataset", "Episode", "Policy", "bench_env",
            "ConfigError", "DatasetError", "RenderError"]
 
 
@@ -100,17 +102,31 @@ class ParallelEnv:
     hiders run their heuristic. Episode k after reset(seed=s) is episode k of
     `hns collect --setting S --seed s` (identical with all actions None).
 
-    Rewards: every seeker gets the team's captures of the step (+1 each).
-    Infos: pose (x, y, yaw), hiders_left, time, decision_step, episode_seed."""
+    step() takes one action for every live agent: a waypoint (x, y) in metres
+    inside the action space (the arena; outside it is an error, not clipped),
+    or None for the seeker's own heuristic. An unknown or missing agent name is
+    an error. Rewards: every seeker gets the team's captures of the step (+1
+    each). Terminated: every hider caught; truncated: the time limit or
+    max_cycles decision steps. Infos: pose (x, y, yaw), hiders_left, time,
+    decision_step, episode_seed. render_mode: None, "rgb_array" (the god view
+    as an array) or "human" (the god view in a window; needs a display)."""
 
-    metadata = {"render_modes": ["rgb_array"], "name": "hns_hide_and_seek_v0", "is_parallelizable": True}
+    metadata = {"render_modes": ["human", "rgb_array"], "name": "hns_hide_and_seek_v0", "is_parallelizable": True,
+                "render_fps": 5}
 
     def __init__(self, config=None, setting="3v3", seed=0, overrides=None, render_mode="rgb_array",
-                 render_size=312):
+                 render_size=312, max_cycles=None):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode {render_mode!r} is not one of {self.metadata['render_modes']} or None")
+        if render_mode == "human" and not os.environ.get("DISPLAY"):
+            raise RuntimeError("render_mode='human' opens a window: DISPLAY is not set (use 'rgb_array')")
+        if max_cycles is not None and int(max_cycles) < 1:
+            raise ValueError(f"max_cycles must be at least 1, not {max_cycles}")
         self.config = Config(config, overrides)
         self.setting = setting
         self.render_mode = render_mode
         self.render_size = int(render_size)
+        self.max_cycles = None if max_cycles is None else int(max_cycles)
         self._env = _core.Env(self.config, setting, int(seed))
         self.possible_agents = _agent_names(self._env.seekers)
         self.agents = []
@@ -118,7 +134,18 @@ class ParallelEnv:
         c, n = self.config.channels, self.config.observation_size
         self._observation_space = _box(0, 255, (c, n, n), np.uint8)
         self._action_space = _box(-half, half, (2,), np.float32)
+        # The state: every agent's (x, y, yaw), seekers first; yaw in [-pi, pi].
+        agents = self._env.seekers + len(self._env.hider_poses())
+        self.state_space = _box(np.tile(np.float32([-half, -half, -np.pi]), (agents, 1)),
+                                np.tile(np.float32([half, half, np.pi]), (agents, 1)), (agents, 3), np.float32)
+        self._half = float(half)
+        self._cycles = 0
         self._started = False
+        self._window = None
+
+    @property
+    def unwrapped(self):
+        return self
 
     @property
     def num_agents(self):
@@ -129,9 +156,11 @@ class ParallelEnv:
         return len(self.possible_agents)
 
     def observation_space(self, agent):
+        self._check_agent(agent)
         return self._observation_space
 
     def action_space(self, agent):
+        self._check_agent(agent)
         return self._action_space
 
     def reset(self, seed=None, options=None):
@@ -141,40 +170,77 @@ class ParallelEnv:
         elif self._started:
             self._env.reset()
         self._started = True
+        self._cycles = 0
         self.agents = list(self.possible_agents)
         return self._observations(), self._infos()
 
     def step(self, actions):
         if not self.agents:
             raise RuntimeError("step() after the episode ended: call reset()")
+        waypoints = self._waypoints(actions)
+        r = self._env.step(waypoints)
+        self._cycles += 1
+        observations, infos = self._observations(), self._infos()
+        rewards = {a: float(r["captures"]) for a in self.agents}
+        truncated = bool(r["truncated"]) or (self.max_cycles is not None and self._cycles >= self.max_cycles
+                                             and not r["terminated"])
+        terminations = {a: bool(r["terminated"]) for a in self.agents}
+        truncations = {a: truncated for a in self.agents}
+        if r["terminated"] or truncated:
+            self.agents = []
+        if self.render_mode == "human":
+            self.render()
+        return observations, rewards, terminations, truncations, infos
+
+    def render(self):
+        """The god view of the current step, RGB uint8 [render_size, render_size, 3]:
+        returned in "rgb_array" mode, shown in a window in "human" mode."""
+        if self.render_mode is None:
+            warnings.warn("render() without a render_mode: pass render_mode='rgb_array' or 'human'")
+            return None
+        frame = self._env.render(self.render_size)
+        if self.render_mode == "rgb_array":
+            return frame
+        self._window = f"hns {self.setting}"
+        _core.show_image(self._window, frame)
+        return None
+
+    def state(self):
+        """Seekers' and hiders' poses, float32 [S + H, 3] (x, y, yaw), inside state_space."""
+        return np.concatenate([self._env.seeker_poses(), self._env.hider_poses()])
+
+    def close(self):
+        if self._window is not None:
+            _core.close_window(self._window)
+            self._window = None
+
+    def _check_agent(self, agent):
+        if agent not in self.possible_agents:
+            raise KeyError(f"no agent {agent!r}: the agents are {self.possible_agents}")
+
+    def _waypoints(self, actions):
+        """One waypoint or None per seeker, in possible_agents order, checked."""
+        if not isinstance(actions, Mapping):
+            raise TypeError(f"step() takes a dict of actions keyed by agent, not {type(actions).__name__}")
+        unknown = [a for a in actions if a not in self.possible_agents]
+        if unknown:
+            raise KeyError(f"step(): no agent {unknown[0]!r}: the agents are {self.possible_agents}")
+        missing = [a for a in self.agents if a not in actions]
+        if missing:
+            raise KeyError(f"step(): no action for {missing[0]!r} (give None to let its heuristic act)")
         waypoints = []
         for agent in self.possible_agents:
-            a = actions.get(agent) if actions else None
+            a = actions.get(agent)
             if a is not None:
                 a = np.asarray(a, dtype=np.float64).reshape(-1)
                 if a.shape != (2,) or not np.all(np.isfinite(a)):
                     raise ValueError(f"{agent}: an action is a finite waypoint (x, y) in metres or None, got {a}")
+                if np.any(np.abs(a) > self._half):
+                    raise ValueError(f"{agent}: waypoint {a.tolist()} is outside the action space "
+                                     f"[-{self._half:g}, {self._half:g}]^2 (the arena)")
                 a = (float(a[0]), float(a[1]))
             waypoints.append(a)
-        r = self._env.step(waypoints)
-        observations, infos = self._observations(), self._infos()
-        rewards = {a: float(r["captures"]) for a in self.agents}
-        terminations = {a: bool(r["terminated"]) for a in self.agents}
-        truncations = {a: bool(r["truncated"]) for a in self.agents}
-        if r["terminated"] or r["truncated"]:
-            self.agents = []
-        return observations, rewards, terminations, truncations, infos
-
-    def render(self):
-        """The god view of the current step: RGB uint8 [render_size, render_size, 3]."""
-        return self._env.render(self.render_size)
-
-    def state(self):
-        """Seekers' and hiders' poses, [S + H, 3] (x, y, yaw)."""
-        return np.concatenate([self._env.seeker_poses(), self._env.hider_poses()])
-
-    def close(self):
-        pass
+        return waypoints
 
     def _observations(self):
         stacks = self._env.observe()
@@ -185,6 +251,22 @@ class ParallelEnv:
         common = {"hiders_left": self._env.hiders_left, "time": self._env.time,
                   "decision_step": self._env.decision_step, "episode_seed": self._env.episode_seed}
         return {a: dict(common, pose=poses[i]) for i, a in enumerate(self.possible_agents)}
+
+
+def parallel_env(**kwargs):
+    """PettingZoo's module convention: hns.parallel_env(...) is ParallelEnv(...)."""
+    return ParallelEnv(**kwargs)
+
+
+def env(**kwargs):
+    """PettingZoo's module convention: the AEC form of ParallelEnv(...), through
+    pettingzoo's own parallel_to_aec (pettingzoo must be importable)."""
+    try:
+        from pettingzoo.utils.conversions import parallel_to_aec
+    except ImportError as e:
+        raise ImportError("hns.env() wraps hns.parallel_env() with pettingzoo's parallel_to_aec: "
+                          "pettingzoo is not importable (hns.parallel_env() needs no pettingzoo)") from e
+    return parallel_to_aec(ParallelEnv(**kwargs))
 
 
 class VecEnv:
@@ -329,6 +411,42 @@ class Policy:
         positions = np.stack([infos[a]["pose"][:2] for a in agents])
         targets = self.predict(stacks, positions)
         return {a: targets[i] for i, a in enumerate(agents)}
+
+
+def stack_from_robomimic(obs):
+    """The policy's input from an `hns export --format robomimic` observation
+    group (obs or next_obs of a demo, or a dict of its arrays): frame_<f> [T, N, N, 3]
+    and frame_<f>_self [T, N, N, 1] back to uint8 [T, frames*4, N, N]."""
+    keys = sorted((k for k in obs if k.startswith("frame_") and not k.endswith("_self")),
+                  key=lambda k: int(k.split("_")[1]))
+    if not keys:
+        raise KeyError("no frame_<f> keys: not an hns robomimic export's obs group")
+    parts = []
+    for key in keys:
+        parts.append(np.moveaxis(np.asarray(obs[key]), -1, 1))
+        parts.append(np.moveaxis(np.asarray(obs[key + "_self"]), -1, 1))
+    return np.ascontiguousarray(np.concatenate(parts, axis=1))
+
+
+def waypoints_from_robomimic(actions, positions, export):
+    """Actions in an export's units (e.g. a robomimic policy's outputs, [n, 2])
+    -> waypoints in metres for ParallelEnv.step: times the export's
+    action_scale, plus the seekers' positions [n, 2] for relative targets.
+    `export` is the export's path or its data attrs (env_args)."""
+    import json
+    if isinstance(export, (str, os.PathLike)):
+        import h5py
+        with h5py.File(export, "r") as f:
+            env_args = f["data"].attrs["env_args"]
+    else:
+        env_args = export["env_args"] if "env_args" in export else export
+    kwargs = json.loads(env_args)["env_kwargs"] if isinstance(env_args, (str, bytes)) else env_args["env_kwargs"]
+    waypoints = np.asarray(actions, dtype=np.float64) * float(kwargs["action_scale"])
+    if kwargs.get("targets") == "relative":
+        waypoints = waypoints + np.asarray(positions, dtype=np.float64)
+    if kwargs.get("targets") == "direction":
+        raise ValueError("direction targets are headings, not waypoints: act along them (train.direction_step)")
+    return waypoints
 
 
 def bench_env(n, steps=50, config=None, setting="3v3", overrides=None, threads=0):
