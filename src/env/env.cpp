@@ -41,7 +41,7 @@ void SeekerEnv::reset(std::optional<uint64_t> seed) {
 void SeekerEnv::observe_step() {
   episode_->begin_decision_step();
   maps_->update(state_of(episode_->world()));
-  for (int s = 0; s < setting_.seekers; ++s) histories_[s].push(maps_->observation(s));
+  for (int s = 0; s < setting_.seekers; ++s) histories_[s].push(maps_->planes(s));
 }
 
 EnvStep SeekerEnv::step(const std::vector<std::optional<Vec2>>& actions) {

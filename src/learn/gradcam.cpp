@@ -71,7 +71,7 @@ int gradcam(const GradcamRequest& r, const Config& cfg) {
   std::vector<uint8_t> stack(history.stack_bytes());
   int written = 0;
   replay_maps(record, maps, [&](int t, SeekerMaps& m) {
-    history.push(m.observation(r.seeker));
+    history.push(m.planes(r.seeker));
     if (t % r.every != 0 || t >= record.num_steps) return;
     history.stack(stack.data());
     const torch::Tensor x = to_input(stack.data(), 1, meta.channels, meta.size, torch::kCPU);

@@ -177,7 +177,7 @@ class LearnedTeammates : public Decider {
   }
   void decide(Episode& episode) override {
     maps_.update(state_of(episode.world()));
-    for (size_t s = 0; s < histories_.size(); ++s) histories_[s].push(maps_.observation(static_cast<int>(s)));
+    for (size_t s = 0; s < histories_.size(); ++s) histories_[s].push(maps_.planes(static_cast<int>(s)));
     // One forward pass per policy for all the seekers it drives at this step.
     std::vector<LearnedPolicy*> done;
     for (size_t first = 0; first < histories_.size(); ++first) {
@@ -284,7 +284,7 @@ long play_team_episodes(const Config& cfg, const TeamSpec& team, const Setting& 
       slot.episode->begin_decision_step();
       slot.maps->update(state_of(slot.episode->world()));
       for (int s = 0; s < S; ++s) {
-        slot.histories[s].push(slot.maps->observation(s));
+        slot.histories[s].push(slot.maps->planes(s));
         if (groups.group[s] >= 0) requests[groups.group[s]].emplace_back(&slot, s);
       }
     }

@@ -112,7 +112,7 @@ void add_episode(const EpisodeRecord& r, int episode_index, const Config& cfg, d
   replay_maps(r, maps, [&](int t, SeekerMaps& m) {
     const bool perturbed = !r.has_rollout() && perturbed_window(r, t, cfg.train.horizon_long);
     for (int s = 0; s < r.seekers(); ++s) {
-      histories[s].push(m.observation(s));
+      histories[s].push(m.planes(s));
       if (waiting[s] >= 0) histories[s].stack(out.next_stacks.data() + waiting[s] * out.stack_bytes);
       waiting[s] = -1;
       if (t > last_t || perturbed || !in_subset(r.seed, t, s, subset, cfg.train.seed)) continue;

@@ -123,7 +123,7 @@ Bytes render_stacks(const EpisodeRecord& r, const Config& cfg) {
     const size_t bytes = histories.front().stack_bytes();
     replay_maps(r, maps, [&](int t, SeekerMaps& m) {
       for (int s = 0; s < r.seekers(); ++s) {
-        histories[s].push(m.observation(s));
+        histories[s].push(m.planes(s));
         histories[s].stack(p + (static_cast<size_t>(t) * r.seekers() + s) * bytes);
       }
     });

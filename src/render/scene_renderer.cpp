@@ -145,6 +145,10 @@ void SceneRenderer::for_disc_pixels(const Vec2& c, double radius, Paint&& paint)
   if (col >= 0 && col < map_.size && row >= 0 && row < map_.size) paint(static_cast<size_t>(row) * map_.size + col);
 }
 
+void SceneRenderer::disc_pixels(const Vec2& centre, std::vector<uint32_t>& out) const {
+  for_disc_pixels(centre, sim_.agents.radius, [&](size_t p) { out.push_back(static_cast<uint32_t>(p)); });
+}
+
 const std::vector<uint8_t>& SceneRenderer::draw_live(const StepState& state) {
   live_ = static_;
   for (size_t i = 0; i < state.hiders.size(); ++i) {
@@ -154,15 +158,6 @@ const std::vector<uint8_t>& SceneRenderer::draw_live(const StepState& state) {
     });
   }
   return live_;
-}
-
-const std::vector<uint8_t>& SceneRenderer::draw_seeker_bits(const StepState& state) {
-  bits_.assign(static_cast<size_t>(map_.size) * map_.size, 0);
-  for (size_t i = 0; i < state.seekers.size() && i < 8; ++i) {
-    const uint8_t bit = static_cast<uint8_t>(1u << i);
-    for_disc_pixels(state.seekers[i].position, sim_.agents.radius, [&](size_t p) { bits_[p] |= bit; });
-  }
-  return bits_;
 }
 
 const std::vector<uint8_t>& SceneRenderer::draw_all(const StepState& state) {

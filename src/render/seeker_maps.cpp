@@ -12,61 +12,123 @@ SeekerMaps::SeekerMaps(const SimConfig& sim, const ObservationConfig& obs, Scene
 void SeekerMaps::begin_episode(const std::vector<Obstacle>& obstacles, int num_seekers) {
   renderer_.set_obstacles(obstacles);
   const size_t pixels = static_cast<size_t>(size_) * size_;
+  // The static layer once per episode, as planes: a refresh is then row copies.
+  const std::vector<uint8_t>& rgba = renderer_.static_layer();
+  static_planes_.resize(pixels * 3);
+  for (int c = 0; c < 3; ++c)
+    for (size_t p = 0; p < pixels; ++p) static_planes_[c * pixels + p] = rgba[p * 4 + c];
   memory_.assign(num_seekers, std::vector<uint8_t>(pixels * 3, 0));
-  observation_.assign(num_seekers, std::vector<uint8_t>(pixels * 4, 0));
+  planes_.assign(num_seekers, std::vector<uint8_t>(pixels * 4, 0));
+  discs_.assign(num_seekers, {});
+  interleaved_.assign(num_seekers, {});
 }
 
 void SeekerMaps::update(const StepState& state) {
-  const std::vector<uint8_t>& live = renderer_.draw_live(state);
-  for (int s = 0; s < seekers(); ++s) refresh(s, state.seekers[s].position, live);
-  const std::vector<uint8_t>& bits = renderer_.draw_seeker_bits(state);
-  for (int s = 0; s < seekers(); ++s) compose(s, bits);
+  for (int s = 0; s < seekers(); ++s) {
+    discs_[s].clear();
+    renderer_.disc_pixels(state.seekers[s].position, discs_[s]);
+  }
+  if (obs_.reveal == "line_of_sight") {
+    const std::vector<uint8_t>& live = renderer_.draw_live(state);
+    for (int s = 0; s < seekers(); ++s) refresh_line_of_sight(s, state.seekers[s].position, live);
+  } else {
+    hider_pixels_.clear();
+    for (size_t h = 0; h < state.hiders.size(); ++h)
+      if (state.hider_alive[h]) renderer_.disc_pixels(state.hiders[h].position, hider_pixels_);
+    for (int s = 0; s < seekers(); ++s) refresh_square(s, state.seekers[s].position, state);
+  }
+  for (int s = 0; s < seekers(); ++s) compose(s);
 }
 
-// Copies the pixels whose centres lie in the square around the seeker (and, in
-// line-of-sight mode, are not hidden behind an obstacle) from the live frame.
-void SeekerMaps::refresh(int s, const Vec2& position, const std::vector<uint8_t>& live) {
+namespace {
+
+// The pixels whose centres lie in the square of half-size `half` around `position`.
+struct PixelRect {
+  int col0, col1, row0, row1;
+  bool contains(int row, int col) const { return row >= row0 && row <= row1 && col >= col0 && col <= col1; }
+};
+
+PixelRect square_around(const PixelMap& pm, const Vec2& position, double half) {
+  const double px = pm.pixel();
+  return {std::max(0, int(std::ceil((position.x() - half + pm.extent) / px - 0.5))),
+          std::min(pm.size - 1, int(std::floor((position.x() + half + pm.extent) / px - 0.5))),
+          std::max(0, int(std::ceil((pm.extent - (position.y() + half)) / px - 0.5))),
+          std::min(pm.size - 1, int(std::floor((pm.extent - (position.y() - half)) / px - 0.5)))};
+}
+
+}  // namespace
+
+// The square around the seeker takes the live scene: the static layer's rows,
+// then the alive hiders' discs inside it (the live frame, without building it).
+void SeekerMaps::refresh_square(int s, const Vec2& position, const StepState&) {
+  const PixelRect r = square_around(renderer_.pixels(), position, obs_.view_half);
+  if (r.col1 < r.col0) return;
+  const size_t plane = static_cast<size_t>(size_) * size_, width = static_cast<size_t>(r.col1 - r.col0 + 1);
+  std::vector<uint8_t>& mem = memory_[s];
+  for (int c = 0; c < 3; ++c)
+    for (int row = r.row0; row <= r.row1; ++row) {
+      const size_t at = c * plane + static_cast<size_t>(row) * size_ + r.col0;
+      std::memcpy(&mem[at], &static_planes_[at], width);
+    }
+  for (uint32_t p : hider_pixels_) {
+    if (!r.contains(static_cast<int>(p / size_), static_cast<int>(p % size_))) continue;
+    mem[p] = kHiderColour.r, mem[plane + p] = kHiderColour.g, mem[2 * plane + p] = kHiderColour.b;
+  }
+}
+
+// Line of sight: the pixels of the square that the sight line reaches (or whose
+// surface it reaches) unblocked take the live frame.
+void SeekerMaps::refresh_line_of_sight(int s, const Vec2& position, const std::vector<uint8_t>& live) {
   const PixelMap& pm = renderer_.pixels();
-  const double px = pm.pixel(), half = obs_.view_half;
-  const int col0 = std::max(0, int(std::ceil((position.x() - half + pm.extent) / px - 0.5)));
-  const int col1 = std::min(size_ - 1, int(std::floor((position.x() + half + pm.extent) / px - 0.5)));
-  const int row0 = std::max(0, int(std::ceil((pm.extent - (position.y() + half)) / px - 0.5)));
-  const int row1 = std::min(size_ - 1, int(std::floor((pm.extent - (position.y() - half)) / px - 0.5)));
-  const bool line_of_sight = obs_.reveal == "line_of_sight";
+  const PixelRect r = square_around(pm, position, obs_.view_half);
+  const double px = pm.pixel();
+  const size_t plane = static_cast<size_t>(size_) * size_;
   const StaticScene& scene = renderer_.scene();
   std::vector<uint8_t>& mem = memory_[s];
-  for (int row = row0; row <= row1; ++row) {
-    for (int col = col0; col <= col1; ++col) {
-      if (line_of_sight) {
-        // Visible if the sight line reaches the pixel (or its surface) unblocked.
-        const Vec2 target(pm.column_x(col), pm.row_y(row));
-        const Vec2 d = target - position;
-        const double len = d.norm();
-        if (len > px && scene.cast(position, d / len, len, 0.0) < len - px) continue;
-      }
+  for (int row = r.row0; row <= r.row1; ++row) {
+    for (int col = r.col0; col <= r.col1; ++col) {
+      const Vec2 target(pm.column_x(col), pm.row_y(row));
+      const Vec2 d = target - position;
+      const double len = d.norm();
+      if (len > px && scene.cast(position, d / len, len, 0.0) < len - px) continue;
       const size_t p = static_cast<size_t>(row) * size_ + col;
-      std::memcpy(&mem[p * 3], &live[p * 4], 3);
+      for (int c = 0; c < 3; ++c) mem[c * plane + p] = live[p * 4 + c];
     }
   }
 }
 
-// Memory, then every seeker's disc (red) on top, then the self mask.
-void SeekerMaps::compose(int s, const std::vector<uint8_t>& bits) {
-  const size_t pixels = static_cast<size_t>(size_) * size_;
-  const uint8_t self = static_cast<uint8_t>(1u << s);
-  const uint8_t shown = obs_.teammates ? 0xFF : self;
-  const std::vector<uint8_t>& mem = memory_[s];
-  std::vector<uint8_t>& out = observation_[s];
-  for (size_t p = 0; p < pixels; ++p) {
-    const uint8_t b = bits[p];
-    uint8_t* o = &out[p * 4];
-    if (b & shown) {
-      o[0] = kSeekerColour.r, o[1] = kSeekerColour.g, o[2] = kSeekerColour.b;
-    } else {
-      o[0] = mem[p * 3], o[1] = mem[p * 3 + 1], o[2] = mem[p * 3 + 2];
-    }
-    o[3] = (b & self) ? 255 : 0;
+// Memory, then the seekers' discs (red; only its own without teammates) on top,
+// then the self mask.
+void SeekerMaps::compose(int s) {
+  const size_t plane = static_cast<size_t>(size_) * size_;
+  std::vector<uint8_t>& out = planes_[s];
+  std::memcpy(out.data(), memory_[s].data(), plane * 3);
+  std::memset(out.data() + 3 * plane, 0, plane);
+  for (int j = 0; j < seekers(); ++j) {
+    if (j != s && !obs_.teammates) continue;
+    for (uint32_t p : discs_[j])
+      out[p] = kSeekerColour.r, out[plane + p] = kSeekerColour.g, out[2 * plane + p] = kSeekerColour.b;
   }
+  for (uint32_t p : discs_[s]) out[3 * plane + p] = 255;
+  interleaved_[s].clear();
+}
+
+const std::vector<uint8_t>& SeekerMaps::observation(int s) const {
+  std::vector<uint8_t>& hwc = interleaved_[s];
+  if (!hwc.empty()) return hwc;
+  const size_t plane = static_cast<size_t>(size_) * size_;
+  hwc.resize(plane * 4);
+  for (int c = 0; c < 4; ++c)
+    for (size_t p = 0; p < plane; ++p) hwc[p * 4 + c] = planes_[s][c * plane + p];
+  return hwc;
+}
+
+std::vector<uint8_t> SeekerMaps::memory(int s) const {
+  const size_t plane = static_cast<size_t>(size_) * size_;
+  std::vector<uint8_t> hwc(plane * 3);
+  for (int c = 0; c < 3; ++c)
+    for (size_t p = 0; p < plane; ++p) hwc[p * 3 + c] = memory_[s][c * plane + p];
+  return hwc;
 }
 
 FrameHistory::FrameHistory(int frames, int spacing, int size)
@@ -76,16 +138,11 @@ FrameHistory::FrameHistory(int frames, int spacing, int size)
 
 void FrameHistory::clear() { count_ = 0; }
 
-// Frames are kept planar (4 x H x W), so a stack is five block copies.
-void FrameHistory::push(const std::vector<uint8_t>& observation_hwc) {
-  const size_t plane = static_cast<size_t>(size_) * size_;
+// Frames are kept planar (4 x H x W), so a push is one copy and a stack is
+// `frames` block copies.
+void FrameHistory::push(const std::vector<uint8_t>& planes) {
   std::vector<uint8_t>& slot = ring_[count_ % capacity_];
-  slot.resize(plane * 4);
-  for (int c = 0; c < 4; ++c) {
-    uint8_t* dst = slot.data() + c * plane;
-    const uint8_t* src = observation_hwc.data() + c;
-    for (size_t p = 0; p < plane; ++p) dst[p] = src[p * 4];
-  }
+  slot.assign(planes.begin(), planes.end());
   ++count_;
 }
 

@@ -203,7 +203,7 @@ RenderBenchResult bench_render(const Config& cfg, const std::string& setting_nam
       const auto t0 = Clock::now();
       maps.update(state_of(episode.world()));
       for (int s = 0; s < setting.seekers; ++s) {
-        history[s].push(maps.observation(s));
+        history[s].push(maps.planes(s));
         history[s].stack(stack.data());
       }
       const auto t1 = Clock::now();

@@ -217,7 +217,7 @@ TEST(FrameStack, LiveRunAndItsRecordingGiveBitwiseEqualStacks) {
   auto live = histories();
   auto take = [&](std::vector<FrameHistory>& h, std::vector<std::vector<uint8_t>>& out) {
     for (int s = 0; s < 3; ++s) {
-      h[s].push(maps.observation(s));
+      h[s].push(maps.planes(s));
       out.emplace_back(h[s].stack_bytes());
       h[s].stack(out.back().data());
     }

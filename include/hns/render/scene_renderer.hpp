@@ -56,11 +56,13 @@ class SceneRenderer {
 
   // Floor, walls, obstacles and alive hiders, no seekers: RGBA, row 0 at the top.
   const std::vector<uint8_t>& draw_live(const StepState& state);
-  // The seekers' discs as bit flags, one byte per pixel: bit i is set where
-  // seeker i's disc covers the pixel (overlaps keep every bit).
-  const std::vector<uint8_t>& draw_seeker_bits(const StepState& state);
   // Everything (a god view), seekers too: RGBA.
   const std::vector<uint8_t>& draw_all(const StepState& state);
+  // The static layer of this episode (floor, walls, obstacles): RGBA.
+  const std::vector<uint8_t>& static_layer() const { return static_; }
+  // Appends the index (row * size + column) of every pixel of a disc of the
+  // agents' radius at `centre`, by the rule the draw_* calls paint with.
+  void disc_pixels(const Vec2& centre, std::vector<uint32_t>& out) const;
   // A hider's circular egocentric view: `radius` metres around hider h, world
   // axes, `size` x `size` RGB, black outside the circle (sampled from draw_all).
   std::vector<uint8_t> hider_view(const StepState& state, int h, double radius, int size);
@@ -76,7 +78,7 @@ class SceneRenderer {
   GlContext gl_;
   std::vector<Obstacle> obstacles_;
   StaticScene scene_;
-  std::vector<uint8_t> static_, live_, bits_, all_;
+  std::vector<uint8_t> static_, live_, all_;
 };
 
 }  // namespace hns

@@ -25,20 +25,29 @@ class SeekerMaps {
 
   int size() const { return size_; }
   int seekers() const { return static_cast<int>(memory_.size()); }
-  // Seeker s's observation, H x W x 4 (RGB + self mask 0/255), row 0 at the top.
-  const std::vector<uint8_t>& observation(int s) const { return observation_[s]; }
-  // Seeker s's memory alone, H x W x 3.
-  const std::vector<uint8_t>& memory(int s) const { return memory_[s]; }
+  // Seeker s's observation as planes, 4 x H x W (R, G, B, self mask 0/255), row 0
+  // at the top: what FrameHistory stacks.
+  const std::vector<uint8_t>& planes(int s) const { return planes_[s]; }
+  // The same interleaved, H x W x 4 (views and the guide window; built on demand).
+  const std::vector<uint8_t>& observation(int s) const;
+  // Seeker s's memory alone, H x W x 3 (built on demand).
+  std::vector<uint8_t> memory(int s) const;
 
  private:
-  void refresh(int s, const Vec2& position, const std::vector<uint8_t>& live);
-  void compose(int s, const std::vector<uint8_t>& bits);
+  void refresh_square(int s, const Vec2& position, const StepState& state);
+  void refresh_line_of_sight(int s, const Vec2& position, const std::vector<uint8_t>& live);
+  void compose(int s);
 
   SimConfig sim_;
   ObservationConfig obs_;
   SceneRenderer& renderer_;
   int size_ = 0;
-  std::vector<std::vector<uint8_t>> memory_, observation_;
+  std::vector<uint8_t> static_planes_;             // 3 x H x W: floor, walls, obstacles
+  std::vector<std::vector<uint8_t>> memory_;       // per seeker, 3 x H x W
+  std::vector<std::vector<uint8_t>> planes_;       // per seeker, 4 x H x W
+  std::vector<std::vector<uint32_t>> discs_;       // per seeker, its disc's pixels this step
+  std::vector<uint32_t> hider_pixels_;             // every alive hider's disc pixels this step
+  mutable std::vector<std::vector<uint8_t>> interleaved_;
 };
 
 // The last frames of one seeker and the policy input stacked from them: frames
@@ -48,8 +57,9 @@ class FrameHistory {
  public:
   FrameHistory(int frames, int spacing, int size);
   void clear();
-  // Appends the observation (H x W x 4) of decision step t = count().
-  void push(const std::vector<uint8_t>& observation_hwc);
+  // Appends the observation planes (4 x H x W, SeekerMaps::planes) of decision
+  // step t = count().
+  void push(const std::vector<uint8_t>& planes);
   int count() const { return count_; }
   // The stack at the newest step, uint8 [frames*4, H, W] (channels first).
   void stack(uint8_t* out) const;
