@@ -1,6 +1,7 @@
 #include "hns/learn/bench.hpp"
 
 #include <chrono>
+#include <cstring>
 #include <thread>
 
 #include "hns/data/dataset.hpp"
@@ -38,39 +39,49 @@ TrainBenchResult bench_train(const Config& base, const std::string& data, int si
   r.samples = static_cast<long>(set.size_n());
   if (set.size_n() == 0) return r;
 
-  // Batches -> optimizer steps of the IL-Long network.
+  // Batches -> optimizer steps of the IL-Long network, as hns train gathers them.
   torch::manual_seed(0);
   PolicyNet net(NetKind::Single, set.frames * 4, 2);
+  to_channels_last(*net);  // as hns train on the CPU
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(cfg.train.lr));
   const int batch = cfg.train.batch;
-  std::vector<uint8_t> buffer(static_cast<size_t>(batch) * set.stack_bytes);
-  torch::Tensor targets = torch::empty({batch, 2});
+  std::vector<const uint8_t*> stacks(batch);
   auto fill = [&](int step) {
+    torch::Tensor targets = torch::empty({batch, 2});
     for (int i = 0; i < batch; ++i) {
       const size_t k = (static_cast<size_t>(step) * batch + i * 7919) % set.size_n();
-      std::memcpy(buffer.data() + i * set.stack_bytes, set.stack(k), set.stack_bytes);
-      targets[i][0] = set.targets[k].own_long[0];
-      targets[i][1] = set.targets[k].own_long[1];
+      stacks[i] = set.stack(k);
+      std::memcpy(targets.data_ptr<float>() + 2 * i, set.targets[k].own_long, 2 * sizeof(float));
     }
-    return to_input(buffer.data(), batch, set.frames * 4, size, torch::kCPU);
+    return std::make_pair(to_input(stacks, set.frames * 4, size, torch::kCPU, true), targets);
   };
-  net->train();
-  fill(0);  // warm-up allocations
-  t0 = Clock::now();
-  for (int step = 0; step < steps; ++step) {
-    const torch::Tensor loss = torch::mse_loss(net->forward(fill(step)), targets);
+  const auto train_step = [&](const torch::Tensor& x, const torch::Tensor& y) {
+    const torch::Tensor loss = torch::mse_loss(net->forward(x), y);
     optimizer.zero_grad();
     loss.backward();
     optimizer.step();
+  };
+  net->train();
+  fill(0);  // warm-up allocations
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> batches;
+  t0 = Clock::now();
+  for (int step = 0; step < steps; ++step) {
+    batches.push_back(fill(step));
+    train_step(batches.back().first, batches.back().second);
   }
   r.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   r.trained = static_cast<long>(steps) * batch;
+  // The network alone: the same batches again, prepared, as scripts/bench_pytorch.py
+  // times PyTorch's (after its end-to-end pass, so both are warm).
+  t0 = Clock::now();
+  for (const auto& [x, y] : batches) train_step(x, y);
+  r.network_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
 
   // Inference: batched forward passes in eval mode.
   torch::NoGradGuard no_grad;
   net->eval();
   t0 = Clock::now();
-  for (int step = 0; step < steps; ++step) net->forward(fill(step));
+  for (int step = 0; step < steps; ++step) net->forward(fill(step).first);
   r.infer_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   r.inferred = static_cast<long>(steps) * batch;
   return r;

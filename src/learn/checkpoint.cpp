@@ -52,9 +52,26 @@ CheckpointMeta CheckpointMeta::from_json(const nlohmann::json& j) {
   return m;
 }
 
+namespace {
+
+// Module::save with every tensor in the standard contiguous layout, so a
+// checkpoint is the same file whatever layout the network trained in.
+void save_contiguous(const torch::nn::Module& module, torch::serialize::OutputArchive& archive) {
+  for (const auto& p : module.named_parameters(false)) archive.write(p.key(), p.value().contiguous());
+  for (const auto& b : module.named_buffers(false)) archive.write(b.key(), b.value().contiguous(), true);
+  for (const auto& child : module.named_children()) {
+    if (!child.value()->is_serializable()) continue;
+    torch::serialize::OutputArchive child_archive(archive.compilation_unit());
+    save_contiguous(*child.value(), child_archive);
+    archive.write(child.key(), child_archive);
+  }
+}
+
+}  // namespace
+
 void save_checkpoint(const std::string& path, PolicyNet& net, const CheckpointMeta& meta) {
   torch::serialize::OutputArchive archive;
-  net->save(archive);
+  save_contiguous(*net, archive);
   archive.write("hns_meta", c10::IValue(meta.to_json().dump()));
   // Written whole, then renamed: a kill never leaves half a checkpoint.
   const std::string tmp = path + ".tmp";

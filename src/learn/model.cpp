@@ -1,5 +1,12 @@
 #include "hns/learn/model.hpp"
 
+#include <ATen/Parallel.h>
+
+#include <malloc.h>
+
+#include <array>
+#include <cstring>
+
 #include "distributed.hpp"
 #include "hns/util/parallel.hpp"
 
@@ -150,11 +157,89 @@ void PolicyNetImpl::freeze_encoders() {
     for (auto& p : mates_head->parameters()) p.set_requires_grad(false);
 }
 
-void set_torch_threads(int n) { torch::set_num_threads(resolve_jobs(n)); }
+void to_channels_last(torch::nn::Module& module) {
+  torch::NoGradGuard no_grad;
+  for (auto& p : module.parameters(true))
+    if (p.dim() == 4) p.set_data(p.data().contiguous(torch::MemoryFormat::ChannelsLast));
+}
 
-torch::Tensor to_input(const uint8_t* stacks, int64_t batch, int64_t channels, int64_t size, const torch::Device& device) {
-  torch::Tensor t = torch::from_blob(const_cast<uint8_t*>(stacks), {batch, channels, size, size}, torch::kUInt8);
-  return t.to(device).to(torch::kFloat32).div_(255.0f);
+namespace {
+
+// glibc hands every allocation above its (adaptive) mmap threshold to mmap and
+// unmaps it on free, so each training step page-faults its large activations and
+// gradients in afresh (a trap and a zeroed page per 4 KiB; costly on a virtual
+// machine). With the threshold at its 32 MiB maximum and the heap trimmed only
+// past 1 GiB free, a step reuses the memory the previous one freed: the network
+// step ran ~1.35x faster here (bench train, 40 x 40, batch 128), the gain
+// tcmalloc gave, without another allocator in the process.
+void keep_freed_memory() {
+  static const bool once = [] {
+#ifdef __GLIBC__
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+    return true;
+  }();
+  (void)once;
+}
+
+}  // namespace
+
+void set_torch_threads(int n) {
+  keep_freed_memory();
+  torch::set_num_threads(resolve_jobs(n));
+}
+
+namespace {
+
+// v / 255 for every byte, exactly as a float tensor's div_(255) rounds it.
+const std::array<float, 256>& unit_bytes() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int v = 0; v < 256; ++v) t[v] = static_cast<float>(v) / 255.0f;
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
+torch::Tensor to_input(const std::vector<const uint8_t*>& stacks, int64_t channels, int64_t size,
+                       const torch::Device& device, bool channels_last) {
+  const int64_t batch = static_cast<int64_t>(stacks.size()), plane = size * size, per_sample = channels * plane;
+  if (!device.is_cpu()) {
+    // Bytes cross to the device (a quarter of the floats) and are converted there.
+    torch::Tensor bytes = torch::empty({batch, channels, size, size}, torch::kUInt8);
+    for (int64_t i = 0; i < batch; ++i) std::memcpy(bytes.data_ptr<uint8_t>() + i * per_sample, stacks[i], per_sample);
+    torch::Tensor t = bytes.to(device).to(torch::kFloat32).div_(255.0f);
+    return channels_last ? t.contiguous(torch::MemoryFormat::ChannelsLast) : t;
+  }
+  // One table lookup per value, straight into the layout the network reads
+  // (no uint8 copy, no second pass); samples split over the intra-op threads.
+  const auto format = channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous;
+  torch::Tensor out = torch::empty({batch, channels, size, size}, torch::TensorOptions(torch::kFloat32).memory_format(format));
+  float* dst = out.data_ptr<float>();
+  const float* unit = unit_bytes().data();
+  at::parallel_for(0, batch, 1, [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) {
+      const uint8_t* src = stacks[i];
+      float* sample = dst + i * per_sample;
+      if (!channels_last) {
+        for (int64_t k = 0; k < per_sample; ++k) sample[k] = unit[src[k]];
+        continue;
+      }
+      for (int64_t c = 0; c < channels; ++c)
+        for (int64_t p = 0; p < plane; ++p) sample[p * channels + c] = unit[src[c * plane + p]];
+    }
+  });
+  return out;
+}
+
+torch::Tensor to_input(const uint8_t* stacks, int64_t batch, int64_t channels, int64_t size, const torch::Device& device,
+                       bool channels_last) {
+  std::vector<const uint8_t*> samples(batch);
+  for (int64_t i = 0; i < batch; ++i) samples[i] = stacks + i * channels * size * size;
+  return to_input(samples, channels, size, device, channels_last);
 }
 
 }  // namespace hns

@@ -77,6 +77,8 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   if (impl->bf16 && impl->device.is_cuda())
     throw TrainError("eval.precision=bf16 runs on the cpu only; use fp32 with train.device=cuda");
   impl->net->to(impl->device);
+  // Weights in the layout of the channels-last inputs predict() builds.
+  if (impl->device.is_cpu()) to_channels_last(*impl->net);
   impl->net->eval();
   return std::shared_ptr<LearnedPolicy>(new LearnedPolicy(std::move(impl)));
 }
@@ -97,8 +99,7 @@ std::vector<Vec2> LearnedPolicy::predict(const uint8_t* stacks, const std::vecto
   const auto& m = impl_->meta;
   const int n = static_cast<int>(positions.size());
   // Channels-last input: oneDNN's convolutions ran ~1.2x faster on it (fp32, 32 x 32, batch 128).
-  const torch::Tensor input =
-      to_input(stacks, n, m.channels, m.size, impl_->device).contiguous(torch::MemoryFormat::ChannelsLast);
+  const torch::Tensor input = to_input(stacks, n, m.channels, m.size, impl_->device, true);
   torch::Tensor out;
   {
     CpuBf16Autocast autocast(impl_->bf16);

@@ -134,6 +134,17 @@ void add_episode(const EpisodeRecord& r, int episode_index, const Config& cfg, d
   });
 }
 
+// Room for every stack the episodes can give (their steps times seekers, scaled by
+// the subset with a margin), reserved once: growing a vector of stacks doubles
+// it again and again, and every new buffer is copied into and page-faulted anew.
+void reserve_stacks(const std::vector<EpisodeRecord>& records, double subset, bool with_next, SampleSet& set) {
+  size_t samples = 0;
+  for (const auto& r : records) samples += static_cast<size_t>(r.num_steps + 1) * r.seekers();
+  if (subset < 1.0) samples = std::min(samples, static_cast<size_t>(samples * subset * 1.05) + 1024);
+  set.stacks.reserve(samples * set.stack_bytes);
+  if (with_next) set.next_stacks.reserve(samples * set.stack_bytes);
+}
+
 SampleSet empty_set(const Config& cfg) {
   SampleSet set;
   set.frames = cfg.observation.frames;
@@ -150,6 +161,7 @@ SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const 
   SceneRenderer renderer(cfg.sim, cfg.observation.size);
   SeekerMaps maps(cfg.sim, cfg.observation, renderer);
   std::vector<FrameHistory> histories(kMaxAgentsPerTeam, FrameHistory(set.frames, cfg.observation.frame_spacing, set.size));
+  reserve_stacks(records, subset, with_next, set);
   for (size_t i = 0; i < records.size(); ++i) add_episode(records[i], static_cast<int>(i), cfg, subset, maps, histories, set, with_next);
   return set;
 }
@@ -168,11 +180,13 @@ SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg,
     const size_t keep = std::max<size_t>(1, static_cast<size_t>(names.size() * episode_fraction + 0.5));
     for (size_t k = 0; k < std::min(keep, names.size()); ++k) episodes.emplace_back(readers.size() - 1, names[k]);
   }
+  // The records first (poses only, small), so the stacks are reserved once.
+  std::vector<EpisodeRecord> records;
+  for (const auto& [reader, name] : episodes) records.push_back(readers[reader].read(name));
+  reserve_stacks(records, filter.subset, false, set);
   Progress progress("render samples", static_cast<long>(episodes.size()));
-  int index = 0;
-  for (const auto& [reader, name] : episodes) {
-    const EpisodeRecord r = readers[reader].read(name);
-    add_episode(r, index++, cfg, filter.subset, maps, histories, set);
+  for (size_t i = 0; i < records.size(); ++i) {
+    add_episode(records[i], static_cast<int>(i), cfg, filter.subset, maps, histories, set);
     progress.tick();
   }
   progress.finish();

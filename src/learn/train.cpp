@@ -109,6 +109,9 @@ struct Context {
   std::map<std::string, PolicyNet> finished;  // stage name -> its best network
   std::string last_stage;                     // the stage finished most recently
   ProcessGroup* group = nullptr;              // distributed runs only
+  // Channels-last weights and inputs (see to_channels_last): one CPU process only,
+  // since Gloo's collectives take contiguous tensors.
+  bool channels_last() const { return device.is_cpu() && !group; }
   int rank() const { return group ? group->rank() : 0; }
   int world() const { return group ? group->size() : 1; }
   int channels() const { return cfg.observation.frames * 4; }
@@ -130,23 +133,23 @@ CheckpointMeta meta_for(const Context& c, const StageDef& s) {
 }
 
 torch::Tensor gather_input(const SampleSet& set, const std::vector<size_t>& idx, const torch::Device& device,
-                           std::vector<uint8_t>& buffer) {
-  buffer.resize(idx.size() * set.stack_bytes);
-  for (size_t i = 0; i < idx.size(); ++i) std::memcpy(buffer.data() + i * set.stack_bytes, set.stack(idx[i]), set.stack_bytes);
-  return to_input(buffer.data(), static_cast<int64_t>(idx.size()), set.frames * 4, set.size, device);
+                           bool channels_last) {
+  std::vector<const uint8_t*> stacks(idx.size());
+  for (size_t i = 0; i < idx.size(); ++i) stacks[i] = set.stack(idx[i]);
+  return to_input(stacks, set.frames * 4, set.size, device, channels_last);
 }
 
 // The head's inputs for every sample of a set, computed once with the frozen encoders.
-torch::Tensor cache_features(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch) {
+torch::Tensor cache_features(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
+                             bool channels_last) {
   torch::NoGradGuard no_grad;
   net->eval();
   std::vector<torch::Tensor> parts;
-  std::vector<uint8_t> buffer;
   Progress progress("encode features", static_cast<long>(set.size_n()), "samples");
   for (size_t start = 0; start < set.size_n(); start += batch) {
     std::vector<size_t> idx;
     for (size_t i = start; i < std::min(set.size_n(), start + batch); ++i) idx.push_back(i);
-    parts.push_back(net->features(gather_input(set, idx, device, buffer)));
+    parts.push_back(net->features(gather_input(set, idx, device, channels_last)));
     progress.tick(static_cast<long>(idx.size()));
   }
   return torch::cat(parts, 0);
@@ -158,13 +161,13 @@ struct Forward {
   const SampleSet* set = nullptr;
   torch::Tensor features;  // defined in head-only modes
   torch::Device device;
-  std::vector<uint8_t> buffer;
+  bool channels_last = false;
   torch::Tensor operator()(const std::vector<size_t>& idx) {
     if (features.defined()) {
       const torch::Tensor rows = torch::tensor(std::vector<int64_t>(idx.begin(), idx.end()), torch::kInt64);
       return net->head_forward(features.index_select(0, rows.to(device)));
     }
-    return net->forward(gather_input(*set, idx, device, buffer));
+    return net->forward(gather_input(*set, idx, device, channels_last));
   }
 };
 
@@ -405,10 +408,11 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   if (agree_stage_start(c, s, ready) == StageStart::Done) return ready;
 
   PolicyNet net = initial_net(c, s);
+  if (c.channels_last()) to_channels_last(*net);
   const bool finetune = s.mode == Mode::FineTune;
   const SampleSet& set = finetune ? c.human : c.heuristic;
   if (set.size_n() == 0) throw TrainError("stage " + s.name + ": no samples");
-  Forward forward{net, &set, {}, c.device, {}};
+  Forward forward{net, &set, {}, c.device, c.channels_last()};
 
   // Pools: train/val; fine-tuning balances human- and heuristic-controlled samples.
   std::vector<size_t> train_a, train_b, val_a, val_b, train_pool;
@@ -448,7 +452,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
     c.group->broadcast(epoch0);
     start_epoch = static_cast<int>(epoch0[0].item<int64_t>());
   }
-  if (s.mode != Mode::Full) forward.features = cache_features(net, set, c.device, c.cfg.train.batch);
+  if (s.mode != Mode::Full) forward.features = cache_features(net, set, c.device, c.cfg.train.batch, c.channels_last());
 
   const int epochs = finetune ? c.cfg.train.finetune_epochs : c.cfg.train.epochs;
   const int batch = c.cfg.train.batch;

@@ -14,10 +14,12 @@ struct TrainBenchResult {
   double render_seconds = 0;   // dataset -> frame stacks
   long trained = 0;            // samples through optimizer steps
   double train_seconds = 0;    // batching + forward + backward + step
+  double network_seconds = 0;  // the same steps again on prepared batches
   long inferred = 0;
   double infer_seconds = 0;
   double render_per_s() const { return samples / render_seconds; }
   double train_per_s() const { return trained / train_seconds; }
+  double network_per_s() const { return trained / network_seconds; }
   double infer_per_s() const { return inferred / infer_seconds; }
   // Every trained sample also had to be drawn once.
   double end_to_end_per_s() const { return trained / (train_seconds + trained / render_per_s()); }

@@ -85,10 +85,20 @@ struct PolicyNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(PolicyNet);
 
+// Every 4-d parameter (the convolutions' weights) in channels-last layout, the
+// one oneDNN's CPU convolutions run fastest on (~1.2x training, ~1.1x inference
+// at 40 x 40 here, with channels-last inputs); values unchanged.
+void to_channels_last(torch::nn::Module& module);
+
 // Intra-op threads: n, or all cores for 0 (Debian's LibTorch starts with one).
 void set_torch_threads(int n);
 
-// uint8 stacks [B, C, H, W] -> float in [0, 1] on the device.
-torch::Tensor to_input(const uint8_t* stacks, int64_t batch, int64_t channels, int64_t size, const torch::Device& device);
+// uint8 stacks [B, C, H, W] -> float in [0, 1] (v / 255) on the device; on the CPU
+// in one pass, optionally channels-last (the layout oneDNN's convolutions prefer).
+torch::Tensor to_input(const uint8_t* stacks, int64_t batch, int64_t channels, int64_t size, const torch::Device& device,
+                       bool channels_last = false);
+// The same for stacks scattered in memory (one pointer per sample, each C*H*W bytes).
+torch::Tensor to_input(const std::vector<const uint8_t*>& stacks, int64_t channels, int64_t size,
+                       const torch::Device& device, bool channels_last = false);
 
 }  // namespace hns
