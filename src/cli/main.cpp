@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "commands.hpp"
+#include "openmp_policy.hpp"
 
 using namespace hns::cli;
 
@@ -40,6 +41,7 @@ void reclaim_overrides(std::vector<std::string>& values, std::vector<std::string
 }  // namespace
 
 int main(int argc, char** argv) {
+  hns::cli::prefer_passive_openmp(argc, argv);
   CLI::App app{"hns: multi-robot hide-and-seek from single-human guidance"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hns " HNS_VERSION);
