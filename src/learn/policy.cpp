@@ -44,7 +44,9 @@ class CpuBf16Autocast {
     if (!on_) return;
     at::autocast::set_cpu_enabled(was_enabled_);
     at::autocast::set_autocast_cpu_dtype(was_dtype_);
-    at::autocast::clear_cache();
+    // The bf16 copies of the weights stay cached (autocast keys them by the fp32
+    // weight, which they keep alive): casting 11 M weights again on every batch
+    // was a fifth of a learned team's evaluation. Same casts, same results.
   }
   CpuBf16Autocast(const CpuBf16Autocast&) = delete;
   CpuBf16Autocast& operator=(const CpuBf16Autocast&) = delete;
