@@ -307,3 +307,31 @@ def test_replay_names_its_codec(scratch, collected):
     out = run_hns("replay", str(collected), "--episode", "0", "--video", str(video))
     assert "(H.264, 5 frames/s)" in out or "(MPEG-4 part 2, 5 frames/s)" in out, out
     assert video.stat().st_size > 1000
+
+
+def test_paired_diff_gives_the_paired_interval(scratch):
+    import json
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "paired_diff.py")
+
+    def write(name, wins, setting="3v3"):
+        episodes = [{"seed": 1000 + k // 4, "episode": k % 4, "success": w, "last_capture_s": 1.0}
+                    for k, w in enumerate(wins)]
+        path = scratch / name
+        path.write_text(json.dumps({"setting": setting, "episodes": episodes}))
+        return str(path)
+
+    # A wins 6 of 8 where B wins 2: d = +1 on 4 pairs, 0 on 4 -> mean 0.5, sd 0.5345.
+    a = write("a.json", [True] * 6 + [False] * 2)
+    b = write("b.json", [True] * 2 + [False] * 6)
+    out = subprocess.run([sys.executable, script, a, b], capture_output=True, text=True, check=True).stdout
+    values = dict(item.split("=") for item in out.split())
+    assert values["diff_points"] == "50.0" and values["pairs"] == "8" and values["resolved"] == "yes"
+    assert abs(float(values["ci95_points"]) - 100 * 1.96 * 0.5345 / 8 ** 0.5) < 0.1
+    # The same outcomes: no difference, not resolved.
+    out = subprocess.run([sys.executable, script, a, a], capture_output=True, text=True, check=True).stdout
+    assert "diff_points=0.0" in out and "resolved=no" in out
+    # Other settings or other episodes are refused.
+    other = write("c.json", [True] * 8, setting="2v1")
+    assert subprocess.run([sys.executable, script, a, other], capture_output=True, text=True).returncode != 0
+    fewer = write("d.json", [True] * 4)
+    assert subprocess.run([sys.executable, script, a, fewer], capture_output=True, text=True).returncode != 0
