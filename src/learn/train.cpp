@@ -109,9 +109,10 @@ struct Context {
   std::map<std::string, PolicyNet> finished;  // stage name -> its best network
   std::string last_stage;                     // the stage finished most recently
   ProcessGroup* group = nullptr;              // distributed runs only
-  // Channels-last weights and inputs (see to_channels_last): one CPU process only,
-  // since Gloo's collectives take contiguous tensors.
-  bool channels_last() const { return device.is_cpu() && !group; }
+  // Channels-last weights and inputs on the CPU (see to_channels_last), in one
+  // process and on every rank alike (the collectives copy through contiguous
+  // buffers, by logical index).
+  bool channels_last() const { return device.is_cpu(); }
   int rank() const { return group ? group->rank() : 0; }
   int world() const { return group ? group->size() : 1; }
   int channels() const { return cfg.observation.frames * 4; }

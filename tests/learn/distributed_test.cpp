@@ -88,7 +88,11 @@ TEST(Distributed, TwoRanksReachTheWeightsOfOneProcessWithTheWholeBatch) {
 
   // Adam divides each step by the gradient's own scale, so a weight whose gradient
   // is near zero may move by up to lr = 1e-3 either way on fp32 noise: compare the
-  // whole weight vector. Measured here: 4e-4 relative.
+  // whole weight vector. Measured here: 4e-4 relative in the standard layout, 6.8e-3
+  // in channels-last (hns train's CPU layout), whose batch-norm kernel rounds
+  // otherwise than the synchronised one: one step's gradients still agree to 5e-5
+  // of their scale (SummedGradients...ChannelsLast below), so the gap is that noise
+  // carried through the steps.
   PolicyNet a = load_checkpoint(single + "/stages/il/last.pt");
   PolicyNet b = load_checkpoint(pair + "/stages/il/last.pt");
   const auto pa = a->named_parameters(), pb = b->named_parameters();
@@ -113,22 +117,29 @@ TEST(Distributed, TwoRanksReachTheWeightsOfOneProcessWithTheWholeBatch) {
   EXPECT_NE(info.find("stage il         done"), std::string::npos) << info;
   EXPECT_NE(info.find("trained with several ranks"), std::string::npos) << info;
   const double relative = std::sqrt(diff2 / norm2);
-  EXPECT_LT(relative, 5e-3);
+  EXPECT_LT(relative, 1.5e-2);
   std::printf("weights: relative L2 difference %.3g\n", relative);
 }
 
 // One step's gradients: two ranks (threads of this process, each its own Gloo
-// group member) with half a batch each against the whole batch in one network.
-TEST(Distributed, SummedGradientsOfTwoHalvesEqualTheWholeBatchsGradients) {
+// group member) with half a batch each against the whole batch in one network,
+// in the layout hns train uses on the CPU (channels-last) and in the standard one.
+void check_summed_gradients(bool channels_last, int port_offset) {
   torch::manual_seed(4);
   PolicyNet whole(NetKind::Single, 20, 2), halves[2] = {PolicyNet(NetKind::Single, 20, 2), PolicyNet(NetKind::Single, 20, 2)};
   for (auto& h : halves) copy_parameters(*h, *whole);
-  const torch::Tensor x = torch::rand({8, 20, 32, 32}), target = torch::rand({8, 2}) * 10;
+  torch::Tensor x = torch::rand({8, 20, 32, 32});
+  const torch::Tensor target = torch::rand({8, 2}) * 10;
+  if (channels_last) {
+    x = x.contiguous(torch::MemoryFormat::ChannelsLast);
+    to_channels_last(*whole);
+    for (auto& h : halves) to_channels_last(*h);
+  }
   whole->train();
   torch::Tensor loss = (whole->forward(x) - target).square().sum() / 16.0;
   loss.backward();
 
-  const int port = free_port(4);
+  const int port = free_port(port_offset);
   auto rank_step = [&](int rank) {
     DistSpec spec;
     spec.world_size = 2;
@@ -167,7 +178,14 @@ TEST(Distributed, SummedGradientsOfTwoHalvesEqualTheWholeBatchsGradients) {
       if (item.value().is_floating_point())
         EXPECT_TRUE(torch::allclose(item.value(), synced[item.key()], 1e-4, 1e-6)) << item.key() << " on rank " << rank;
   }
-  std::printf("gradients: largest difference %.3g of the tensor's largest gradient\n", worst);
+  std::printf("gradients (%s): largest difference %.3g of the tensor's largest gradient\n",
+              channels_last ? "channels-last" : "contiguous", worst);
+}
+
+TEST(Distributed, SummedGradientsOfTwoHalvesEqualTheWholeBatchsGradients) { check_summed_gradients(false, 4); }
+
+TEST(Distributed, SummedGradientsOfTwoHalvesEqualTheWholeBatchsGradientsChannelsLast) {
+  check_summed_gradients(true, 5);
 }
 
 // A rank that dies mid-run ends the others with one line, not a hang; the

@@ -1,6 +1,6 @@
 #pragma once
 // Every tunable number of hns, with its unit, its default (the reference spec,
-// ../shared/spec/environment.md) and its allowed range, in one place.
+// docs/spec/environment.md) and its allowed range, in one place.
 //
 // Works with: yaml_io.hpp (reading/writing through visit()), load_config() below.
 #include <optional>
