@@ -14,7 +14,8 @@ bool runs_torch(int argc, char** argv) {
   if (argc < 2) return false;
   const char* command = argv[1];
   if (!std::strcmp(command, "train") || !std::strcmp(command, "eval") || !std::strcmp(command, "analyze")) return true;
-  if (!std::strcmp(command, "bench") && argc > 2) return !std::strcmp(argv[2], "train") || !std::strcmp(argv[2], "infer");
+  if (!std::strcmp(command, "bench") && argc > 2)
+    return !std::strcmp(argv[2], "train") || !std::strcmp(argv[2], "infer");
   for (int i = 2; i + 1 < argc; ++i)
     if (!std::strcmp(argv[i], "--policy") && std::strcmp(argv[i + 1], "heuristic")) return true;
   return false;
