@@ -4,20 +4,31 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 
 namespace hns::cli {
 
 namespace {
 
-// The commands that run LibTorch's OpenMP threads for long.
+// The value of `--policy X`, `--policy=X` or an `eval.policy=X` / `collect.policy=X`
+// override at argv[i], or null.
+const char* policy_at(int argc, char** argv, int i) {
+  for (const char* prefix : {"--policy=", "eval.policy=", "collect.policy="})
+    if (!std::strncmp(argv[i], prefix, std::strlen(prefix))) return argv[i] + std::strlen(prefix);
+  return !std::strcmp(argv[i], "--policy") && i + 1 < argc ? argv[i + 1] : nullptr;
+}
+
+// The commands that run LibTorch's OpenMP threads for long: training, analysis,
+// the learning benchmarks, and anything given a learned policy on the command
+// line (a policy named only in a YAML file is not seen here).
 bool runs_torch(int argc, char** argv) {
   if (argc < 2) return false;
   const char* command = argv[1];
-  if (!std::strcmp(command, "train") || !std::strcmp(command, "eval") || !std::strcmp(command, "analyze")) return true;
+  if (!std::strcmp(command, "train") || !std::strcmp(command, "analyze")) return true;
   if (!std::strcmp(command, "bench") && argc > 2)
     return !std::strcmp(argv[2], "train") || !std::strcmp(argv[2], "infer");
-  for (int i = 2; i + 1 < argc; ++i)
-    if (!std::strcmp(argv[i], "--policy") && std::strcmp(argv[i + 1], "heuristic")) return true;
+  for (int i = 2; i < argc; ++i)
+    if (const char* policy = policy_at(argc, argv, i); policy && std::strcmp(policy, "heuristic")) return true;
   return false;
 }
 

@@ -101,7 +101,8 @@ std::vector<uint8_t> validation_episodes(int episodes, const TrainConfig& cfg) {
 }
 
 struct DemoArrays {
-  std::vector<uint8_t> stack, next_stack, human, done;
+  std::vector<size_t> samples;  // indices into the sample set: its stacks are read from there
+  std::vector<uint8_t> human, done;
   std::vector<float> pose, next_pose, action, reward;
   std::vector<int32_t> step;
 };
@@ -129,9 +130,7 @@ DemoArrays demo_of(const SampleSet& set, const EpisodeRecord& r, int s, bool il,
   for (size_t i = 0; i < set.size_n(); ++i) {
     if (set.seeker[i] != s) continue;
     const int t = set.step[i];
-    d.stack.insert(d.stack.end(), set.stack(i), set.stack(i) + set.stack_bytes);
-    d.next_stack.insert(d.next_stack.end(), set.next_stacks.data() + i * set.stack_bytes,
-                        set.next_stacks.data() + (i + 1) * set.stack_bytes);
+    d.samples.push_back(i);
     pose_at(d.pose, t);
     pose_at(d.next_pose, t + 1);
     const float* target = il ? set.targets[i].own_il : set.targets[i].own_long;
@@ -151,16 +150,19 @@ DemoArrays demo_of(const SampleSet& set, const EpisodeRecord& r, int s, bool il,
   return d;
 }
 
-// One channels-first stack [T, frames*4, n, n] as robomimic image keys: per frame
-// f (oldest first) frame_<f> uint8 [T, n, n, 3] (the map's colours) and
-// frame_<f>_self uint8 [T, n, n, 1] (the seeker's own disc).
-void write_frames(hid_t obs, const std::vector<uint8_t>& stack, hsize_t T, int frames, hsize_t n,
+// The demo's channels-first stacks [frames*4, n, n] (at t, or at t + 1 for
+// next_obs) as robomimic image keys: per frame f (oldest first) frame_<f> uint8
+// [T, n, n, 3] (the map's colours) and frame_<f>_self uint8 [T, n, n, 1] (the
+// seeker's own disc).
+void write_frames(hid_t obs, const SampleSet& set, const std::vector<size_t>& samples, bool next,
                   const std::string& path) {
-  const size_t plane = n * n, per_sample = static_cast<size_t>(frames) * 4 * plane;
+  const hsize_t T = samples.size(), n = static_cast<hsize_t>(set.size);
+  const size_t plane = n * n;
   std::vector<uint8_t> rgb(T * plane * 3), self(T * plane);
-  for (int f = 0; f < frames; ++f) {
+  for (int f = 0; f < set.frames; ++f) {
     for (hsize_t t = 0; t < T; ++t) {
-      const uint8_t* channels = stack.data() + t * per_sample + static_cast<size_t>(f) * 4 * plane;
+      const uint8_t* stack = next ? set.next_stacks.data() + samples[t] * set.stack_bytes : set.stack(samples[t]);
+      const uint8_t* channels = stack + static_cast<size_t>(f) * 4 * plane;
       for (size_t p = 0; p < plane; ++p) {
         for (int c = 0; c < 3; ++c) rgb[(t * plane + p) * 3 + c] = channels[c * plane + p];
         self[t * plane + p] = channels[3 * plane + p];
@@ -174,12 +176,10 @@ void write_frames(hid_t obs, const std::vector<uint8_t>& stack, hsize_t T, int f
 
 // obs or next_obs of a demo: the network's inputs only (frames and pose), so
 // robomimic can take every key of the group as an observation.
-void write_observations(hid_t demo, const std::string& group, const std::vector<uint8_t>& stack,
-                        const std::vector<float>& pose, const SampleSet& set, const std::string& path) {
-  const hsize_t T = pose.size() / 3, n = static_cast<hsize_t>(set.size);
-  const hid_t obs = make_group(demo, group, path);
-  write_frames(obs, stack, T, set.frames, n, path);
-  write_array(obs, "pose", H5T_NATIVE_FLOAT, {T, 3}, pose.data(), path);
+void write_observations(hid_t demo, bool next, const DemoArrays& d, const SampleSet& set, const std::string& path) {
+  const hid_t obs = make_group(demo, next ? "next_obs" : "obs", path);
+  write_frames(obs, set, d.samples, next, path);
+  write_array(obs, "pose", H5T_NATIVE_FLOAT, {d.samples.size(), 3}, (next ? d.next_pose : d.pose).data(), path);
   H5Gclose(obs);
 }
 
@@ -187,8 +187,8 @@ void write_demo(hid_t data, const std::string& name, const DemoArrays& d, const 
                 const std::string& episode, const SampleSet& set, const std::string& path) {
   const hsize_t T = d.step.size();
   const hid_t demo = make_group(data, name, path);
-  write_observations(demo, "obs", d.stack, d.pose, set, path);
-  write_observations(demo, "next_obs", d.next_stack, d.next_pose, set, path);
+  write_observations(demo, false, d, set, path);
+  write_observations(demo, true, d, set, path);
   write_array(demo, "human", H5T_NATIVE_UINT8, {T}, d.human.data(), path);
   write_array(demo, "step", H5T_NATIVE_INT32, {T}, d.step.data(), path);
   write_array(demo, "actions", H5T_NATIVE_FLOAT, {T, 2}, d.action.data(), path);

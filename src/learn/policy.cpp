@@ -45,8 +45,9 @@ class CpuBf16Autocast {
     at::autocast::set_cpu_enabled(was_enabled_);
     at::autocast::set_autocast_cpu_dtype(was_dtype_);
     // The bf16 copies of the weights stay cached (autocast keys them by the fp32
-    // weight, which they keep alive): casting 11 M weights again on every batch
-    // was a fifth of a learned team's evaluation. Same casts, same results.
+    // weight, which they keep alive) until the policy goes: casting 11 M weights
+    // again on every batch was a fifth of a learned team's evaluation. Same
+    // casts, same results.
   }
   CpuBf16Autocast(const CpuBf16Autocast&) = delete;
   CpuBf16Autocast& operator=(const CpuBf16Autocast&) = delete;
@@ -60,7 +61,12 @@ class CpuBf16Autocast {
 }  // namespace
 
 LearnedPolicy::LearnedPolicy(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-LearnedPolicy::~LearnedPolicy() = default;
+// Autocast's cache would otherwise keep this policy's bf16 weights for the life
+// of the thread (a Python session loading policy after policy); the policies
+// still in use cast theirs again on their next batch.
+LearnedPolicy::~LearnedPolicy() {
+  if (impl_ && impl_->bf16) at::autocast::clear_cache();
+}
 const std::string& LearnedPolicy::path() const { return impl_->path; }
 const std::string& LearnedPolicy::method() const { return impl_->meta.method; }
 

@@ -7,16 +7,36 @@
 namespace hns {
 
 SeekerMaps::SeekerMaps(const SimConfig& sim, const ObservationConfig& obs, SceneRenderer& renderer)
-    : sim_(sim), obs_(obs), renderer_(renderer), size_(renderer.pixels().size) {}
+    : sim_(sim),
+      obs_(obs),
+      renderer_(renderer),
+      size_(renderer.pixels().size),
+      line_of_sight_(obs.reveal == "line_of_sight") {}
+
+namespace {
+
+// channels interleaved values (H x W x channels) <-> channels planes of `plane`
+// values each; `stride` is the interleaved pixel's width (RGBA read as RGB: 4).
+void to_planes(const uint8_t* interleaved, int channels, int stride, size_t plane, uint8_t* planes) {
+  for (int c = 0; c < channels; ++c)
+    for (size_t p = 0; p < plane; ++p) planes[c * plane + p] = interleaved[p * stride + c];
+}
+
+std::vector<uint8_t> interleaved(const uint8_t* planes, int channels, size_t plane) {
+  std::vector<uint8_t> out(plane * channels);
+  for (int c = 0; c < channels; ++c)
+    for (size_t p = 0; p < plane; ++p) out[p * channels + c] = planes[c * plane + p];
+  return out;
+}
+
+}  // namespace
 
 void SeekerMaps::begin_episode(const std::vector<Obstacle>& obstacles, int num_seekers) {
   renderer_.set_obstacles(obstacles);
   const size_t pixels = static_cast<size_t>(size_) * size_;
   // The static layer once per episode, as planes: a refresh is then row copies.
-  const std::vector<uint8_t>& rgba = renderer_.static_layer();
   static_planes_.resize(pixels * 3);
-  for (int c = 0; c < 3; ++c)
-    for (size_t p = 0; p < pixels; ++p) static_planes_[c * pixels + p] = rgba[p * 4 + c];
+  to_planes(renderer_.static_layer().data(), 3, 4, pixels, static_planes_.data());
   memory_.assign(num_seekers, std::vector<uint8_t>(pixels * 3, 0));
   planes_.assign(num_seekers, std::vector<uint8_t>(pixels * 4, 0));
   discs_.assign(num_seekers, {});
@@ -28,14 +48,14 @@ void SeekerMaps::update(const StepState& state) {
     discs_[s].clear();
     renderer_.disc_pixels(state.seekers[s].position, discs_[s]);
   }
-  if (obs_.reveal == "line_of_sight") {
+  if (line_of_sight_) {
     const std::vector<uint8_t>& live = renderer_.draw_live(state);
     for (int s = 0; s < seekers(); ++s) refresh_line_of_sight(s, state.seekers[s].position, live);
   } else {
     hider_pixels_.clear();
     for (size_t h = 0; h < state.hiders.size(); ++h)
       if (state.hider_alive[h]) renderer_.disc_pixels(state.hiders[h].position, hider_pixels_);
-    for (int s = 0; s < seekers(); ++s) refresh_square(s, state.seekers[s].position, state);
+    for (int s = 0; s < seekers(); ++s) refresh_square(s, state.seekers[s].position);
   }
   for (int s = 0; s < seekers(); ++s) compose(s);
 }
@@ -60,7 +80,7 @@ PixelRect square_around(const PixelMap& pm, const Vec2& position, double half) {
 
 // The square around the seeker takes the live scene: the static layer's rows,
 // then the alive hiders' discs inside it (the live frame, without building it).
-void SeekerMaps::refresh_square(int s, const Vec2& position, const StepState&) {
+void SeekerMaps::refresh_square(int s, const Vec2& position) {
   const PixelRect r = square_around(renderer_.pixels(), position, obs_.view_half);
   if (r.col1 < r.col0) return;
   const size_t plane = static_cast<size_t>(size_) * size_, width = static_cast<size_t>(r.col1 - r.col0 + 1);
@@ -114,21 +134,12 @@ void SeekerMaps::compose(int s) {
 }
 
 const std::vector<uint8_t>& SeekerMaps::observation(int s) const {
-  std::vector<uint8_t>& hwc = interleaved_[s];
-  if (!hwc.empty()) return hwc;
-  const size_t plane = static_cast<size_t>(size_) * size_;
-  hwc.resize(plane * 4);
-  for (int c = 0; c < 4; ++c)
-    for (size_t p = 0; p < plane; ++p) hwc[p * 4 + c] = planes_[s][c * plane + p];
-  return hwc;
+  if (interleaved_[s].empty()) interleaved_[s] = interleaved(planes_[s].data(), 4, static_cast<size_t>(size_) * size_);
+  return interleaved_[s];
 }
 
 std::vector<uint8_t> SeekerMaps::memory(int s) const {
-  const size_t plane = static_cast<size_t>(size_) * size_;
-  std::vector<uint8_t> hwc(plane * 3);
-  for (int c = 0; c < 3; ++c)
-    for (size_t p = 0; p < plane; ++p) hwc[p * 3 + c] = memory_[s][c * plane + p];
-  return hwc;
+  return interleaved(memory_[s].data(), 3, static_cast<size_t>(size_) * size_);
 }
 
 FrameHistory::FrameHistory(int frames, int spacing, int size)

@@ -277,6 +277,8 @@ def test_robomimic_export_has_robomimics_layout(scratch, collected):
         future = poses[np.minimum(t + 5, len(poses) - 1), 1, :2]
         assert np.allclose(demo["actions"][()] * 25.0, future, atol=1e-5)
         assert np.allclose(hns.waypoints_from_robomimic(demo["actions"][()], None, out), future, atol=1e-5)
+        assert np.allclose(hns.waypoints_from_robomimic(demo["actions"][()], None, f["data"].attrs["env_args"]),
+                           future, atol=1e-5)
         scaled = demo["actions"][()]
     # --actions metres keeps the raw targets.
     raw = scratch / "robomimic_metres.h5"

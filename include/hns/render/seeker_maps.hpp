@@ -34,7 +34,7 @@ class SeekerMaps {
   std::vector<uint8_t> memory(int s) const;
 
  private:
-  void refresh_square(int s, const Vec2& position, const StepState& state);
+  void refresh_square(int s, const Vec2& position);
   void refresh_line_of_sight(int s, const Vec2& position, const std::vector<uint8_t>& live);
   void compose(int s);
 
@@ -42,6 +42,7 @@ class SeekerMaps {
   ObservationConfig obs_;
   SceneRenderer& renderer_;
   int size_ = 0;
+  bool line_of_sight_ = false;                     // obs.reveal == line_of_sight
   std::vector<uint8_t> static_planes_;             // 3 x H x W: floor, walls, obstacles
   std::vector<std::vector<uint8_t>> memory_;       // per seeker, 3 x H x W
   std::vector<std::vector<uint8_t>> planes_;       // per seeker, 4 x H x W

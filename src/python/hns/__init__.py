@@ -138,7 +138,6 @@ class ParallelEnv:
         agents = self._env.seekers + len(self._env.hider_poses())
         self.state_space = _box(np.tile(np.float32([-half, -half, -np.pi]), (agents, 1)),
                                 np.tile(np.float32([half, half, np.pi]), (agents, 1)), (agents, 3), np.float32)
-        self._half = float(half)
         self._cycles = 0
         self._started = False
         self._window = None
@@ -235,9 +234,10 @@ class ParallelEnv:
                 a = np.asarray(a, dtype=np.float64).reshape(-1)
                 if a.shape != (2,) or not np.all(np.isfinite(a)):
                     raise ValueError(f"{agent}: an action is a finite waypoint (x, y) in metres or None, got {a}")
-                if np.any(np.abs(a) > self._half):
+                low, high = self._action_space.low, self._action_space.high
+                if np.any(a < low) or np.any(a > high):
                     raise ValueError(f"{agent}: waypoint {a.tolist()} is outside the action space "
-                                     f"[-{self._half:g}, {self._half:g}]^2 (the arena)")
+                                     f"[{low[0]:g}, {high[0]:g}]^2 (the arena)")
                 a = (float(a[0]), float(a[1]))
             waypoints.append(a)
         return waypoints
@@ -432,20 +432,18 @@ def waypoints_from_robomimic(actions, positions, export):
     """Actions in an export's units (e.g. a robomimic policy's outputs, [n, 2])
     -> waypoints in metres for ParallelEnv.step: times the export's
     action_scale, plus the seekers' positions [n, 2] for relative targets.
-    `export` is the export's path or its data attrs (env_args)."""
+    `export` is the export's path or its data.attrs["env_args"] (JSON)."""
     import json
-    if isinstance(export, (str, os.PathLike)):
+    if isinstance(export, (str, os.PathLike)) and os.path.exists(export):
         import h5py
         with h5py.File(export, "r") as f:
-            env_args = f["data"].attrs["env_args"]
-    else:
-        env_args = export["env_args"] if "env_args" in export else export
-    kwargs = json.loads(env_args)["env_kwargs"] if isinstance(env_args, (str, bytes)) else env_args["env_kwargs"]
-    waypoints = np.asarray(actions, dtype=np.float64) * float(kwargs["action_scale"])
-    if kwargs.get("targets") == "relative":
-        waypoints = waypoints + np.asarray(positions, dtype=np.float64)
-    if kwargs.get("targets") == "direction":
+            export = f["data"].attrs["env_args"]
+    kwargs = json.loads(export)["env_kwargs"]
+    if kwargs["targets"] == "direction":
         raise ValueError("direction targets are headings, not waypoints: act along them (train.direction_step)")
+    waypoints = np.asarray(actions, dtype=np.float64) * float(kwargs["action_scale"])
+    if kwargs["targets"] == "relative":
+        waypoints = waypoints + np.asarray(positions, dtype=np.float64)
     return waypoints
 
 
