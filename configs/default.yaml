@@ -128,19 +128,25 @@ train:  # hns train (learning.md)
   bn_recalibrate: 50  # training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)
   lr_schedule: constant  # learning rate over a stage: constant (paper) or cosine to 0
   guidance_fraction: 1  # share of D_human episodes for fine-tuning
+  guidance_minutes: 0  # min of guidance for fine-tuning: whole D_human episodes, in turn from each dataset, up to this session length in all (0: guidance_fraction)
   device: cpu  # torch device
   threads: 0  # intra-op threads, 0 = all cores
-guide:  # hns guide and the scripted operator
-  operator: human  # who guides: a person in the window, or the script
+guide:  # hns guide and its headless operators
+  operator: human  # who guides: a person in the window, the scripted play, or the planner (the expert stand-in)
   setting: "3v3"  # NvM
   episodes: 10  # episodes to record
   seed: 0  # run seed (human-guidance seed stream)
   time_scale: 1  # window speed, 1 = real time
   view_scale: 4  # window pixels per map pixel
-  reaction_delay: 0.4  # s, scripted operator's reaction delay
-  min_click_interval: 1  # s, scripted operator's minimum time between clicks
+  reaction_delay: 0.4  # s, headless operators' reaction delay (the view they act on is this old)
+  min_click_interval: 1  # s, headless operators' minimum time between clicks
   intercept_lead: 8  # m, scripted: cut-off point ahead of a fleeing hider
   handback_distance: 4  # m, scripted: hand back this close to the hider
   engage_distance: 18  # m, scripted: act on hiders this close to a chaser
+  planner_horizon: 5  # s, planner: simulated future of each candidate click
+  planner_intercepts: 4  # planner: intercept candidates along each hider's predicted escape
+  planner_flank: 6  # m, planner: candidates beside a hider's escape line (0: none)
+  planner_margin: 0.05  # planner: score gain a click must bring over doing nothing
+  planner_distance_weight: 0.5  # planner: score cost of a free hider's distance to its nearest seeker (per 20 m)
 run:  # execution
   jobs: 0  # worker threads, 0 = all cores

@@ -45,12 +45,14 @@ for s in ["2v1", "2v2"]:
             lines.append(f"| heuristic + {x} | {s} | {ma:.1f} ± {sa:.1f} | {mb:.1f} ± {sb:.1f} |")
 (dest / "ablation.md").write_text("\n".join(lines) + "\n")
 
-lines = ["| D_human used | 2v1 (%) | 2v2 (%) |", "|---|---|---|"]
-for g in ["0.25", "0.5", "1.0"]:
-    cells = []
-    for s in ["2v1", "2v2"]:
-        p = res / f"guidance_{g}_{s}.json"
-        cells.append(f"{load(p)[0]:.1f} ± {load(p)[1]:.1f}" if p.exists() else "-")
-    lines.append(f"| {float(g) * 100:.0f}% | " + " | ".join(cells) + " |")
-(dest / "guidance.md").write_text("\n".join(lines) + "\n")
+# The guidance curve (scripts/guidance_curve wrote guidance.csv beside the tables).
+curve = dest / "guidance.csv"
+if curve.exists():
+    rows = list(csv.DictReader(open(curve)))
+    lines = ["| operator | minutes | heuristic + PE-T, 2v1 (%) | heuristic + PE-T, 2v2 (%) | IL-Long + PE-T 2+1, 3v3 (%) |",
+             "|---|---|---|---|---|"]
+    for op, m in sorted({(r["operator"], float(r["minutes"])) for r in rows}):
+        cell = {r["setting"]: f"{r['mean']} ± {r['std']}" for r in rows if r["operator"] == op and float(r["minutes"]) == m}
+        lines.append(f"| {op} | {m:g} | " + " | ".join(cell.get(s, "-") for s in ["2v1", "2v2", "3v3"]) + " |")
+    (dest / "guidance.md").write_text("\n".join(lines) + "\n")
 print((dest / "table.md").read_text())

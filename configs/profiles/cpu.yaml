@@ -12,6 +12,9 @@
 # setting, the heuristic team's rollout labels every state it visits, every method
 # trains on the union), and PE-T's own-target head trains the team encoder with it
 # (head_encoders: trained; the paper freezes it, which won 0-5% at this scale).
+# D_human comes from the planner operator (the expert stand-in for the paper's skilled
+# person), 30 episodes per setting, of which fine-tuning takes whole episodes up to the
+# paper's 40 minutes of guidance (its sessions end sooner than a heuristic team's games).
 # Arena, agents, timing, network, optimiser and fine-tuning are the paper's.
 observation:
   size: 32
@@ -26,8 +29,8 @@ collect:
   driver_subset: 0.06
   driver_epochs: 6
 guide:
-  episodes: 10
-  operator: scripted
+  episodes: 30
+  operator: planner
 train:
   epochs: 5
   finetune_epochs: 10
@@ -36,7 +39,7 @@ train:
   lr_schedule: cosine
   bn_recalibrate: 20
   head_encoders: trained
-  guidance_fraction: 1.0
+  guidance_minutes: 40
   targets: relative
   device: cpu
 eval:

@@ -23,7 +23,7 @@
 #include "hns/render/gl_context.hpp"
 #include "hns/render/views.hpp"
 #include "hns/guide/record.hpp"
-#include "hns/guide/scripted_operator.hpp"
+#include "hns/guide/operator.hpp"
 #include "outputs.hpp"
 #ifdef HNS_WITH_TORCH
 #include "hns/learn/bench.hpp"
@@ -264,7 +264,8 @@ int run_eval(const EvalOptions& o) {
     if (o.device) flags.push_back("train.device=" + *o.device);
     if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
     if (o.precision) flags.push_back("eval.precision=" + *o.precision);
-    if (o.op && *o.op != "scripted") return fail("--operator '" + *o.op + "': eval supports only scripted");
+    if (o.op && !headless_operator(*o.op)) return fail("--operator '" + *o.op + "': eval takes scripted or planner");
+    if (o.op) flags.push_back("guide.operator=" + *o.op);
     const Config cfg = resolve(o.common, flags);
     if (o.op && o.oracle) return fail("give --operator or --oracle, not both");
     Shard shard;
@@ -274,7 +275,7 @@ int run_eval(const EvalOptions& o) {
       return fail(e.what());
     }
     if (!shard.whole() && !o.out) return fail("--shard: give --out for the part (hns merge joins the parts)");
-    DeciderFactory guided = o.op ? scripted_operator_factory(cfg.guide) : DeciderFactory{};
+    DeciderFactory guided = o.op ? operator_factory(cfg.guide) : DeciderFactory{};
     // The oracle drives every seeker through the learned-control path: heuristic team only.
     if (o.oracle) {
       if (cfg.eval.policy != "heuristic" || !cfg.eval.team.empty()) return fail("--oracle drives every seeker: leave out --policy/--team");
@@ -329,7 +330,7 @@ int run_eval(const EvalOptions& o) {
     if (result.guided) {
       double share = 0;
       for (const auto& s : result.seeds) share += s.human_share / result.seeds.size();
-      std::printf("guided by the scripted operator: human-controlled share of seeker-steps %.1f%%\n", 100 * share);
+      std::printf("guided by the %s operator: human-controlled share of seeker-steps %.1f%%\n", o.op->c_str(), 100 * share);
     }
     if (o.out) write_atomically(*o.out, to_json(result, to_yaml(cfg)));
     if (rollout_writer) {
@@ -806,6 +807,25 @@ int run_analyze_targets(const AnalyzeTargetsOptions& o) {
 #else
   (void)o;
   return fail("hns analyze targets needs a build with LibTorch (HNS_WITH_TORCH=ON)");
+#endif
+}
+
+int run_analyze_guidance(const AnalyzeGuidanceOptions& o) {
+#ifdef HNS_WITH_TORCH
+  return guarded([&]() -> int {
+    const Config cfg = resolve(o.common, {});
+    const GuidanceReport r = analyze_guidance(o.before, o.after, o.data, cfg);
+    std::printf("guidance: %ld human-controlled seeker-steps (of %ld) in %d episodes\n", r.human_samples, r.steps,
+                r.episodes);
+    std::printf("labels: within_45deg_of_operator=%.3f\n", r.label_within_45deg);
+    for (const auto& [name, side] : {std::pair{"before", r.before}, std::pair{"after", r.after}})
+      std::printf("%s: error_m=%.3f within_45deg_of_operator=%.3f cos_operator=%.3f\n", name, side.error_m,
+                  side.within_45deg, side.cos_operator);
+    return 0;
+  });
+#else
+  (void)o;
+  return fail("hns analyze guidance needs a build with LibTorch (HNS_WITH_TORCH=ON)");
 #endif
 }
 

@@ -117,6 +117,11 @@ struct AnalyzeTargetsOptions {
   bool all_episodes = false;
 };
 
+struct AnalyzeGuidanceOptions {
+  CommonOptions common;
+  std::string before, after, data;
+};
+
 struct MergeOptions {
   std::vector<std::string> inputs;
   std::string out;
@@ -131,6 +136,7 @@ struct InfoOptions {
 int run_info(const InfoOptions& o);
 int run_gradcam(const GradcamOptions& o);
 int run_analyze_targets(const AnalyzeTargetsOptions& o);
+int run_analyze_guidance(const AnalyzeGuidanceOptions& o);
 int run_collect(const CollectOptions& o);
 int run_guide(const GuideOptions& o);
 int run_train(const TrainOptions& o);

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   e->add_option("--out", eval.out, "output .json");
   e->add_option("--device", eval.device, "cpu or cuda (learned policies)");
   e->add_option("--precision", eval.precision, "fp32 or bf16 forward passes of learned policies (eval.precision, fp32)");
-  e->add_option("--operator", eval.op, "scripted: guided teams (the scripted operator intervenes)");
+  e->add_option("--operator", eval.op, "scripted or planner: guided teams (that headless operator intervenes)");
   e->add_option("--save-rollouts", eval.save_rollouts,
                  "write the evaluated episodes as an hns dataset (learned seekers: controller 2) for hns replay");
   e->add_option("--shard", eval.shard, "K/N: only the episodes of shard K of N (K in 0..N-1); hns merge joins the JSONs");
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
   gd->add_option("--setting", guide.setting, "NvM");
   gd->add_option("--episodes", guide.episodes, "episodes to record, of the one setting (guide.episodes)");
   gd->add_option("--seed", guide.seed, "run seed");
-  gd->add_option("--operator", guide.op, "human (the window) or scripted (headless)");
+  gd->add_option("--operator", guide.op, "human (the window), scripted or planner (headless)");
   gd->add_option("--policy", guide.policy, "the other seekers' policy: heuristic (default) or a run folder");
   gd->add_option("--time-scale", guide.time_scale, "window speed, 1 = real time");
   gd->add_option("--out", guide.out, "output .h5")->required();
@@ -204,6 +204,14 @@ int main(int argc, char** argv) {
   at->add_option("--data", targets.data, "hns dataset (its validation episodes, split as hns train does)")->required();
   at->add_flag("--all-episodes", targets.all_episodes, "every episode, not only the held-out ones");
 
+  AnalyzeGuidanceOptions guidance;
+  auto* ag = analyze->add_subcommand("guidance", "on held-out guided episodes: the policy before and after fine-tuning "
+                                                 "against the operator's moves on human-controlled steps");
+  add_common(ag, guidance.common);
+  ag->add_option("--before", guidance.before, "the policy before fine-tuning (its stage checkpoint, or a run)")->required();
+  ag->add_option("--after", guidance.after, "the fine-tuned policy (run folder or checkpoint)")->required();
+  ag->add_option("--data", guidance.data, "guided episodes held out from fine-tuning (hns guide --seed S)")->required();
+
   MergeOptions merge;
   auto* mg = app.add_subcommand("merge", "join the shards of collect (.h5) or eval (.json) into what one process writes");
   mg->add_option("inputs", merge.inputs, "the shard files, all .h5 or all .json")->required();
@@ -251,6 +259,7 @@ int main(int argc, char** argv) {
     if (gd->parsed()) return run_guide(guide);
     if (gc->parsed()) return run_gradcam(gradcam);
     if (at->parsed()) return run_analyze_targets(targets);
+    if (ag->parsed()) return run_analyze_guidance(guidance);
     if (bt->parsed()) return run_bench_train(bench_train);
     if (bi->parsed()) return run_bench_infer(bench_infer);
     if (rp->parsed()) return run_replay(replay);

@@ -6,7 +6,7 @@
 
 #include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
-#include "hns/guide/scripted_operator.hpp"
+#include "hns/guide/operator.hpp"
 #include "hns/guide/window.hpp"
 #include "hns/util/progress.hpp"
 
@@ -16,7 +16,7 @@ std::string display_problem() {
   const char* x = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
   if ((x && *x) || (wayland && *wayland)) return "";
-  return "no display for the guide window: run under a display (e.g. xvfb-run hns guide ...) or use --operator scripted";
+  return "no display for the guide window: run under a display (e.g. xvfb-run hns guide ...) or use --operator planner or scripted";
 }
 
 namespace {
@@ -64,7 +64,7 @@ bool guide_stop_requested() { return stop_flag.load(); }
 GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume,
                              const DeciderFactory& teammates) {
   const Setting setting = parse_setting(cfg.guide.setting);
-  const bool scripted = cfg.guide.operator_kind == "scripted";
+  const bool scripted = headless_operator(cfg.guide.operator_kind);
   const std::string config_yaml = to_yaml(cfg);
   DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
   const double dt_decision = cfg.sim.time.decision_every / static_cast<double>(cfg.sim.time.physics_hz);
@@ -84,15 +84,15 @@ GuideSummary record_guidance(const Config& cfg, const std::string& out, bool res
     int interventions = 0;
     std::unique_ptr<Decider> mates = teammates ? teammates(episode) : nullptr;
     if (scripted) {
-      ScriptedOperator op(episode, cfg.guide);
+      const std::unique_ptr<Operator> op = make_operator(episode, cfg.guide);
       while (!episode.done()) {
         if ((summary.stopped = guide_stop_requested())) break;
         episode.begin_decision_step();
-        op.decide(episode);
+        op->decide(episode);
         if (mates) mates->decide(episode);
         episode.run_decision_step();
       }
-      interventions = op.session().interventions();
+      interventions = op->session().interventions();
     } else {
       GuideSession session(episode);
       summary.stopped = !window->run_episode(episode, session, mates.get());

@@ -4,6 +4,7 @@
 #include <numeric>
 #include <set>
 
+#include "hns/data/dataset.hpp"
 #include "hns/learn/policy.hpp"
 #include "hns/learn/samples.hpp"
 
@@ -63,6 +64,84 @@ TargetReport analyze_targets(const std::string& policy_path, const std::string& 
   for (double* v : {&r.error_m, &r.mse_per_coordinate, &r.cos_true, &r.within_90deg, &r.cos_past, &r.cos_true_past})
     *v /= n;
   r.episodes = static_cast<int>(episodes.size());
+  return r;
+}
+
+namespace {
+
+// Within 45 deg: the cosine of the angle between the moves is at least cos 45.
+constexpr double kCos45 = 0.70710678118654752;
+
+struct HumanStep {
+  size_t sample;
+  Vec2 now, label, click;
+};
+
+// Every human-controlled sample of the set with the waypoint its operator clicked.
+std::vector<HumanStep> human_steps(const SampleSet& set, const std::vector<EpisodeRecord>& records, const Config& cfg) {
+  std::vector<HumanStep> steps;
+  for (size_t i = 0; i < set.size_n(); ++i) {
+    if (!set.human[i]) continue;
+    const EpisodeRecord& r = records[set.episode[i]];
+    const size_t at = (static_cast<size_t>(set.step[i]) * r.seekers() + set.seeker[i]) * 2;
+    const Vec2 click(r.waypoint[at], r.waypoint[at + 1]);
+    if (!std::isfinite(click.x())) continue;
+    const Vec2 now(set.motion[i][0], set.motion[i][1]);
+    const float* label = set.targets[i].own_long;
+    steps.push_back({i, now, waypoint_of(Vec2(label[0], label[1]), now, cfg.train.targets, cfg.train.direction_step), click});
+  }
+  return steps;
+}
+
+GuidanceSide measure(const std::string& policy_path, const SampleSet& set, const std::vector<HumanStep>& steps,
+                     const Config& cfg) {
+  const auto policy = LearnedPolicy::load(policy_path, cfg);
+  GuidanceSide side;
+  std::vector<uint8_t> stacks;
+  constexpr size_t kBatch = 128;
+  for (size_t start = 0; start < steps.size(); start += kBatch) {
+    const size_t n = std::min(kBatch, steps.size() - start);
+    stacks.resize(n * set.stack_bytes);
+    std::vector<Vec2> now(n);
+    for (size_t k = 0; k < n; ++k) {
+      std::copy(set.stack(steps[start + k].sample), set.stack(steps[start + k].sample) + set.stack_bytes,
+                stacks.data() + k * set.stack_bytes);
+      now[k] = steps[start + k].now;
+    }
+    const std::vector<Vec2> predicted = policy->predict(stacks.data(), now);
+    for (size_t k = 0; k < n; ++k) {
+      const HumanStep& h = steps[start + k];
+      const double c = cosine(predicted[k] - h.now, h.click - h.now);
+      side.error_m += (predicted[k] - h.label).norm();
+      side.cos_operator += c;
+      side.within_45deg += c >= kCos45 ? 1 : 0;
+    }
+  }
+  const double n = std::max<size_t>(1, steps.size());
+  side.error_m /= n;
+  side.cos_operator /= n;
+  side.within_45deg /= n;
+  return side;
+}
+
+}  // namespace
+
+GuidanceReport analyze_guidance(const std::string& before, const std::string& after, const std::string& data,
+                                const Config& cfg) {
+  const SampleSet set = load_samples({data}, cfg, {1.0, false});
+  std::vector<EpisodeRecord> records;
+  DatasetReader reader(data);
+  for (const auto& [d, name] : select_episodes({data}, {})) records.push_back(reader.read(name));
+  const std::vector<HumanStep> steps = human_steps(set, records, cfg);
+  GuidanceReport r;
+  r.episodes = static_cast<int>(records.size());
+  r.steps = static_cast<long>(set.size_n());
+  r.human_samples = static_cast<long>(steps.size());
+  if (steps.empty()) throw std::runtime_error(data + ": no human-controlled steps (record it with hns guide)");
+  for (const HumanStep& h : steps) r.label_within_45deg += cosine(h.label - h.now, h.click - h.now) >= kCos45 ? 1 : 0;
+  r.label_within_45deg /= static_cast<double>(steps.size());
+  r.before = measure(before, set, steps, cfg);
+  r.after = measure(after, set, steps, cfg);
   return r;
 }
 

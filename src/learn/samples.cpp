@@ -166,20 +166,52 @@ SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const 
   return set;
 }
 
+std::vector<std::pair<size_t, std::string>> select_episodes(const std::vector<std::string>& paths,
+                                                            const EpisodeSelection& selection) {
+  std::vector<std::pair<size_t, std::string>> episodes;
+  std::vector<DatasetReader> readers;
+  for (const auto& path : paths) readers.emplace_back(path);
+  if (selection.minutes <= 0) {
+    for (size_t d = 0; d < readers.size(); ++d) {
+      const auto& names = readers[d].episodes();
+      const size_t keep = std::max<size_t>(1, static_cast<size_t>(names.size() * selection.fraction + 0.5));
+      for (size_t k = 0; k < std::min(keep, names.size()); ++k) episodes.emplace_back(d, names[k]);
+    }
+    return episodes;
+  }
+  // In turn from each dataset (setting), so every amount of guidance covers every setting.
+  double total = 0.0, available = 0.0;
+  size_t longest = 0;
+  for (const auto& r : readers) longest = std::max(longest, r.episodes().size());
+  bool full = false;
+  for (size_t k = 0; k < longest; ++k)
+    for (size_t d = 0; d < readers.size(); ++d) {
+      if (k >= readers[d].episodes().size()) continue;
+      const std::string& name = readers[d].episodes()[k];
+      const double minutes = readers[d].read(name).wall_minutes;
+      available += minutes;
+      if (full || total + minutes > selection.minutes + 1e-9) {
+        full = true;
+        continue;
+      }
+      total += minutes;
+      episodes.emplace_back(d, name);
+    }
+  if (available + 1e-9 < selection.minutes)
+    throw std::runtime_error("train.guidance_minutes=" + std::to_string(selection.minutes) + ": D_human holds " +
+                             std::to_string(available) + " min of guidance only");
+  return episodes;
+}
+
 SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg, const SampleFilter& filter,
-                       double episode_fraction) {
+                       const EpisodeSelection& selection) {
   SampleSet set = empty_set(cfg);
   SceneRenderer renderer(cfg.sim, cfg.observation.size);
   SeekerMaps maps(cfg.sim, cfg.observation, renderer);
   std::vector<FrameHistory> histories(kMaxAgentsPerTeam, FrameHistory(set.frames, cfg.observation.frame_spacing, set.size));
-  std::vector<std::pair<size_t, std::string>> episodes;
+  const std::vector<std::pair<size_t, std::string>> episodes = select_episodes(paths, selection);
   std::vector<DatasetReader> readers;
-  for (const auto& path : paths) {
-    readers.emplace_back(path);
-    const auto& names = readers.back().episodes();
-    const size_t keep = std::max<size_t>(1, static_cast<size_t>(names.size() * episode_fraction + 0.5));
-    for (size_t k = 0; k < std::min(keep, names.size()); ++k) episodes.emplace_back(readers.size() - 1, names[k]);
-  }
+  for (const auto& path : paths) readers.emplace_back(path);
   // The records first (poses only, small), so the stacks are reserved once.
   std::vector<EpisodeRecord> records;
   for (const auto& [reader, name] : episodes) records.push_back(readers[reader].read(name));

@@ -294,7 +294,7 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
 // change. Every other key (epochs, subset, head_encoders, observation, ...) must match.
 std::vector<std::string> stage_free_keys() {
   std::vector<std::string> keys = resume_free_keys();
-  keys.insert(keys.end(), {"train.method", "train.finetune_epochs", "train.guidance_fraction", "collect.", "eval.",
+  keys.insert(keys.end(), {"train.method", "train.finetune_epochs", "train.guidance_fraction", "train.guidance_minutes", "collect.", "eval.",
                            "guide."});
   return keys;
 }
@@ -635,10 +635,12 @@ std::string train(const TrainRequest& r) {
   const bool needs_human = std::find(stages.begin(), stages.end(), "ft") != stages.end() &&
                            !fs::exists(c.run.stage_dir("ft") + "/done") && !finished_elsewhere(r, "ft");
   if (!r.human.empty() && needs_human) {
-    c.human = load_samples(r.human, cfg, {1.0, false}, cfg.train.guidance_fraction);
+    const EpisodeSelection selection{cfg.train.guidance_fraction, cfg.train.guidance_minutes};
+    c.human = load_samples(r.human, cfg, {1.0, false}, selection);
     size_t human = 0;
     for (uint8_t h : c.human.human) human += h;
-    c.run.log("D_human: " + std::to_string(c.human.size_n()) + " samples, " + std::to_string(human) + " human-controlled");
+    c.run.log("D_human: " + std::to_string(select_episodes(r.human, selection).size()) + " episodes, " +
+              std::to_string(c.human.size_n()) + " samples, " + std::to_string(human) + " human-controlled");
   }
   for (const auto& name : stages) {
     c.run.log("stage " + name);

@@ -118,6 +118,13 @@ std::unique_ptr<World> World::clone() const {
   return copy;
 }
 
+std::unique_ptr<World> World::clone(uint64_t noise_seed) const {
+  std::unique_ptr<World> copy = clone();
+  if (pose_noise_) copy->sensor_.reseed(derive_seed(noise_seed, kPoseNoiseStream));
+  if (actuation_noise_) copy->actuation_.reseed(derive_seed(noise_seed, kActuationStream));
+  return copy;
+}
+
 void World::build_bodies() {
   dt_ = 1.0 / cfg_.time.physics_hz;
   max_steps_ = static_cast<int>(std::llround(cfg_.time.episode_seconds * cfg_.time.physics_hz));

@@ -253,7 +253,7 @@ TEST(Cli, GuideWithoutADisplaySuggestsXvfb) {
   const CliRun r = hns_env("env -u DISPLAY -u WAYLAND_DISPLAY", "guide --setting 2v1 --episodes 1 --out " + out.string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("xvfb-run"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("--operator scripted"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--operator planner"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }

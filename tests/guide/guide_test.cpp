@@ -1,11 +1,14 @@
-// The scripted operator: deterministic, one seeker at a time, clicks spaced.
+// The headless operators (scripted, planner): deterministic, one seeker at a time,
+// clicks spaced; the planner wins more games than the team alone.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "hns/data/dataset.hpp"
 #include "hns/guide/record.hpp"
+#include "hns/guide/planner_operator.hpp"
 #include "hns/guide/scripted_operator.hpp"
+#include "hns/sim/rng.hpp"
 
 namespace hns {
 namespace {
@@ -14,12 +17,13 @@ struct Trace {
   std::vector<uint8_t> controller;
   std::vector<double> click_times;
   uint64_t hash = 0;
+  bool success = false;
 };
 
-Trace run(uint64_t seed, const GuideConfig& cfg) {
-  const SimConfig sim;
+Trace run(uint64_t seed, const GuideConfig& cfg, const SimConfig& sim = {}) {
   Episode episode(sim, {3, 3}, seed);
-  ScriptedOperator op(episode, cfg);
+  const std::unique_ptr<Operator> op_ptr = make_operator(episode, cfg);
+  Operator& op = *op_ptr;
   Trace trace;
   int clicks = 0;
   while (!episode.done()) {
@@ -38,7 +42,14 @@ Trace run(uint64_t seed, const GuideConfig& cfg) {
   const EpisodeRecord r = episode.finish();
   trace.controller = r.controller;
   trace.hash = episode.world().state_hash();
+  trace.success = r.success;
   return trace;
+}
+
+GuideConfig with_operator(const std::string& kind) {
+  GuideConfig cfg;
+  cfg.operator_kind = kind;
+  return cfg;
 }
 
 // Stands in for a person quitting: on the second episode, at decision step 30.
@@ -87,16 +98,18 @@ TEST(Guidance, AStoppedSessionKeepsTheEpisodeInProgress) {
   std::filesystem::remove(out);
 }
 
-TEST(ScriptedOperator, DeterministicForASeed) {
-  const GuideConfig cfg;
+class HeadlessOperator : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(HeadlessOperator, DeterministicForASeed) {
+  const GuideConfig cfg = with_operator(GetParam());
   const Trace a = run(11, cfg), b = run(11, cfg);
   EXPECT_EQ(a.controller, b.controller);
   EXPECT_EQ(a.click_times, b.click_times);
   EXPECT_EQ(a.hash, b.hash);
 }
 
-TEST(ScriptedOperator, KeepsItsLimits) {
-  GuideConfig cfg;
+TEST_P(HeadlessOperator, KeepsItsLimits) {
+  GuideConfig cfg = with_operator(GetParam());
   cfg.min_click_interval = 1.4;
   int total_clicks = 0;
   for (uint64_t seed = 0; seed < 6; ++seed) {
@@ -111,6 +124,35 @@ TEST(ScriptedOperator, KeepsItsLimits) {
     }
   }
   EXPECT_GT(total_clicks, 5);  // it does intervene
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, HeadlessOperator, ::testing::Values("scripted", "planner"));
+
+// With motion-capture noise the planner's clones draw their own dice: the game it
+// guides is the same whether its clones' noise streams are replayed or not.
+TEST(PlannerOperator, DeterministicWithNoise) {
+  SimConfig sim;
+  sim.noise.pose_position_std = 0.05;
+  sim.noise.actuation_heading_std = 3;
+  const GuideConfig cfg = with_operator("planner");
+  const Trace a = run(5, cfg, sim), b = run(5, cfg, sim);
+  EXPECT_EQ(a.hash, b.hash);
+  EXPECT_EQ(a.controller, b.controller);
+}
+
+// The expert stand-in must teach something: on test seeds (none of evaluation's),
+// a heuristic 3v3 team under the planner wins clearly more games than alone.
+TEST(PlannerOperator, WinsMoreThanTheTeamAlone) {
+  const SimConfig sim;
+  const GuideConfig cfg = with_operator("planner");
+  int alone = 0, guided = 0;
+  constexpr int kEpisodes = 12;
+  for (int i = 0; i < kEpisodes; ++i) {
+    const uint64_t seed = episode_seed(SeedPurpose::Test, 21, i);
+    alone += run_heuristic_episode(sim, {3, 3}, seed).success;
+    guided += run(seed, cfg, sim).success;
+  }
+  EXPECT_GE(guided, alone + 3) << "alone " << alone << ", planner " << guided << " of " << kEpisodes;
 }
 
 TEST(GuideSession, LeftClickThenArrivalThenOwnPolicy) {

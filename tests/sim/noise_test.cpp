@@ -167,6 +167,23 @@ TEST(Noise, ClonesContinueIdentically) {
   EXPECT_EQ(world.seekers()[1].pose.position, copy->seekers()[1].pose.position);
 }
 
+// A clone given its own noise seed (a planner's) draws other dice than the game will,
+// and stepping it leaves the original's stream untouched.
+TEST(Noise, ClonesWithTheirOwnDiceDiverge) {
+  const SimConfig cfg = real_domain().sim;
+  World world(cfg, {2, 1}, 21);
+  const std::vector<double> seekers = {0.3, 2.0}, hiders = {-1.0};
+  for (int k = 0; k < 37; ++k) world.step(seekers, hiders);
+  const auto same = world.clone(), own = world.clone(77);
+  for (int k = 0; k < 100; ++k) {
+    own->step(seekers, hiders);
+    world.step(seekers, hiders);
+    same->step(seekers, hiders);
+  }
+  EXPECT_EQ(world.state_hash(), same->state_hash());
+  EXPECT_NE(world.state_hash(), own->state_hash());
+}
+
 // Datasets hold the poses as observed, so replays draw what the seekers saw.
 TEST(Noise, EpisodesRecordTheObservedPoses) {
   const SimConfig cfg = real_domain().sim;

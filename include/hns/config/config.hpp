@@ -358,6 +358,7 @@ struct TrainConfig {
   int bn_recalibrate = 50;     // batches; after each epoch BatchNorm statistics are re-estimated (0: off)
   std::string lr_schedule = "constant";
   double guidance_fraction = 1.0;  // share of D_human episodes used for fine-tuning
+  double guidance_minutes = 0.0;   // or: whole guided episodes up to this many minutes (0: use the fraction)
   std::string device = "cpu";
   int threads = 0;             // intra-op threads, 0 = all cores
   template <class V>
@@ -387,14 +388,17 @@ struct TrainConfig {
              "training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)");
     v.choice("lr_schedule", lr_schedule, {"constant", "cosine"}, "learning rate over a stage: constant (paper) or cosine to 0");
     v.number("guidance_fraction", guidance_fraction, 0.01, 1.0, "share of D_human episodes for fine-tuning");
+    v.number("guidance_minutes", guidance_minutes, 0.0, 100000.0,
+             "min of guidance for fine-tuning: whole D_human episodes, in turn from each dataset, up to this session "
+             "length in all (0: guidance_fraction)");
     v.choice("device", device, {"cpu", "cuda"}, "torch device");
     v.number("threads", threads, 0, 1024, "intra-op threads, 0 = all cores");
   }
 };
 
-// Single-human guidance (environment.md "Single-human guidance") and the scripted operator.
+// Single-human guidance (environment.md "Single-human guidance") and the headless operators.
 struct GuideConfig {
-  std::string operator_kind = "human";  // human (window) or scripted (headless)
+  std::string operator_kind = "human";  // human (window), scripted or planner (headless)
   std::string setting = "3v3";
   int episodes = 10;
   int seed = 0;
@@ -405,19 +409,31 @@ struct GuideConfig {
   double intercept_lead = 8.0;      // m, scripted: how far ahead of a fleeing hider to cut it off
   double handback_distance = 4.0;   // m, scripted: hand back when this close to its hider
   double engage_distance = 18.0;    // m, scripted: plays only for hiders this close to a chaser
+  double planner_horizon = 5.0;     // s, planner: how far ahead each candidate click is simulated
+  int planner_intercepts = 4;       // planner: intercept points along each hider's predicted escape
+  double planner_flank = 6.0;       // m, planner: points beside a hider's escape line (0: none)
+  double planner_margin = 0.05;     // planner: score gain a click must bring over doing nothing
+  double planner_distance_weight = 0.5;  // planner: cost of a free hider's distance to the nearest seeker
   template <class V>
   void visit(V& v) {
-    v.choice("operator", operator_kind, {"human", "scripted"}, "who guides: a person in the window, or the script");
+    v.choice("operator", operator_kind, {"human", "scripted", "planner"},
+             "who guides: a person in the window, the scripted play, or the planner (the expert stand-in)");
     v.text("setting", setting, "NvM");
     v.number("episodes", episodes, 1, 100000, "episodes to record");
     v.number("seed", seed, 0, 2000000000, "run seed (human-guidance seed stream)");
     v.number("time_scale", time_scale, 0.05, 100.0, "window speed, 1 = real time");
     v.number("view_scale", view_scale, 1, 16, "window pixels per map pixel");
-    v.number("reaction_delay", reaction_delay, 0.0, 10.0, "s, scripted operator's reaction delay");
-    v.number("min_click_interval", min_click_interval, 0.0, 60.0, "s, scripted operator's minimum time between clicks");
+    v.number("reaction_delay", reaction_delay, 0.0, 10.0, "s, headless operators' reaction delay (the view they act on is this old)");
+    v.number("min_click_interval", min_click_interval, 0.0, 60.0, "s, headless operators' minimum time between clicks");
     v.number("intercept_lead", intercept_lead, 0.0, 50.0, "m, scripted: cut-off point ahead of a fleeing hider");
     v.number("handback_distance", handback_distance, 0.0, 50.0, "m, scripted: hand back this close to the hider");
     v.number("engage_distance", engage_distance, 0.0, 100.0, "m, scripted: act on hiders this close to a chaser");
+    v.number("planner_horizon", planner_horizon, 0.2, 60.0, "s, planner: simulated future of each candidate click");
+    v.number("planner_intercepts", planner_intercepts, 0, 50, "planner: intercept candidates along each hider's predicted escape");
+    v.number("planner_flank", planner_flank, 0.0, 50.0, "m, planner: candidates beside a hider's escape line (0: none)");
+    v.number("planner_margin", planner_margin, 0.0, 100.0, "planner: score gain a click must bring over doing nothing");
+    v.number("planner_distance_weight", planner_distance_weight, 0.0, 100.0,
+             "planner: score cost of a free hider's distance to its nearest seeker (per 20 m)");
   }
 };
 
@@ -443,7 +459,7 @@ struct Config {
     v.section("collect", collect, "hns collect");
     v.section("eval", eval, "hns eval");
     v.section("train", train, "hns train (learning.md)");
-    v.section("guide", guide, "hns guide and the scripted operator");
+    v.section("guide", guide, "hns guide and its headless operators");
     v.section("run", run, "execution");
   }
 };

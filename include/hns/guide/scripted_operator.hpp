@@ -10,15 +10,15 @@
 #include <deque>
 
 #include "hns/eval/evaluate.hpp"
-#include "hns/guide/session.hpp"
+#include "hns/guide/operator.hpp"
 
 namespace hns {
 
-class ScriptedOperator : public Decider {
+class ScriptedOperator : public Operator {
  public:
   ScriptedOperator(Episode& episode, const GuideConfig& cfg);
   void decide(Episode& episode) override;
-  const GuideSession& session() const { return session_; }
+  const GuideSession& session() const override { return session_; }
 
  private:
   struct Snapshot {

@@ -27,4 +27,28 @@ struct TargetReport {
 // when `all_episodes`.
 TargetReport analyze_targets(const std::string& policy, const std::string& data, const Config& cfg, bool all_episodes);
 
+// `hns analyze guidance`: does the operator's guidance reach the policy? On the
+// human-controlled steps of guided episodes held out from fine-tuning (a D_human
+// recorded with another guide.seed), the same policy before and after its
+// fine-tuning stage:
+// - the head's error: the predicted position against where the guided seeker went
+//   (the own_long label fine-tuning trains on);
+// - agreement: how often the policy's move points within 45 deg of the operator's
+//   move (from the seeker to the waypoint it clicked).
+// The labels' own agreement with the clicks says whether the data carries the
+// operator's intent at all (the navigator detours round obstacles).
+struct GuidanceSide {
+  double error_m = 0;       // mean distance from the label's position, m
+  double within_45deg = 0;  // share of moves within 45 deg of the operator's move
+  double cos_operator = 0;  // mean cosine of the move and the operator's move
+};
+struct GuidanceReport {
+  int episodes = 0;
+  long steps = 0, human_samples = 0;  // seeker-steps in all, and human-controlled ones
+  GuidanceSide before, after;
+  double label_within_45deg = 0;  // the labels' moves within 45 deg of the operator's
+};
+GuidanceReport analyze_guidance(const std::string& before, const std::string& after, const std::string& data,
+                                const Config& cfg);
+
 }  // namespace hns

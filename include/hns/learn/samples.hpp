@@ -54,10 +54,24 @@ struct SampleFilter {
   bool human_episodes_only = false;
 };
 
-// Loads every complete episode of the datasets (or the first `fraction` of them)
-// and renders the kept samples' frame stacks. Progress on a terminal.
+// Which episodes of the datasets to load: the first `fraction` of each, or, with
+// `minutes` > 0, whole episodes taken in turn from each dataset (episode 0 of every
+// dataset, then episode 1, ...) while their sessions' length (EpisodeRecord::
+// wall_minutes, the paper's minutes of guidance) sums to at most `minutes`.
+struct EpisodeSelection {
+  double fraction = 1.0;
+  double minutes = 0.0;
+};
+
+// (dataset index, episode name) of the selected episodes, in loading order. Throws
+// std::runtime_error when the datasets hold less than `minutes` of guidance.
+std::vector<std::pair<size_t, std::string>> select_episodes(const std::vector<std::string>& paths,
+                                                            const EpisodeSelection& selection);
+
+// Loads the selected complete episodes of the datasets and renders the kept
+// samples' frame stacks. Progress on a terminal.
 SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg, const SampleFilter& filter,
-                       double episode_fraction = 1.0);
+                       const EpisodeSelection& selection = {});
 
 // Builds a sample set from in-memory records (tests, the robomimic export);
 // with_next also keeps each sample's stack one decision step later.

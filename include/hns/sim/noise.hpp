@@ -25,6 +25,8 @@ class PoseSensor {
   // One frame of agent i (agents in a fixed order, each once per frame): its true
   // pose jittered, or its last measurement held. An agent's first frame never drops.
   Pose measure(int i, const Pose& truth);
+  // Draws from a new stream from now on (the measurements held stay).
+  void reseed(uint64_t seed) { rng_ = Rng(seed); }
 
  private:
   NoiseConfig cfg_;
@@ -42,6 +44,8 @@ class Actuation {
       : cfg_(cfg), rng_(derive_seed(episode_seed, kActuationStream)), speed_(agents, 1.0), heading_(agents, 0.0) {}
   // New errors for the decision step that starts now.
   void new_command();
+  // Draws from a new stream from now on (this step's errors stay).
+  void reseed(uint64_t seed) { rng_ = Rng(seed); }
   // The velocity agent i moves at for one physics step of dt: from `current` (its
   // body's velocity now) toward speed along heading, with this step's errors.
   Vec2 velocity(int i, double heading, double speed, const Vec2& current, double dt) const;

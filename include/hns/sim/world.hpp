@@ -41,8 +41,11 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
   // An independent copy of the current state (poses, captures, time), with its
-  // own Box2D world: rollouts step it without touching this one.
+  // own Box2D world: rollouts step it without touching this one. Its noise (sim.noise)
+  // draws the same dice as this world's future, or, given `noise_seed`, a stream of
+  // its own (a planner that must not foresee the game's dice).
   std::unique_ptr<World> clone() const;
+  std::unique_ptr<World> clone(uint64_t noise_seed) const;
 
   // One physics step; headings are desired yaws (rad), one per agent.
   void step(const std::vector<double>& seeker_headings, const std::vector<double>& hider_headings);

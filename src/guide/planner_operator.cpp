@@ -1,0 +1,170 @@
+#include "hns/guide/planner_operator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hns {
+
+namespace {
+
+// Seed tag of the planner's own noise stream (under the episode seed).
+constexpr uint64_t kPlannerDice = 0x504C414E;
+
+// A point inside the arena, a seeker's radius clear of the walls.
+Vec2 inside(const World& w, const Vec2& p) {
+  const double limit = w.scene().half_size - 2 * w.config().agents.radius;
+  return p.cwiseMax(-limit).cwiseMin(limit);
+}
+
+Vec2 rotate(const Vec2& v, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+// The direction a hider flees: along its predicted path, else away from the nearest seeker.
+Vec2 escape_direction(const World& w, int h, const std::vector<std::vector<Vec2>>& path) {
+  const Vec2 now = w.hiders()[h].pose.position;
+  const size_t ahead = std::min<size_t>(path.size(), 5);
+  if (ahead > 0 && (path[ahead - 1][h] - now).norm() > 0.5) return (path[ahead - 1][h] - now).normalized();
+  Vec2 nearest = w.seekers()[0].pose.position;
+  for (const Agent& s : w.seekers())
+    if ((s.pose.position - now).norm() < (nearest - now).norm()) nearest = s.pose.position;
+  const Vec2 away = now - nearest;
+  return away.norm() > 1e-6 ? away.normalized() : Vec2(1, 0);
+}
+
+}  // namespace
+
+PlannerOperator::PlannerOperator(Episode& episode, const GuideConfig& cfg) : cfg_(cfg), session_(episode) {}
+
+// What the present looks like to the operator: the view of reaction_delay ago,
+// played forward with the controls it knows (its own click; the rest by heuristic).
+std::unique_ptr<World> PlannerOperator::predict_present(const Episode& episode, TeamController& team) const {
+  const double dt_decision = episode.world().config().time.decision_every * episode.world().dt();
+  const size_t delay = static_cast<size_t>(std::lround(cfg_.reaction_delay / dt_decision));
+  const size_t back = std::min(delay, seen_.size() - 1);
+  const Seen& then = seen_[seen_.size() - 1 - back];
+  std::unique_ptr<World> world = then.world->clone(derive_seed(derive_seed(episode.world().seed(), kPlannerDice), ++dice_));
+  team = then.team;
+  team.release_all();
+  if (controlled_ >= 0 && session_.human_controlled(controlled_)) team.command(*world, controlled_, commanded_, ControllerKind::Human);
+  std::vector<double> seekers, hiders;
+  const int every = world->config().time.decision_every;
+  for (size_t k = 0; k < back * every && !world->done(); ++k) {
+    team.headings(*world, seekers, hiders);
+    world->step(seekers, hiders);
+  }
+  return world;
+}
+
+// Plays `planner_horizon` seconds from `present` with one candidate applied and
+// scores the end; `hider_path` (if given) gets every hider's position per decision step.
+double PlannerOperator::simulate(const World& present, TeamController team, int seeker, const Vec2* target,
+                                 bool release, std::vector<std::vector<Vec2>>* hider_path) const {
+  std::unique_ptr<World> world = present.clone(derive_seed(derive_seed(present.seed(), kPlannerDice), ++dice_));
+  if (release) team.release_all();
+  if (target) {
+    team.release_all();  // one seeker under control at a time
+    team.command(*world, seeker, *target, ControllerKind::Human);
+  }
+  const int every = world->config().time.decision_every;
+  const int steps = static_cast<int>(std::lround(cfg_.planner_horizon / (every * world->dt())));
+  std::vector<double> seekers, hiders;
+  for (int k = 0; k < steps && !world->done(); ++k) {
+    for (int i = 0; i < every && !world->done(); ++i) {
+      team.headings(*world, seekers, hiders);
+      world->step(seekers, hiders);
+    }
+    if (hider_path) {
+      std::vector<Vec2> at;
+      for (const Agent& a : world->hiders()) at.push_back(a.pose.position);
+      hider_path->push_back(std::move(at));
+    }
+  }
+  return score(present, *world);
+}
+
+// Captures count most, earlier ones more; a hider still free costs its distance to
+// the nearest seeker (closing in is progress the horizon may not yet show).
+double PlannerOperator::score(const World& start, const World& end) const {
+  double value = 0.0;
+  for (size_t h = 0; h < end.hiders().size(); ++h) {
+    if (!start.hiders()[h].alive) continue;
+    const Agent& hider = end.hiders()[h];
+    if (!hider.alive) {
+      value += 1.0 + 0.5 * std::max(0.0, 1.0 - (hider.caught_at - start.time()) / cfg_.planner_horizon);
+      continue;
+    }
+    double nearest = 1e9;
+    for (const Agent& s : end.seekers()) nearest = std::min(nearest, (s.pose.position - hider.pose.position).norm());
+    value -= cfg_.planner_distance_weight * std::min(nearest, 20.0) / 20.0;
+  }
+  return value;
+}
+
+PlannerOperator::Plan PlannerOperator::plan(const Episode& episode) {
+  TeamController team(episode.team());
+  const std::unique_ptr<World> present = predict_present(episode, team);
+  Plan keep;
+  std::vector<std::vector<Vec2>> path;
+  keep.score = simulate(*present, team, -1, nullptr, false, &path);
+  Plan best = keep;
+  const bool controlling = controlled_ >= 0 && session_.human_controlled(controlled_);
+  Plan back{controlled_, true, {0, 0}, -1e9};
+  if (controlling) back.score = simulate(*present, team, -1, nullptr, true, nullptr);
+
+  // Candidate destinations per free hider: where it will be along its escape,
+  // beside its escape line (closing its free directions), and the hider itself.
+  std::vector<Vec2> targets;
+  for (size_t h = 0; h < present->hiders().size(); ++h) {
+    if (!present->hiders()[h].alive) continue;
+    const Vec2 now = present->hiders()[h].pose.position;
+    targets.push_back(now);
+    for (int j = 1; j <= cfg_.planner_intercepts && !path.empty(); ++j) {
+      const size_t k = std::min(path.size() - 1, static_cast<size_t>(j * path.size() / cfg_.planner_intercepts) - 1);
+      targets.push_back(inside(*present, path[k][h]));
+    }
+    if (cfg_.planner_flank > 0) {
+      const Vec2 escape = escape_direction(*present, static_cast<int>(h), path);
+      for (double side : {-1.0, 1.0})
+        targets.push_back(inside(*present, now + rotate(escape, side * kPi / 3) * cfg_.planner_flank));
+    }
+  }
+  const int S = static_cast<int>(present->seekers().size());
+  for (int s = 0; s < S; ++s)
+    for (const Vec2& t : targets) {
+      const double v = simulate(*present, team, s, &t, false, nullptr);
+      if (v > best.score) best = {s, false, t, v};
+    }
+  const double floor = std::max(keep.score, back.score);
+  if (best.seeker >= 0 && best.score > floor + cfg_.planner_margin) return best;
+  // Not worth a click: hand back when that costs (almost) nothing, else leave it.
+  if (controlling && back.score >= keep.score - 0.5 * cfg_.planner_margin) return back;
+  return keep;
+}
+
+void PlannerOperator::decide(Episode& episode) {
+  const World& world = episode.world();
+  seen_.push_back({world.clone(derive_seed(derive_seed(world.seed(), kPlannerDice), ++dice_)), episode.team()});
+  const double dt_decision = world.config().time.decision_every * world.dt();
+  const size_t keep = static_cast<size_t>(std::lround(cfg_.reaction_delay / dt_decision)) + 1;
+  while (seen_.size() > keep) seen_.pop_front();
+  if (controlled_ >= 0 && !session_.human_controlled(controlled_)) controlled_ = -1;  // it arrived
+  const double now = world.time();
+  if (now - session_.last_click_time() < cfg_.min_click_interval - 1e-9) return;
+  if (now - last_plan_ < cfg_.min_click_interval - 1e-9) return;
+  last_plan_ = now;
+  const Plan p = plan(episode);
+  if (p.hand_back) {
+    session_.select(controlled_);
+    session_.hand_back();
+    controlled_ = -1;
+  } else if (p.seeker >= 0) {
+    session_.select(p.seeker);
+    session_.click(p.target);
+    controlled_ = p.seeker;
+    commanded_ = episode.team().slots()[p.seeker].waypoint.value_or(p.target);
+  }
+}
+
+}  // namespace hns
