@@ -17,6 +17,7 @@
 #include "hns/learn/model.hpp"
 #include "hns/learn/policy.hpp"
 #include "hns/learn/samples.hpp"
+#include "hns/learn/analyze.hpp"
 #include "hns/learn/train.hpp"
 
 namespace fs = std::filesystem;
@@ -580,6 +581,57 @@ TEST(Guidance, LearnedTeammatesDriveTheSeekersTheOperatorDoesNot) {
   EXPECT_GT(human, 0);
   EXPECT_GT(learned, 0);
   EXPECT_EQ(own, 0);  // every seeker is either guided or driven by the policy
+}
+
+// train.guidance_minutes: whole episodes, in turn from each dataset, while the
+// sessions' minutes fit; asking for more than was recorded is an error.
+TEST(Samples, GuidanceMinutesTakeWholeEpisodesInTurn) {
+  const std::vector<std::vector<double>> minutes = {{0.5, 0.25, 0.5}, {0.4, 0.4}};
+  std::vector<std::string> paths;
+  for (size_t d = 0; d < minutes.size(); ++d) {
+    paths.push_back(scratch("minutes_" + std::to_string(d) + ".h5"));
+    DatasetWriter w = DatasetWriter::create(paths.back(), "{}");
+    for (size_t i = 0; i < minutes[d].size(); ++i) {
+      EpisodeRecord r = hand_made_episode(4);
+      r.index = static_cast<int>(i);
+      r.wall_minutes = minutes[d][i];
+      w.write(r);
+    }
+    w.close();
+  }
+  // In turn: d0/0 (0.5), d1/0 (0.4), d0/1 (0.25) = 1.15; d1/1 would make 1.55.
+  const auto taken = select_episodes(paths, {1.0, 1.2});
+  ASSERT_EQ(taken.size(), 3u);
+  EXPECT_EQ(taken[0].first, 0u);
+  EXPECT_EQ(taken[1].first, 1u);
+  EXPECT_EQ(taken[2].first, 0u);
+  EXPECT_EQ(select_episodes(paths, {1.0, 2.05}).size(), 5u);
+  EXPECT_THROW(select_episodes(paths, {1.0, 2.5}), std::runtime_error);
+  // Without minutes the fraction decides: the first half of each dataset.
+  EXPECT_EQ(select_episodes(paths, {0.5, 0.0}).size(), 3u);
+}
+
+// hns analyze guidance reads the human-controlled steps only, and one policy on
+// both sides measures the same.
+TEST(Analysis, GuidanceMeasuresTheHumanControlledSteps) {
+  Config cfg;
+  cfg.sim.time.episode_seconds = 12;
+  cfg.observation.size = 32;
+  cfg.guide.operator_kind = "planner";
+  cfg.guide.episodes = 2;
+  cfg.guide.setting = "2v1";
+  const std::string human = scratch("analyze_guided.h5");
+  record_guidance(cfg, human, false);
+  PolicyNet net(NetKind::Single, 20, 2);
+  const std::string policy = save_il_long_32(net, "analyze_policy.pt");
+  const GuidanceReport r = analyze_guidance(policy, policy, human, cfg);
+  EXPECT_EQ(r.episodes, 2);
+  EXPECT_GT(r.human_samples, 0);
+  EXPECT_LT(r.human_samples, r.steps);
+  EXPECT_DOUBLE_EQ(r.before.error_m, r.after.error_m);
+  EXPECT_DOUBLE_EQ(r.before.within_45deg, r.after.within_45deg);
+  // Where a guided seeker went follows the clicks far more often than chance (1/4).
+  EXPECT_GT(r.label_within_45deg, 0.6);
 }
 
 }  // namespace
