@@ -3,7 +3,8 @@
 # 40 x 40 and ~20x faster than at 156 x 156), 40 episodes per setting, a 4% subset,
 # 5 epochs (cosine schedule) on D_heuristic and 10 of fine-tuning, evaluation on
 # 3 seeds x 50 episodes (2v1 and 3v3). Targets are offsets from the seeker's own
-# position. Learned policies act in bf16.
+# position. Learned policies act in fp32 (eval.precision: bf16 is faster on a CPU with
+# avx512_bf16, 23x slower where it is emulated, as on an AVX2-only EPYC: `hns bench infer`).
 #
 # Beyond the paper, chosen from the learning curve in README (plain imitation at
 # this scale wins almost no game): random heading perturbations during collection,
@@ -45,4 +46,4 @@ train:
 eval:
   seeds: 3
   episodes: 50
-  precision: bf16
+  precision: fp32

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <thread>
@@ -84,6 +85,14 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   impl->bf16 = cfg.eval.precision == "bf16";
   if (impl->bf16 && impl->device.is_cuda())
     throw TrainError("eval.precision=bf16 runs on the cpu only; use fp32 with train.device=cuda");
+  // Without avx512_bf16 (or AMX) oneDNN emulates bf16: 23x slower than fp32 on an
+  // AVX2-only EPYC (hns bench infer). Said once; the choice stays the user's (results differ).
+  static bool warned = false;
+  if (impl->bf16 && !warned && !__builtin_cpu_supports("avx512bf16")) {
+    warned = true;
+    std::fprintf(stderr, "hns: warning: eval.precision=bf16 on a CPU without avx512_bf16 is emulated and much slower "
+                         "than fp32 (hns bench infer measures both)\n");
+  }
   impl->net->to(impl->device);
   // Weights in the layout of the channels-last inputs predict() builds.
   if (impl->device.is_cpu()) to_channels_last(*impl->net);

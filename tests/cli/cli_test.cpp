@@ -248,6 +248,20 @@ TEST(CliOutputs, ConfigsThatAreNotFilesAndEmptyOutputs) {
 }  // namespace
 
 namespace {
+// --operator on eval: the two headless operators guide, anything else is one line.
+TEST(Cli, EvalOperatorTakesTheHeadlessOnes) {
+  expect_one_line_error(hns("eval --setting 2v1 --seeds 1 --episodes 1 --operator human"), "scripted or planner");
+  const fs::path out = scratch() / "planner.json";
+  const CliRun r = hns("eval --setting 2v1 --seeds 1 --episodes 2 --operator planner --out " + out.string() +
+                       " sim.time.episode_seconds=20");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out);
+  std::stringstream json;
+  json << in.rdbuf();
+  EXPECT_NE(json.str().find("\"human_share\""), std::string::npos) << json.str().substr(0, 300);
+  EXPECT_NE(json.str().find("operator: planner"), std::string::npos);  // the resolved config names it
+}
+
 TEST(Cli, GuideWithoutADisplaySuggestsXvfb) {
   const fs::path out = scratch() / "g.h5";
   const CliRun r = hns_env("env -u DISPLAY -u WAYLAND_DISPLAY", "guide --setting 2v1 --episodes 1 --out " + out.string());
