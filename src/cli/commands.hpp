@@ -119,7 +119,8 @@ struct AnalyzeTargetsOptions {
 
 struct AnalyzeGuidanceOptions {
   CommonOptions common;
-  std::string before, after, data;
+  std::string before, after;
+  std::vector<std::string> data;
 };
 
 struct MergeOptions {

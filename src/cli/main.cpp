@@ -210,7 +210,9 @@ int main(int argc, char** argv) {
   add_common(ag, guidance.common);
   ag->add_option("--before", guidance.before, "the policy before fine-tuning (its stage checkpoint, or a run)")->required();
   ag->add_option("--after", guidance.after, "the fine-tuned policy (run folder or checkpoint)")->required();
-  ag->add_option("--data", guidance.data, "guided episodes held out from fine-tuning (hns guide --seed S)")->required();
+  ag->add_option("--data", guidance.data, "guided episodes held out from fine-tuning (hns guide --seed S); a,b,... for several")
+      ->required()
+      ->delimiter(',');
 
   MergeOptions merge;
   auto* mg = app.add_subcommand("merge", "join the shards of collect (.h5) or eval (.json) into what one process writes");

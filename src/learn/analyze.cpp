@@ -126,18 +126,20 @@ GuidanceSide measure(const std::string& policy_path, const SampleSet& set, const
 
 }  // namespace
 
-GuidanceReport analyze_guidance(const std::string& before, const std::string& after, const std::string& data,
-                                const Config& cfg) {
-  const SampleSet set = load_samples({data}, cfg, {1.0, false});
+GuidanceReport analyze_guidance(const std::string& before, const std::string& after,
+                                const std::vector<std::string>& data, const Config& cfg) {
+  const SampleSet set = load_samples(data, cfg, {1.0, false});
+  // The records in the order the samples were loaded (their episode indices).
   std::vector<EpisodeRecord> records;
-  DatasetReader reader(data);
-  for (const auto& [d, name] : select_episodes({data}, {})) records.push_back(reader.read(name));
+  std::vector<DatasetReader> readers;
+  for (const auto& path : data) readers.emplace_back(path);
+  for (const auto& [d, name] : select_episodes(data, {})) records.push_back(readers[d].read(name));
   const std::vector<HumanStep> steps = human_steps(set, records, cfg);
   GuidanceReport r;
   r.episodes = static_cast<int>(records.size());
   r.steps = static_cast<long>(set.size_n());
   r.human_samples = static_cast<long>(steps.size());
-  if (steps.empty()) throw std::runtime_error(data + ": no human-controlled steps (record it with hns guide)");
+  if (steps.empty()) throw std::runtime_error("--data: no human-controlled steps (record them with hns guide)");
   for (const HumanStep& h : steps) r.label_within_45deg += cosine(h.label - h.now, h.click - h.now) >= kCos45 ? 1 : 0;
   r.label_within_45deg /= static_cast<double>(steps.size());
   r.before = measure(before, set, steps, cfg);

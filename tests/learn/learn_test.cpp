@@ -624,7 +624,7 @@ TEST(Analysis, GuidanceMeasuresTheHumanControlledSteps) {
   record_guidance(cfg, human, false);
   PolicyNet net(NetKind::Single, 20, 2);
   const std::string policy = save_il_long_32(net, "analyze_policy.pt");
-  const GuidanceReport r = analyze_guidance(policy, policy, human, cfg);
+  const GuidanceReport r = analyze_guidance(policy, policy, {human}, cfg);
   EXPECT_EQ(r.episodes, 2);
   EXPECT_GT(r.human_samples, 0);
   EXPECT_LT(r.human_samples, r.steps);

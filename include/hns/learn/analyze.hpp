@@ -6,6 +6,7 @@
 // seeker's own past motion shows a copycat (a policy that keeps going), the cosine
 // with the true displacement one that follows the label.
 #include <string>
+#include <vector>
 
 #include "hns/config/config.hpp"
 
@@ -48,7 +49,7 @@ struct GuidanceReport {
   GuidanceSide before, after;
   double label_within_45deg = 0;  // the labels' moves within 45 deg of the operator's
 };
-GuidanceReport analyze_guidance(const std::string& before, const std::string& after, const std::string& data,
-                                const Config& cfg);
+GuidanceReport analyze_guidance(const std::string& before, const std::string& after,
+                                const std::vector<std::string>& data, const Config& cfg);
 
 }  // namespace hns
