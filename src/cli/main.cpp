@@ -1,8 +1,13 @@
-// hns: the single executable. Parses flags and dispatches to a subcommand.
+// hns: the single executable. The command table below is the whole command line:
+// each entry names a command, says what it does, adds its flags and runs it. A new
+// command is one entry (and its run_ function in commands.cpp).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <regex>
 #include <cstdlib>
+#include <functional>
+#include <memory>
+#include <type_traits>
 
 #include "commands.hpp"
 #include "openmp_policy.hpp"
@@ -38,6 +43,276 @@ void reclaim_overrides(std::vector<std::string>& values, std::vector<std::string
   values = kept;
 }
 
+// What a command takes beside its own flags.
+enum Traits : unsigned {
+  kConfig = 1,     // --config and --jobs
+  kOverrides = 2,  // trailing key.path=value overrides
+  kOverwrite = 4,  // --overwrite (it writes an output)
+};
+constexpr unsigned kStandard = kConfig | kOverrides;
+
+template <class O>
+CommonOptions& common_of(O& o) {
+  if constexpr (std::is_same_v<O, CommonOptions>)
+    return o;
+  else
+    return o.common;
+}
+
+struct Command {
+  std::string group;  // "" for a top-level command, else "bench" or "analyze"
+  std::string name, help;
+  // Adds the command's flags to its app; returns what runs it once parsed.
+  std::function<std::function<int()>(CLI::App&)> define;
+};
+
+template <class O>
+Command command(std::string group, std::string name, std::string help, unsigned traits,
+                std::function<void(CLI::App&, O&)> flags, std::function<int(O&)> run) {
+  auto define = [traits, flags, run](CLI::App& app) -> std::function<int()> {
+    auto o = std::make_shared<O>();
+    if constexpr (std::is_same_v<O, CommonOptions> || requires { o->common; }) {
+      if (traits & kConfig) add_common(&app, common_of(*o));
+      flags(app, *o);
+      // After the command's own positionals (replay's and export's dataset).
+      if (traits & kOverrides) add_overrides(&app, common_of(*o));
+      if (traits & kOverwrite) add_overwrite(&app, common_of(*o));
+    } else {
+      flags(app, *o);
+    }
+    return [o, run] { return run(*o); };
+  };
+  return {std::move(group), std::move(name), std::move(help), std::move(define)};
+}
+
+const std::vector<std::pair<std::string, std::string>> kGroups = {
+    {"bench", "benchmarks that print their figures"},
+    {"analyze", "the paper's analyses"},
+};
+
+std::vector<Command> command_table() {
+  return {
+      command<CollectOptions>(
+          "", "collect", "collect heuristic-team episodes into an hns dataset", kStandard | kOverwrite,
+          [](CLI::App& c, CollectOptions& o) {
+            c.add_option("--setting", o.setting, "one setting, e.g. 3v3");
+            c.add_option("--settings", o.settings, "comma list (2v1,3v3) or 'all' (the 10 settings)");
+            c.add_option("--episodes", o.episodes, "episodes per setting (collect.episodes; eval's --episodes counts per seed)");
+            c.add_option("--seed", o.seed, "run seed");
+            c.add_option("--out", o.out, "output .h5")->required();
+            c.add_flag("--resume", o.resume, "complete an interrupted dataset");
+            c.add_option("--policy", o.policy, "heuristic, or a run folder whose policy drives every seeker (aggregation)");
+            c.add_option("--team", o.team, "k+m split when --policy names several runs");
+            c.add_option("--label", o.label, "none, or rollout: store the heuristic team's rollout from every state");
+            c.add_option("--shard", o.shard, "K/N: only the episodes of shard K of N (K in 0..N-1); hns merge joins them");
+          },
+          run_collect),
+      command<EvalOptions>(
+          "", "eval", "success rates over evaluation seeds", kStandard | kOverwrite,
+          [](CLI::App& e, EvalOptions& o) {
+            e.add_option("--setting", o.setting, "NvM");
+            e.add_option("--seeds", o.seeds, "number of seeds");
+            e.add_option("--first-seed", o.first_seed, "first evaluation seed");
+            e.add_option("--episodes", o.episodes, "episodes per seed (eval.episodes; collect's --episodes counts per setting)");
+            e.add_option("--policy", o.policy, "heuristic");
+            e.add_option("--team", o.team, "k+m split of a mixed team");
+            e.add_option("--out", o.out, "output .json");
+            e.add_option("--device", o.device, "cpu or cuda (learned policies)");
+            e.add_option("--precision", o.precision, "fp32 or bf16 forward passes of learned policies (eval.precision, fp32)");
+            e.add_option("--operator", o.op, "scripted or planner: guided teams (that headless operator intervenes)");
+            e.add_option("--save-rollouts", o.save_rollouts,
+                         "write the evaluated episodes as an hns dataset (learned seekers: controller 2) for hns replay");
+            e.add_option("--shard", o.shard, "K/N: only the episodes of shard K of N (K in 0..N-1); hns merge joins the JSONs");
+            e.add_option("--oracle", o.oracle,
+                         "rollout:K: every seeker is sent where the heuristic team would be K decision steps later");
+            e.add_option("--threads", o.threads, "torch intra-op threads (0 = all cores)");
+          },
+          run_eval),
+      command<GuideOptions>(
+          "", "guide", "record single-human guidance (D_human) in a real-time window", kStandard | kOverwrite,
+          [](CLI::App& g, GuideOptions& o) {
+            g.add_option("--setting", o.setting, "NvM");
+            g.add_option("--episodes", o.episodes, "episodes to record, of the one setting (guide.episodes)");
+            g.add_option("--seed", o.seed, "run seed");
+            g.add_option("--operator", o.op, "human (the window), scripted or planner (headless)");
+            g.add_option("--policy", o.policy, "the other seekers' policy: heuristic (default) or a run folder");
+            g.add_option("--time-scale", o.time_scale, "window speed, 1 = real time");
+            g.add_option("--out", o.out, "output .h5")->required();
+            g.add_flag("--resume", o.resume, "complete an interrupted recording");
+          },
+          run_guide),
+      command<TrainOptions>(
+          "", "train", "train a method's stages (IL, IL-Long, PE-N, PE-H, PE-T, fine-tuning)", kStandard,
+          [](CLI::App& t, TrainOptions& o) {
+            t.add_option("--method", o.method, "il, il-long, il-ft, il-long-ft, pe-n, pe-h, pe-t");
+            t.add_option("--data", o.data, "D_heuristic dataset(s)")->delimiter(',');
+            t.add_option("--human", o.human, "D_human dataset(s) (fine-tuning)")->delimiter(',');
+            t.add_option("--out", o.out, "run folder")->required();
+            t.add_option("--from", o.from, "reuse finished stages of other run folders (comma-separated, first match wins)");
+            t.add_flag("--resume", o.resume, "continue a killed run");
+            t.add_flag("--no-finetune", o.no_finetune, "a PE method's D_heuristic stages only (no --human)");
+            t.add_option("--device", o.device, "cpu or cuda");
+            t.add_option("--threads", o.threads, "torch intra-op threads (0 = all cores)");
+            t.add_option("--epochs", o.epochs, "epochs of the D_heuristic stages (train.epochs, 150)");
+            t.add_option("--finetune-epochs", o.finetune_epochs, "epochs of the fine-tuning stage (train.finetune_epochs, 50)");
+            t.add_option("--lr", o.lr, "Adam learning rate (train.lr, 0.001)");
+            t.add_option("--batch", o.batch, "global batch size; fine-tuning: per half (train.batch, 128)");
+            t.add_option("--world-size", o.world_size, "processes of a distributed run (default: $WORLD_SIZE, else 1)");
+            t.add_option("--rank", o.rank, "this process's rank, 0 writes the run folder (default: $RANK, else 0)");
+            t.add_option("--master", o.master,
+                         "HOST:PORT of rank 0's rendezvous (default: $MASTER_ADDR:$MASTER_PORT, else 127.0.0.1:29500)");
+            t.add_option("--dist-timeout", o.dist_timeout,
+                         "seconds a rank waits for the others (rendezvous and every collective; default 120)");
+          },
+          [](TrainOptions& o) {
+            // A multi-value flag swallows the trailing overrides: hand them back.
+            reclaim_overrides(o.data, o.common.overrides);
+            reclaim_overrides(o.human, o.common.overrides);
+            return run_train(o);
+          }),
+      command<BenchSimOptions>(
+          "bench", "sim", "physics steps/s and real-time factor on one core", kStandard,
+          [](CLI::App& b, BenchSimOptions& o) {
+            b.add_option("--setting", o.setting, "NvM");
+            b.add_option("--episodes", o.episodes, "episodes to run");
+            b.add_option("--seed", o.seed, "bench seed");
+          },
+          run_bench_sim),
+      command<BenchRenderOptions>(
+          "bench", "render", "seeker observations/s on one core, sim vs render time", kStandard,
+          [](CLI::App& b, BenchRenderOptions& o) {
+            b.add_option("--setting", o.setting, "NvM");
+            b.add_option("--episodes", o.episodes, "episodes to run");
+            b.add_option("--size", o.size, "map size in pixels");
+          },
+          run_bench_render),
+      command<BenchEnvOptions>(
+          "bench", "env", "environment agent steps/s of n arenas on C++ threads (Python's VecEnv, no Python)", kStandard,
+          [](CLI::App& b, BenchEnvOptions& o) {
+            b.add_option("--setting", o.setting, "NvM");
+            b.add_option("--envs", o.envs, "arenas stepped together")->delimiter(',');
+            b.add_option("--steps", o.steps, "decision steps of every arena");
+            b.add_option("--threads", o.threads, "worker threads (0 = all cores)");
+          },
+          run_bench_env),
+      command<BenchTrainOptions>(
+          "bench", "train", "policy training/inference samples/s, dataset to optimizer step", kStandard,
+          [](CLI::App& b, BenchTrainOptions& o) {
+            b.add_option("--data", o.data, "dataset to draw samples from (default: a small fresh collect)");
+            b.add_option("--sizes", o.sizes, "frame sizes")->delimiter(',');
+            b.add_option("--steps", o.steps, "optimizer steps per size");
+            b.add_option("--episodes", o.episodes, "episodes rendered per size");
+            b.add_option("--threads", o.threads, "torch intra-op threads (0 = all cores)");
+          },
+          run_bench_train),
+      command<BenchInferOptions>(
+          "bench", "infer", "a trained policy's decisions/s in fp32 and bf16, and their target gap", kStandard,
+          [](CLI::App& b, BenchInferOptions& o) {
+            b.add_option("--policy", o.policy, "run folder or checkpoint")->required();
+            b.add_option("--data", o.data, "dataset whose frame stacks it acts on")->required();
+            b.add_option("--batch", o.batch, "stacks per forward pass");
+            b.add_option("--episodes", o.episodes, "episodes of the dataset used");
+            b.add_option("--threads", o.threads, "torch intra-op threads (0 = all cores)");
+          },
+          run_bench_infer),
+      command<ReplayCliOptions>(
+          "", "replay", "render a recorded episode as an mp4 or PNG frames", kStandard | kOverwrite,
+          [](CLI::App& r, ReplayCliOptions& o) {
+            r.add_option("data", o.data, "hns dataset (.h5)")->required();
+            r.add_option("--episode", o.episode, "episode number in file order, or use --name");
+            r.add_option("--view", o.view, "god, seeker:K (its map) or hider:K (its circular view)");
+            r.add_option("--video", o.video, "output .mp4");
+            r.add_option("--frames", o.frames, "output folder of PNGs");
+            r.add_option("--size", o.size, "god view size in pixels");
+            r.add_option("--fps", o.fps, "video frames per second (one frame per 0.2 s decision step: 5 plays at real time)");
+          },
+          run_replay),
+      command<ExportOptions>(
+          "", "export", "a dataset with rendered seeker maps, or hns train's samples in robomimic's layout",
+          kStandard | kOverwrite,
+          [](CLI::App& x, ExportOptions& o) {
+            x.add_option("data", o.data, "hns dataset (.h5)")->required();
+            x.add_option("--out", o.out, "output .h5")->required();
+            x.add_option("--format", o.format,
+                         "hns (the dataset plus obs/seeker_map) or robomimic (data/demo_k per episode and seeker)")
+                ->check(CLI::IsMember({"hns", "robomimic"}));
+            x.add_option("--size", o.size, "map size in pixels (default: 156 for hns, observation.size for robomimic)");
+            x.add_option("--target", o.target, "robomimic actions: long (train.horizon_long ahead) or il (train.horizon_il)")
+                ->check(CLI::IsMember({"il", "long"}));
+            x.add_option("--actions", o.actions,
+                         "robomimic actions: normalized (metres / action_scale, in [-1, 1], robomimic's convention) or metres")
+                ->check(CLI::IsMember({"normalized", "metres"}));
+          },
+          run_export),
+      command<GradcamOptions>(
+          "analyze", "gradcam", "Grad-CAM overlays on a seeker's input (ResNet-18's last block)", kStandard,
+          [](CLI::App& a, GradcamOptions& o) {
+            a.add_option("--policy", o.policy, "run folder or checkpoint (IL, IL-Long, PE-T)")->required();
+            a.add_option("--data", o.data, "hns dataset")->required();
+            a.add_option("--episode", o.episode, "episode number in file order");
+            a.add_option("--seeker", o.seeker, "seeker index");
+            a.add_option("--every", o.every, "decision steps between overlays");
+            a.add_option("--out", o.out, "output folder of PNGs")->required();
+          },
+          run_gradcam),
+      command<AnalyzeTargetsOptions>(
+          "analyze", "targets", "predicted targets against the labels on held-out episodes", kStandard,
+          [](CLI::App& a, AnalyzeTargetsOptions& o) {
+            a.add_option("--policy", o.policy, "run folder or checkpoint")->required();
+            a.add_option("--data", o.data, "hns dataset (its validation episodes, split as hns train does)")->required();
+            a.add_flag("--all-episodes", o.all_episodes, "every episode, not only the held-out ones");
+          },
+          run_analyze_targets),
+      command<AnalyzeGuidanceOptions>(
+          "analyze", "guidance",
+          "on held-out guided episodes: the policy before and after fine-tuning against the operator's moves on "
+          "human-controlled steps",
+          kStandard,
+          [](CLI::App& a, AnalyzeGuidanceOptions& o) {
+            a.add_option("--before", o.before, "the policy before fine-tuning (its stage checkpoint, or a run)")->required();
+            a.add_option("--after", o.after, "the fine-tuned policy (run folder or checkpoint)")->required();
+            a.add_option("--data", o.data, "guided episodes held out from fine-tuning (hns guide --seed S); a,b,... for several")
+                ->required()
+                ->delimiter(',');
+          },
+          [](AnalyzeGuidanceOptions& o) {
+            reclaim_overrides(o.data, o.common.overrides);
+            return run_analyze_guidance(o);
+          }),
+      command<MergeOptions>(
+          "", "merge", "join the shards of collect (.h5) or eval (.json) into what one process writes", 0,
+          [](CLI::App& m, MergeOptions& o) {
+            m.add_option("inputs", o.inputs, "the shard files, all .h5 or all .json")->required();
+            m.add_option("--out", o.out, "output .h5 or .json")->required();
+            m.add_flag("--overwrite", o.overwrite,
+                       "replace an existing output (it stays as it was until the new one is complete)");
+          },
+          run_merge),
+      command<InfoOptions>(
+          "", "info", "what a dataset, a run folder or a checkpoint holds", 0,
+          [](CLI::App& i, InfoOptions& o) {
+            i.add_option("path", o.path, "an hns dataset (.h5), a train run folder or a checkpoint (.pt)")->required();
+          },
+          run_info),
+      command<CommonOptions>(
+          "", "config", "print the resolved config as YAML", kStandard, [](CLI::App&, CommonOptions&) {}, run_config),
+  };
+}
+
+// The group a command belongs to (made on first use, so help lists it in table order).
+CLI::App* group_app(CLI::App& app, const std::string& group) {
+  if (group.empty()) return &app;
+  for (CLI::App* existing : app.get_subcommands({}))
+    if (existing->get_name() == group) return existing;
+  for (const auto& [name, help] : kGroups)
+    if (name == group) {
+      CLI::App* made = app.add_subcommand(name, help);
+      made->require_subcommand(1);
+      return made;
+    }
+  throw std::logic_error("command group '" + group + "' is not in kGroups");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -49,194 +324,11 @@ int main(int argc, char** argv) {
   // flags name their key and default in the text.
   app.option_defaults()->always_capture_default();
 
-  CollectOptions collect;
-  auto* c = app.add_subcommand("collect", "collect heuristic-team episodes into an hns dataset");
-  add_common(c, collect.common);
-  c->add_option("--setting", collect.setting, "one setting, e.g. 3v3");
-  c->add_option("--settings", collect.settings, "comma list (2v1,3v3) or 'all' (the 10 settings)");
-  c->add_option("--episodes", collect.episodes, "episodes per setting (collect.episodes; eval's --episodes counts per seed)");
-  c->add_option("--seed", collect.seed, "run seed");
-  c->add_option("--out", collect.out, "output .h5")->required();
-  c->add_flag("--resume", collect.resume, "complete an interrupted dataset");
-  c->add_option("--policy", collect.policy, "heuristic, or a run folder whose policy drives every seeker (aggregation)");
-  c->add_option("--team", collect.team, "k+m split when --policy names several runs");
-  c->add_option("--label", collect.label, "none, or rollout: store the heuristic team's rollout from every state");
-  c->add_option("--shard", collect.shard, "K/N: only the episodes of shard K of N (K in 0..N-1); hns merge joins them");
-
-  EvalOptions eval;
-  auto* e = app.add_subcommand("eval", "success rates over evaluation seeds");
-  add_common(e, eval.common);
-  e->add_option("--setting", eval.setting, "NvM");
-  e->add_option("--seeds", eval.seeds, "number of seeds");
-  e->add_option("--first-seed", eval.first_seed, "first evaluation seed");
-  e->add_option("--episodes", eval.episodes, "episodes per seed (eval.episodes; collect's --episodes counts per setting)");
-  e->add_option("--policy", eval.policy, "heuristic");
-  e->add_option("--team", eval.team, "k+m split of a mixed team");
-  e->add_option("--out", eval.out, "output .json");
-  e->add_option("--device", eval.device, "cpu or cuda (learned policies)");
-  e->add_option("--precision", eval.precision, "fp32 or bf16 forward passes of learned policies (eval.precision, fp32)");
-  e->add_option("--operator", eval.op, "scripted or planner: guided teams (that headless operator intervenes)");
-  e->add_option("--save-rollouts", eval.save_rollouts,
-                 "write the evaluated episodes as an hns dataset (learned seekers: controller 2) for hns replay");
-  e->add_option("--shard", eval.shard, "K/N: only the episodes of shard K of N (K in 0..N-1); hns merge joins the JSONs");
-  e->add_option("--oracle", eval.oracle,
-                "rollout:K: every seeker is sent where the heuristic team would be K decision steps later");
-
-  GuideOptions guide;
-  auto* gd = app.add_subcommand("guide", "record single-human guidance (D_human) in a real-time window");
-  add_common(gd, guide.common);
-  gd->add_option("--setting", guide.setting, "NvM");
-  gd->add_option("--episodes", guide.episodes, "episodes to record, of the one setting (guide.episodes)");
-  gd->add_option("--seed", guide.seed, "run seed");
-  gd->add_option("--operator", guide.op, "human (the window), scripted or planner (headless)");
-  gd->add_option("--policy", guide.policy, "the other seekers' policy: heuristic (default) or a run folder");
-  gd->add_option("--time-scale", guide.time_scale, "window speed, 1 = real time");
-  gd->add_option("--out", guide.out, "output .h5")->required();
-  gd->add_flag("--resume", guide.resume, "complete an interrupted recording");
-  e->add_option("--threads", eval.threads, "torch intra-op threads (0 = all cores)");
-
-  TrainOptions train;
-  auto* tr = app.add_subcommand("train", "train a method's stages (IL, IL-Long, PE-N, PE-H, PE-T, fine-tuning)");
-  add_common(tr, train.common);
-  tr->add_option("--method", train.method, "il, il-long, il-ft, il-long-ft, pe-n, pe-h, pe-t");
-  tr->add_option("--data", train.data, "D_heuristic dataset(s)")->delimiter(',');
-  tr->add_option("--human", train.human, "D_human dataset(s) (fine-tuning)")->delimiter(',');
-  tr->add_option("--out", train.out, "run folder")->required();
-  tr->add_option("--from", train.from, "reuse finished stages of other run folders (comma-separated, first match wins)");
-  tr->add_flag("--resume", train.resume, "continue a killed run");
-  tr->add_flag("--no-finetune", train.no_finetune, "a PE method's D_heuristic stages only (no --human)");
-  tr->add_option("--device", train.device, "cpu or cuda");
-  tr->add_option("--threads", train.threads, "torch intra-op threads (0 = all cores)");
-  tr->add_option("--epochs", train.epochs, "epochs of the D_heuristic stages (train.epochs, 150)");
-  tr->add_option("--finetune-epochs", train.finetune_epochs, "epochs of the fine-tuning stage (train.finetune_epochs, 50)");
-  tr->add_option("--lr", train.lr, "Adam learning rate (train.lr, 0.001)");
-  tr->add_option("--batch", train.batch, "global batch size; fine-tuning: per half (train.batch, 128)");
-  tr->add_option("--world-size", train.world_size, "processes of a distributed run (default: $WORLD_SIZE, else 1)");
-  tr->add_option("--rank", train.rank, "this process's rank, 0 writes the run folder (default: $RANK, else 0)");
-  tr->add_option("--master", train.master,
-                 "HOST:PORT of rank 0's rendezvous (default: $MASTER_ADDR:$MASTER_PORT, else 127.0.0.1:29500)");
-  tr->add_option("--dist-timeout", train.dist_timeout,
-                 "seconds a rank waits for the others (rendezvous and every collective; default 120)");
-
-  auto* bench = app.add_subcommand("bench", "benchmarks that print their figures");
-  bench->require_subcommand(1);
-  BenchSimOptions bench_sim;
-  auto* bs = bench->add_subcommand("sim", "physics steps/s and real-time factor on one core");
-  add_common(bs, bench_sim.common);
-  bs->add_option("--setting", bench_sim.setting, "NvM");
-  bs->add_option("--episodes", bench_sim.episodes, "episodes to run");
-  bs->add_option("--seed", bench_sim.seed, "bench seed");
-
-  BenchRenderOptions bench_render;
-  auto* br = bench->add_subcommand("render", "seeker observations/s on one core, sim vs render time");
-  add_common(br, bench_render.common);
-  br->add_option("--setting", bench_render.setting, "NvM");
-  br->add_option("--episodes", bench_render.episodes, "episodes to run");
-  br->add_option("--size", bench_render.size, "map size in pixels");
-
-  BenchEnvOptions bench_env;
-  auto* be = bench->add_subcommand("env", "environment agent steps/s of n arenas on C++ threads (Python's VecEnv, no Python)");
-  add_common(be, bench_env.common);
-  be->add_option("--setting", bench_env.setting, "NvM");
-  be->add_option("--envs", bench_env.envs, "arenas stepped together")->delimiter(',');
-  be->add_option("--steps", bench_env.steps, "decision steps of every arena");
-  be->add_option("--threads", bench_env.threads, "worker threads (0 = all cores)");
-
-  ReplayCliOptions replay;
-  auto* rp = app.add_subcommand("replay", "render a recorded episode as an mp4 or PNG frames");
-  add_common(rp, replay.common);
-  rp->add_option("data", replay.data, "hns dataset (.h5)")->required();
-  rp->add_option("--episode", replay.episode, "episode number in file order, or use --name");
-  rp->add_option("--view", replay.view, "god, seeker:K (its map) or hider:K (its circular view)");
-  rp->add_option("--video", replay.video, "output .mp4");
-  rp->add_option("--frames", replay.frames, "output folder of PNGs");
-  rp->add_option("--size", replay.size, "god view size in pixels");
-  rp->add_option("--fps", replay.fps, "video frames per second (one frame per 0.2 s decision step: 5 plays at real time)");
-
-  ExportOptions exp;
-  auto* ex = app.add_subcommand("export", "a dataset with rendered seeker maps, or hns train's samples in robomimic's layout");
-  add_common(ex, exp.common);
-  ex->add_option("data", exp.data, "hns dataset (.h5)")->required();
-  ex->add_option("--out", exp.out, "output .h5")->required();
-  ex->add_option("--format", exp.format, "hns (the dataset plus obs/seeker_map) or robomimic (data/demo_k per episode and seeker)")
-      ->check(CLI::IsMember({"hns", "robomimic"}));
-  ex->add_option("--size", exp.size, "map size in pixels (default: 156 for hns, observation.size for robomimic)");
-  ex->add_option("--target", exp.target, "robomimic actions: long (train.horizon_long ahead) or il (train.horizon_il)")
-      ->check(CLI::IsMember({"il", "long"}));
-  ex->add_option("--actions", exp.actions,
-                 "robomimic actions: normalized (metres / action_scale, in [-1, 1], robomimic's convention) or metres")
-      ->check(CLI::IsMember({"normalized", "metres"}));
-
-  BenchTrainOptions bench_train;
-  auto* bt = bench->add_subcommand("train", "policy training/inference samples/s, dataset to optimizer step");
-  add_common(bt, bench_train.common);
-  bt->add_option("--data", bench_train.data, "dataset to draw samples from (default: a small fresh collect)");
-  bt->add_option("--sizes", bench_train.sizes, "frame sizes")->delimiter(',');
-  bt->add_option("--steps", bench_train.steps, "optimizer steps per size");
-  bt->add_option("--episodes", bench_train.episodes, "episodes rendered per size");
-  bt->add_option("--threads", bench_train.threads, "torch intra-op threads (0 = all cores)");
-
-  BenchInferOptions bench_infer;
-  auto* bi = bench->add_subcommand("infer", "a trained policy's decisions/s in fp32 and bf16, and their target gap");
-  add_common(bi, bench_infer.common);
-  bi->add_option("--policy", bench_infer.policy, "run folder or checkpoint")->required();
-  bi->add_option("--data", bench_infer.data, "dataset whose frame stacks it acts on")->required();
-  bi->add_option("--batch", bench_infer.batch, "stacks per forward pass");
-  bi->add_option("--episodes", bench_infer.episodes, "episodes of the dataset used");
-  bi->add_option("--threads", bench_infer.threads, "torch intra-op threads (0 = all cores)");
-
-  auto* analyze = app.add_subcommand("analyze", "the paper's analyses");
-  analyze->require_subcommand(1);
-  GradcamOptions gradcam;
-  auto* gc = analyze->add_subcommand("gradcam", "Grad-CAM overlays on a seeker's input (ResNet-18's last block)");
-  add_common(gc, gradcam.common);
-  gc->add_option("--policy", gradcam.policy, "run folder or checkpoint (IL, IL-Long, PE-T)")->required();
-  gc->add_option("--data", gradcam.data, "hns dataset")->required();
-  gc->add_option("--episode", gradcam.episode, "episode number in file order");
-  gc->add_option("--seeker", gradcam.seeker, "seeker index");
-  gc->add_option("--every", gradcam.every, "decision steps between overlays");
-  gc->add_option("--out", gradcam.out, "output folder of PNGs")->required();
-
-  AnalyzeTargetsOptions targets;
-  auto* at = analyze->add_subcommand("targets", "predicted targets against the labels on held-out episodes");
-  add_common(at, targets.common);
-  at->add_option("--policy", targets.policy, "run folder or checkpoint")->required();
-  at->add_option("--data", targets.data, "hns dataset (its validation episodes, split as hns train does)")->required();
-  at->add_flag("--all-episodes", targets.all_episodes, "every episode, not only the held-out ones");
-
-  AnalyzeGuidanceOptions guidance;
-  auto* ag = analyze->add_subcommand("guidance", "on held-out guided episodes: the policy before and after fine-tuning "
-                                                 "against the operator's moves on human-controlled steps");
-  add_common(ag, guidance.common);
-  ag->add_option("--before", guidance.before, "the policy before fine-tuning (its stage checkpoint, or a run)")->required();
-  ag->add_option("--after", guidance.after, "the fine-tuned policy (run folder or checkpoint)")->required();
-  ag->add_option("--data", guidance.data, "guided episodes held out from fine-tuning (hns guide --seed S); a,b,... for several")
-      ->required()
-      ->delimiter(',');
-
-  MergeOptions merge;
-  auto* mg = app.add_subcommand("merge", "join the shards of collect (.h5) or eval (.json) into what one process writes");
-  mg->add_option("inputs", merge.inputs, "the shard files, all .h5 or all .json")->required();
-  mg->add_option("--out", merge.out, "output .h5 or .json")->required();
-  mg->add_flag("--overwrite", merge.overwrite, "replace an existing output (it stays as it was until the new one is complete)");
-
-  InfoOptions info;
-  auto* in = app.add_subcommand("info", "what a dataset, a run folder or a checkpoint holds");
-  in->add_option("path", info.path, "an hns dataset (.h5), a train run folder or a checkpoint (.pt)")->required();
-
-  CommonOptions config;
-  auto* cf = app.add_subcommand("config", "print the resolved config as YAML");
-  add_common(cf, config);
-
-  for (auto [cmd, common] : std::initializer_list<std::pair<CLI::App*, CommonOptions*>>{
-           {c, &collect.common}, {e, &eval.common}, {bs, &bench_sim.common}, {br, &bench_render.common}, {be, &bench_env.common},
-           {rp, &replay.common}, {ex, &exp.common}, {cf, &config}, {tr, &train.common},
-           {bt, &bench_train.common}, {bi, &bench_infer.common}, {gd, &guide.common}, {gc, &gradcam.common},
-           {at, &targets.common}})
-    add_overrides(cmd, *common);
-  for (auto [cmd, common] : std::initializer_list<std::pair<CLI::App*, CommonOptions*>>{
-           {c, &collect.common}, {e, &eval.common}, {rp, &replay.common}, {ex, &exp.common}, {gd, &guide.common}})
-    add_overwrite(cmd, *common);
+  std::vector<std::pair<CLI::App*, std::function<int()>>> handlers;
+  for (const Command& c : command_table()) {
+    CLI::App* cmd = group_app(app, c.group)->add_subcommand(c.name, c.help);
+    handlers.emplace_back(cmd, c.define(*cmd));
+  }
 
   try {
     app.parse(argc, argv);
@@ -250,29 +342,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hns: error: %s (see hns --help)\n", e.what());
     return 2;
   }
-  auto dispatch = [&]() -> int {
-    if (c->parsed()) return run_collect(collect);
-    if (e->parsed()) return run_eval(eval);
-    if (bs->parsed()) return run_bench_sim(bench_sim);
-    if (cf->parsed()) return run_config(config);
-    if (br->parsed()) return run_bench_render(bench_render);
-    if (be->parsed()) return run_bench_env(bench_env);
-    if (tr->parsed()) return run_train(train);
-    if (gd->parsed()) return run_guide(guide);
-    if (gc->parsed()) return run_gradcam(gradcam);
-    if (at->parsed()) return run_analyze_targets(targets);
-    if (ag->parsed()) return run_analyze_guidance(guidance);
-    if (bt->parsed()) return run_bench_train(bench_train);
-    if (bi->parsed()) return run_bench_infer(bench_infer);
-    if (rp->parsed()) return run_replay(replay);
-    if (ex->parsed()) return run_export(exp);
-    if (mg->parsed()) return run_merge(merge);
-    if (in->parsed()) return run_info(info);
-    return 2;
-  };
-  reclaim_overrides(train.data, train.common.overrides);
-  reclaim_overrides(train.human, train.common.overrides);
-  const int status = dispatch();
+  int status = 2;
+  for (auto& [cmd, run] : handlers)
+    if (cmd->parsed()) {
+      status = run();
+      break;
+    }
   // An error exit skips library teardown: HDF5 would close a file whose close just
   // failed (a full disk) a second time and crash.
   if (status != 0) {
