@@ -44,10 +44,12 @@ std::unique_ptr<World> PlannerOperator::predict_present(const Episode& episode, 
   const size_t delay = static_cast<size_t>(std::lround(cfg_.reaction_delay / dt_decision));
   const size_t back = std::min(delay, seen_.size() - 1);
   const Seen& then = seen_[seen_.size() - 1 - back];
-  std::unique_ptr<World> world = then.world->clone(derive_seed(derive_seed(episode.world().seed(), kPlannerDice), ++dice_));
+  std::unique_ptr<World> world =
+      then.world->clone(derive_seed(derive_seed(episode.world().seed(), kPlannerDice), ++dice_));
   team = then.team;
   team.release_all();
-  if (controlled_ >= 0 && session_.human_controlled(controlled_)) team.command(*world, controlled_, commanded_, ControllerKind::Human);
+  if (controlled_ >= 0 && session_.human_controlled(controlled_))
+    team.command(*world, controlled_, commanded_, ControllerKind::Human);
   std::vector<double> seekers, hiders;
   const int every = world->config().time.decision_every;
   for (size_t k = 0; k < back * every && !world->done(); ++k) {

@@ -33,8 +33,8 @@ class PlannerOperator : public Operator {
 
   // A candidate click and what its simulated future scored.
   struct Plan {
-    int seeker = -1;              // -1: do nothing; else take this seeker over
-    bool hand_back = false;       // hand the controlled seeker back
+    int seeker = -1;         // -1: do nothing; else take this seeker over
+    bool hand_back = false;  // hand the controlled seeker back
     Vec2 target{0, 0};
     double score = 0.0;
   };
@@ -56,7 +56,7 @@ class PlannerOperator : public Operator {
   std::deque<Seen> seen_;  // what it saw, one per decision step, newest last
   int controlled_ = -1;    // the seeker it commanded and has not handed back
   Vec2 commanded_{0, 0};
-  double last_plan_ = -1e9;  // s, when it last planned
+  double last_plan_ = -1e9;    // s, when it last planned
   mutable uint64_t dice_ = 0;  // clones made: each gets its own noise stream
 };
 
