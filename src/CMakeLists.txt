@@ -1,5 +1,7 @@
 # One library per module; dependencies point one way:
-# config <- sim <- policy <- data <- eval <- render <- learn <- guide <- cli
+#   config <- sim <- policy <- data <- eval     (the game and its episode runs)
+#             sim <- render                     (observations: nothing above sim)
+#   render, eval <- replay, env, learn, guide <- cli
 function(hns_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
   add_library(hns_${name} STATIC ${M_SOURCES})
@@ -13,6 +15,7 @@ add_subdirectory(policy)
 add_subdirectory(data)
 add_subdirectory(eval)
 add_subdirectory(render)
+add_subdirectory(replay)
 add_subdirectory(env)
 add_subdirectory(guide)
 if(HNS_WITH_TORCH)

@@ -21,7 +21,7 @@
 #include "hns/util/text.hpp"
 #include "hns/util/parallel.hpp"
 #include "hns/render/gl_context.hpp"
-#include "hns/render/views.hpp"
+#include "hns/replay/views.hpp"
 #include "hns/guide/record.hpp"
 #include "hns/guide/operator.hpp"
 #include "outputs.hpp"

@@ -1,2 +1,3 @@
-hns_module(render SOURCES gl_context.cpp scene_renderer.cpp seeker_maps.cpp views.cpp
-  DEPS hns_eval PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+# The observation floor: it draws what sim holds and includes nothing above sim and data.
+hns_module(render SOURCES gl_context.cpp scene_renderer.cpp seeker_maps.cpp
+  DEPS hns_sim PkgConfig::OSMESA opencv_core opencv_imgproc)

@@ -1,4 +1,4 @@
-#include "hns/render/views.hpp"
+#include "hns/replay/views.hpp"
 #include "hns/util/files.hpp"
 #include "hns/util/progress.hpp"
 
