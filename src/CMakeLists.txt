@@ -1,5 +1,5 @@
 # One library per module; dependencies point one way:
-#   config <- sim <- policy <- data <- eval     (the game and its episode runs)
+#   config <- sim <- policy <- data <- eval     (policy: heuristics and the episode loop)
 #             sim <- render                     (observations: nothing above sim)
 #   render, eval <- replay, env, learn, guide <- cli
 function(hns_module name)

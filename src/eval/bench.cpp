@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 
 namespace hns {
 

@@ -3,7 +3,7 @@
 #include <cstdlib>
 
 #include "hns/data/dataset.hpp"
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 #include "hns/eval/teachers.hpp"
 #include "hns/util/parallel.hpp"
 #include "hns/util/progress.hpp"

@@ -11,7 +11,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "hns/data/dataset.hpp"
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 #include "hns/render/seeker_maps.hpp"
 
 namespace fs = std::filesystem;

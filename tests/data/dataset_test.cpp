@@ -9,7 +9,7 @@
 
 #include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,7 +1,7 @@
 // Heuristic seeker, heuristic hider and the waypoint navigator.
 #include <gtest/gtest.h>
 
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 #include "hns/policy/heuristic_hider.hpp"
 #include "hns/policy/heuristic_seeker.hpp"
 #include "hns/policy/navigator.hpp"

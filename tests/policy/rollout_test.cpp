@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "hns/eval/collect.hpp"
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 #include "hns/eval/evaluate.hpp"
 #include "hns/eval/teachers.hpp"
 #include "hns/policy/rollout.hpp"

@@ -6,7 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 #include "hns/render/seeker_maps.hpp"
 
 namespace hns {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "hns/config/config.hpp"
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 #include "hns/sim/noise.hpp"
 #include "hns/sim/world.hpp"
 

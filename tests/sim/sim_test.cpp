@@ -3,7 +3,7 @@
 
 #include <set>
 
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 #include "hns/sim/map.hpp"
 #include "hns/sim/world.hpp"
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "hns/config/config.hpp"
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 #include "hns/render/seeker_maps.hpp"
 
 namespace hns {

@@ -7,7 +7,7 @@
 
 #include "hns/config/config.hpp"
 #include "hns/eval/collect.hpp"
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 
 namespace hns {
 

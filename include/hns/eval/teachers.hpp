@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "hns/config/config.hpp"
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 #include "hns/sim/rng.hpp"
 
 namespace hns {

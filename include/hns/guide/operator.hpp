@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "hns/config/config.hpp"
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 #include "hns/guide/session.hpp"
 
 namespace hns {

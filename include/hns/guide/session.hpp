@@ -6,7 +6,7 @@
 // Left click: the selected seeker is under human control until it arrives, then
 // its own policy resumes. Right click: hand it back and select the next seeker.
 // At most one seeker is under human control at any time.
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 
 namespace hns {
 

@@ -1,4 +1,4 @@
-#include "hns/eval/episode.hpp"
+#include "hns/policy/episode.hpp"
 
 #include <cmath>
 #include <limits>
