@@ -299,9 +299,30 @@ std::vector<std::string> stage_free_keys() {
   return keys;
 }
 
+// The datasets a stage learned from, one "kind path bytes" line each (stages/NAME/
+// inputs.txt): a stage is reused only from a run that trained it on the same files.
+std::string stage_inputs(const TrainRequest& r, const std::string& stage) {
+  std::string note;
+  auto add = [&](const char* kind, const std::vector<std::string>& paths) {
+    for (const auto& p : paths) {
+      std::error_code ec;
+      const auto bytes = fs::file_size(p, ec);
+      note += std::string(kind) + " " + fs::weakly_canonical(p).string() + " " + std::to_string(ec ? 0 : bytes) + "\n";
+    }
+  };
+  // Fine-tuning batches draw from D_human only; the other stages from D_heuristic.
+  if (stage == "ft")
+    add("human", r.human);
+  else
+    add("heuristic", r.heuristic);
+  return note;
+}
+
 // The stage folder of the first --from run that finished this stage with settings
-// that shape it like this run's. Every method has its own fine-tuning stage, which
-// depends on everything: "ft" is only taken from a run made with the same config.
+// that shape it like this run's, on the same datasets. Every method has its own
+// fine-tuning stage, which depends on everything: "ft" is only taken from a run made
+// with the same config and D_human files (a run without inputs.txt, from before
+// it was written, gives its D_heuristic stages but not its fine-tuning).
 std::optional<std::string> finished_elsewhere(const TrainRequest& r, const std::string& stage) {
   const std::string config = to_yaml(r.cfg);
   for (const auto& run : r.from) {
@@ -309,6 +330,8 @@ std::optional<std::string> finished_elsewhere(const TrainRequest& r, const std::
     if (!fs::exists(dir + "/done")) continue;
     const std::string stored = read_file(run + "/config.yaml").value_or("");
     if (first_config_difference(stored, config, stage == "ft" ? resume_free_keys() : stage_free_keys())) continue;
+    const std::optional<std::string> inputs = read_file(dir + "/inputs.txt");
+    if (inputs ? *inputs != stage_inputs(r, stage) : stage == "ft") continue;
     return dir;
   }
   return std::nullopt;
@@ -335,6 +358,7 @@ StageStart stage_start(Context& c, const StageDef& s, PolicyNet& ready) {
       throw TrainError(source + ": trained on " + reused.targets + " targets, but the config gives train.targets=" +
                        c.cfg.train.targets);
     fs::copy_file(source, best, fs::copy_options::overwrite_existing);
+    std::ofstream(dir + "/inputs.txt") << stage_inputs(c.request, s.name);
     std::ofstream(dir + "/done") << "from " << source << "\n";
     c.run.log("stage " + s.name + ": reused from " + source);
     ready = load_checkpoint(best);
@@ -534,7 +558,10 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
               true);
   }
   progress.finish();
-  if (c.run.writer()) std::ofstream(dir + "/done") << "best_val " << best_val << "\n";
+  if (c.run.writer()) {
+    std::ofstream(dir + "/inputs.txt") << stage_inputs(c.request, s.name);
+    std::ofstream(dir + "/done") << "best_val " << best_val << "\n";
+  }
   // The best epoch's network, from the writer.
   PolicyNet result = c.run.writer() ? load_checkpoint(best) : net;
   if (c.group) {

@@ -436,6 +436,15 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   same.out = scratch("run_ft_same");
   train(same);
   EXPECT_EQ(done_note(same.out, "ft"), "from");
+  // The same config on another D_human (another operator's) fine-tunes again.
+  TrainRequest other_human = req;
+  other_human.human = {scratch("ft_g2.h5")};
+  fs::copy_file(human, other_human.human[0], fs::copy_options::overwrite_existing);
+  other_human.from = {req.out};
+  other_human.out = scratch("run_ft_other_human");
+  train(other_human);
+  EXPECT_EQ(done_note(other_human.out, "il-long"), "from");
+  EXPECT_NE(done_note(other_human.out, "ft"), "from");
   // A D_heuristic stage trained with other settings that shape it is trained again.
   TrainRequest longer = other;
   longer.cfg.train.epochs = 2;
