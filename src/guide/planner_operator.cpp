@@ -40,10 +40,13 @@ PlannerOperator::PlannerOperator(Episode& episode, const GuideConfig& cfg) : cfg
 // What the present looks like to the operator: the view of reaction_delay ago,
 // played forward with the controls it knows (its own click; the rest by heuristic).
 std::unique_ptr<World> PlannerOperator::predict_present(const Episode& episode, TeamController& team) const {
-  const double dt_decision = episode.world().config().time.decision_every * episode.world().dt();
-  const size_t delay = static_cast<size_t>(std::lround(cfg_.reaction_delay / dt_decision));
-  const size_t back = std::min(delay, seen_.size() - 1);
-  const Seen& then = seen_[seen_.size() - 1 - back];
+  // The newest view at least reaction_delay old (the oldest one early on).
+  const int now = episode.decision_step(), delay = delay_steps(episode.world());
+  auto then_it = seen_.begin();
+  for (auto it = seen_.begin(); it != seen_.end(); ++it)
+    if (it->step <= now - delay) then_it = it;
+  const Seen& then = *then_it;
+  const size_t back = static_cast<size_t>(now - then.step);
   std::unique_ptr<World> world =
       then.world->clone(derive_seed(derive_seed(episode.world().seed(), kPlannerDice), ++dice_));
   team = then.team;
@@ -145,16 +148,28 @@ PlannerOperator::Plan PlannerOperator::plan(const Episode& episode) {
   return keep;
 }
 
+int PlannerOperator::delay_steps(const World& world) const {
+  return static_cast<int>(std::lround(cfg_.reaction_delay / (world.config().time.decision_every * world.dt())));
+}
+
+// Whether a plan may be made at time t (clicks come only from plans, so the click
+// interval holds whenever the planning interval does).
+bool PlannerOperator::may_plan(double t) const { return t - last_plan_ >= cfg_.min_click_interval - 1e-9; }
+
 void PlannerOperator::decide(Episode& episode) {
   const World& world = episode.world();
-  seen_.push_back({world.clone(derive_seed(derive_seed(world.seed(), kPlannerDice), ++dice_)), episode.team()});
+  const int step = episode.decision_step(), delay = delay_steps(world);
   const double dt_decision = world.config().time.decision_every * world.dt();
-  const size_t keep = static_cast<size_t>(std::lround(cfg_.reaction_delay / dt_decision)) + 1;
-  while (seen_.size() > keep) seen_.pop_front();
+  // A view is kept only when a plan a reaction delay later may look back to it (the
+  // first one always: plans early on start from it): cloning the world every step
+  // would cost a Box2D world per decision step for views never used.
+  if (seen_.empty() || may_plan(world.time() + delay * dt_decision))
+    seen_.push_back({step, world.clone(derive_seed(derive_seed(world.seed(), kPlannerDice), ++dice_)), episode.team()});
+  // Views older than the one a plan now would use are not needed again.
+  while (seen_.size() > 1 && seen_[1].step <= step - delay) seen_.pop_front();
   if (controlled_ >= 0 && !session_.human_controlled(controlled_)) controlled_ = -1;  // it arrived
   const double now = world.time();
-  if (now - session_.last_click_time() < cfg_.min_click_interval - 1e-9) return;
-  if (now - last_plan_ < cfg_.min_click_interval - 1e-9) return;
+  if (!may_plan(now)) return;
   last_plan_ = now;
   const Plan p = plan(episode);
   if (p.hand_back) {

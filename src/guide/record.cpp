@@ -51,7 +51,7 @@ void add_guidance(EpisodeRecord& r, int interventions, double time_scale, double
     human_steps += any ? 1 : 0;
   }
   r.human_seconds = human_steps * dt_decision;
-  // The session's length at its time scale (for the scripted operator: the length a
+  // The session's length at its time scale (for a headless operator: the length a
   // real-time session would take; no wall clock enters the data).
   r.wall_minutes = r.num_steps * dt_decision / time_scale / 60.0;
 }
@@ -64,12 +64,12 @@ bool guide_stop_requested() { return stop_flag.load(); }
 GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume,
                              const DeciderFactory& teammates) {
   const Setting setting = parse_setting(cfg.guide.setting);
-  const bool scripted = headless_operator(cfg.guide.operator_kind);
+  const bool headless = headless_operator(cfg.guide.operator_kind);
   const std::string config_yaml = to_yaml(cfg);
   DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
   const double dt_decision = cfg.sim.time.decision_every / static_cast<double>(cfg.sim.time.physics_hz);
   std::unique_ptr<GuideWindow> window;
-  if (!scripted) window = std::make_unique<GuideWindow>(cfg, "hns guide " + setting.name());
+  if (!headless) window = std::make_unique<GuideWindow>(cfg, "hns guide " + setting.name());
   GuideSummary summary;
   const StopSignals signals;
   Progress progress("guide " + setting.name(), cfg.guide.episodes);
@@ -83,7 +83,7 @@ GuideSummary record_guidance(const Config& cfg, const std::string& out, bool res
     Episode episode(cfg.sim, setting, episode_seed(SeedPurpose::Human, run_seed, i), i);
     int interventions = 0;
     std::unique_ptr<Decider> mates = teammates ? teammates(episode) : nullptr;
-    if (scripted) {
+    if (headless) {
       const std::unique_ptr<Operator> op = make_operator(episode, cfg.guide);
       while (!episode.done()) {
         if ((summary.stopped = guide_stop_requested())) break;
@@ -102,7 +102,7 @@ GuideSummary record_guidance(const Config& cfg, const std::string& out, bool res
     if (summary.stopped && episode.decision_step() == 0) break;
     EpisodeRecord record = episode.finish();
     record.truncated = summary.stopped;
-    add_guidance(record, interventions, scripted ? 1.0 : cfg.guide.time_scale, dt_decision);
+    add_guidance(record, interventions, headless ? 1.0 : cfg.guide.time_scale, dt_decision);
     writer.write(record);
     ++summary.written;
     summary.successes += record.success;

@@ -70,10 +70,4 @@ void ScriptedOperator::decide(Episode& episode) {
   session_.click(best_point);
 }
 
-DeciderFactory scripted_operator_factory(const GuideConfig& cfg) {
-  return [cfg](Episode& episode) -> std::unique_ptr<Decider> {
-    return std::make_unique<ScriptedOperator>(episode, cfg);
-  };
-}
-
 }  // namespace hns

@@ -17,6 +17,28 @@ double cosine(const Vec2& a, const Vec2& b) {
   return n > 1e-9 ? a.dot(b) / n : 0.0;
 }
 
+// The policy's waypoints for the samples `pool` of a set, in batches of 128, each
+// from the seeker's own position at its step.
+std::vector<Vec2> predict_pool(LearnedPolicy& policy, const SampleSet& set, const std::vector<size_t>& pool) {
+  constexpr size_t kBatch = 128;
+  std::vector<Vec2> predicted;
+  predicted.reserve(pool.size());
+  std::vector<uint8_t> stacks;
+  for (size_t start = 0; start < pool.size(); start += kBatch) {
+    const size_t n = std::min(kBatch, pool.size() - start);
+    stacks.resize(n * set.stack_bytes);
+    std::vector<Vec2> now(n);
+    for (size_t k = 0; k < n; ++k) {
+      const size_t i = pool[start + k];
+      std::copy(set.stack(i), set.stack(i) + set.stack_bytes, stacks.data() + k * set.stack_bytes);
+      now[k] = Vec2(set.motion[i][0], set.motion[i][1]);
+    }
+    const std::vector<Vec2> batch = policy.predict(stacks.data(), now);
+    predicted.insert(predicted.end(), batch.begin(), batch.end());
+  }
+  return predicted;
+}
+
 }  // namespace
 
 TargetReport analyze_targets(const std::string& policy_path, const std::string& data, const Config& cfg,
@@ -32,34 +54,23 @@ TargetReport analyze_targets(const std::string& policy_path, const std::string& 
   const bool il = policy->method() == "il" || policy->method() == "il-ft";
   TargetReport r;
   std::set<int> episodes;
-  std::vector<uint8_t> stacks;
-  const size_t batch = 128;
-  for (size_t start = 0; start < pool.size(); start += batch) {
-    const size_t n = std::min(batch, pool.size() - start);
-    stacks.resize(n * set.stack_bytes);
-    std::vector<Vec2> now(n);
-    for (size_t k = 0; k < n; ++k) {
-      const size_t i = pool[start + k];
-      std::copy(set.stack(i), set.stack(i) + set.stack_bytes, stacks.data() + k * set.stack_bytes);
-      now[k] = Vec2(set.motion[i][0], set.motion[i][1]);
-    }
-    const std::vector<Vec2> predicted = policy->predict(stacks.data(), now);
-    for (size_t k = 0; k < n; ++k) {
-      const size_t i = pool[start + k];
-      const float* label = il ? set.targets[i].own_il : set.targets[i].own_long;
-      const Vec2 truth = waypoint_of(Vec2(label[0], label[1]), now[k], cfg.train.targets, cfg.train.direction_step);
-      const Vec2 past_motion = now[k] - Vec2(set.motion[i][2], set.motion[i][3]);
-      const Vec2 move = predicted[k] - now[k], true_move = truth - now[k];
-      r.error_m += (predicted[k] - truth).norm();
-      r.mse_per_coordinate += (predicted[k] - truth).squaredNorm() / 2;
-      r.cos_true += cosine(move, true_move);
-      r.within_90deg += move.dot(true_move) > 0 ? 1 : 0;
-      r.cos_past += cosine(move, past_motion);
-      r.cos_true_past += cosine(true_move, past_motion);
-      episodes.insert(set.episode[i]);
-    }
-    r.samples += static_cast<long>(n);
+  const std::vector<Vec2> predicted = predict_pool(*policy, set, pool);
+  for (size_t k = 0; k < pool.size(); ++k) {
+    const size_t i = pool[k];
+    const Vec2 now(set.motion[i][0], set.motion[i][1]);
+    const float* label = il ? set.targets[i].own_il : set.targets[i].own_long;
+    const Vec2 truth = waypoint_of(Vec2(label[0], label[1]), now, cfg.train.targets, cfg.train.direction_step);
+    const Vec2 past_motion = now - Vec2(set.motion[i][2], set.motion[i][3]);
+    const Vec2 move = predicted[k] - now, true_move = truth - now;
+    r.error_m += (predicted[k] - truth).norm();
+    r.mse_per_coordinate += (predicted[k] - truth).squaredNorm() / 2;
+    r.cos_true += cosine(move, true_move);
+    r.within_90deg += move.dot(true_move) > 0 ? 1 : 0;
+    r.cos_past += cosine(move, past_motion);
+    r.cos_true_past += cosine(true_move, past_motion);
+    episodes.insert(set.episode[i]);
   }
+  r.samples = static_cast<long>(pool.size());
   const double n = std::max<long>(1, r.samples);
   for (double* v : {&r.error_m, &r.mse_per_coordinate, &r.cos_true, &r.within_90deg, &r.cos_past, &r.cos_true_past})
     *v /= n;
@@ -95,27 +106,16 @@ std::vector<HumanStep> human_steps(const SampleSet& set, const std::vector<Episo
 
 GuidanceSide measure(const std::string& policy_path, const SampleSet& set, const std::vector<HumanStep>& steps,
                      const Config& cfg) {
-  const auto policy = LearnedPolicy::load(policy_path, cfg);
+  std::vector<size_t> pool;
+  for (const HumanStep& h : steps) pool.push_back(h.sample);
+  const std::vector<Vec2> predicted = predict_pool(*LearnedPolicy::load(policy_path, cfg), set, pool);
   GuidanceSide side;
-  std::vector<uint8_t> stacks;
-  constexpr size_t kBatch = 128;
-  for (size_t start = 0; start < steps.size(); start += kBatch) {
-    const size_t n = std::min(kBatch, steps.size() - start);
-    stacks.resize(n * set.stack_bytes);
-    std::vector<Vec2> now(n);
-    for (size_t k = 0; k < n; ++k) {
-      std::copy(set.stack(steps[start + k].sample), set.stack(steps[start + k].sample) + set.stack_bytes,
-                stacks.data() + k * set.stack_bytes);
-      now[k] = steps[start + k].now;
-    }
-    const std::vector<Vec2> predicted = policy->predict(stacks.data(), now);
-    for (size_t k = 0; k < n; ++k) {
-      const HumanStep& h = steps[start + k];
-      const double c = cosine(predicted[k] - h.now, h.click - h.now);
-      side.error_m += (predicted[k] - h.label).norm();
-      side.cos_operator += c;
-      side.within_45deg += c >= kCos45 ? 1 : 0;
-    }
+  for (size_t k = 0; k < steps.size(); ++k) {
+    const HumanStep& h = steps[k];
+    const double c = cosine(predicted[k] - h.now, h.click - h.now);
+    side.error_m += (predicted[k] - h.label).norm();
+    side.cos_operator += c;
+    side.within_45deg += c >= kCos45 ? 1 : 0;
   }
   const double n = std::max<size_t>(1, steps.size());
   side.error_m /= n;
@@ -128,12 +128,12 @@ GuidanceSide measure(const std::string& policy_path, const SampleSet& set, const
 
 GuidanceReport analyze_guidance(const std::string& before, const std::string& after,
                                 const std::vector<std::string>& data, const Config& cfg) {
-  const SampleSet set = load_samples(data, cfg, {1.0, false});
-  // The records in the order the samples were loaded (their episode indices).
+  // The records once: the samples are rendered from them, and their clicks read.
   std::vector<EpisodeRecord> records;
   std::vector<DatasetReader> readers;
   for (const auto& path : data) readers.emplace_back(path);
   for (const auto& [d, name] : select_episodes(data, {})) records.push_back(readers[d].read(name));
+  const SampleSet set = samples_from_records(records, cfg, 1.0);
   const std::vector<HumanStep> steps = human_steps(set, records, cfg);
   GuidanceReport r;
   r.episodes = static_cast<int>(records.size());

@@ -43,9 +43,12 @@ class PlannerOperator : public Operator {
 
  private:
   struct Seen {
+    int step;  // the decision step it was seen at
     std::unique_ptr<World> world;
     TeamController team;
   };
+  int delay_steps(const World& world) const;
+  bool may_plan(double t) const;
   std::unique_ptr<World> predict_present(const Episode& episode, TeamController& team) const;
   double simulate(const World& present, TeamController team, int seeker, const Vec2* target, bool release,
                   std::vector<std::vector<Vec2>>* hider_path) const;
@@ -53,7 +56,7 @@ class PlannerOperator : public Operator {
 
   GuideConfig cfg_;
   GuideSession session_;
-  std::deque<Seen> seen_;  // what it saw, one per decision step, newest last
+  std::deque<Seen> seen_;  // what it saw at the decision steps a plan may use, newest last
   int controlled_ = -1;    // the seeker it commanded and has not handed back
   Vec2 commanded_{0, 0};
   double last_plan_ = -1e9;    // s, when it last planned

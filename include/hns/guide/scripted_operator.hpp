@@ -34,7 +34,4 @@ class ScriptedOperator : public Operator {
   std::deque<Snapshot> history_;
 };
 
-// A DeciderFactory that gives every episode a scripted operator.
-DeciderFactory scripted_operator_factory(const GuideConfig& cfg);
-
 }  // namespace hns
