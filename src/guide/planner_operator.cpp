@@ -47,8 +47,7 @@ std::unique_ptr<World> PlannerOperator::predict_present(const Episode& episode, 
     if (it->step <= now - delay) then_it = it;
   const Seen& then = *then_it;
   const size_t back = static_cast<size_t>(now - then.step);
-  std::unique_ptr<World> world =
-      then.world->clone(derive_seed(derive_seed(episode.world().seed(), kPlannerDice), ++dice_));
+  std::unique_ptr<World> world = then.world->clone(next_dice(episode.world()));
   team = then.team;
   team.release_all();
   if (controlled_ >= 0 && session_.human_controlled(controlled_))
@@ -66,7 +65,7 @@ std::unique_ptr<World> PlannerOperator::predict_present(const Episode& episode, 
 // scores the end; `hider_path` (if given) gets every hider's position per decision step.
 double PlannerOperator::simulate(const World& present, TeamController team, int seeker, const Vec2* target,
                                  bool release, std::vector<std::vector<Vec2>>* hider_path) const {
-  std::unique_ptr<World> world = present.clone(derive_seed(derive_seed(present.seed(), kPlannerDice), ++dice_));
+  std::unique_ptr<World> world = present.clone(next_dice(present));
   if (release) team.release_all();
   if (target) {
     team.release_all();  // one seeker under control at a time
@@ -148,6 +147,11 @@ PlannerOperator::Plan PlannerOperator::plan(const Episode& episode) {
   return keep;
 }
 
+// The noise seed of the next clone: the planner's own stream under the episode seed.
+uint64_t PlannerOperator::next_dice(const World& world) const {
+  return derive_seed(derive_seed(world.seed(), kPlannerDice), ++dice_);
+}
+
 int PlannerOperator::delay_steps(const World& world) const {
   return static_cast<int>(std::lround(cfg_.reaction_delay / (world.config().time.decision_every * world.dt())));
 }
@@ -164,7 +168,7 @@ void PlannerOperator::decide(Episode& episode) {
   // first one always: plans early on start from it): cloning the world every step
   // would cost a Box2D world per decision step for views never used.
   if (seen_.empty() || may_plan(world.time() + delay * dt_decision))
-    seen_.push_back({step, world.clone(derive_seed(derive_seed(world.seed(), kPlannerDice), ++dice_)), episode.team()});
+    seen_.push_back({step, world.clone(next_dice(world)), episode.team()});
   // Views older than the one a plan now would use are not needed again.
   while (seen_.size() > 1 && seen_[1].step <= step - delay) seen_.pop_front();
   if (controlled_ >= 0 && !session_.human_controlled(controlled_)) controlled_ = -1;  // it arrived

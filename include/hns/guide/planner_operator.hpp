@@ -47,6 +47,7 @@ class PlannerOperator : public Operator {
     std::unique_ptr<World> world;
     TeamController team;
   };
+  uint64_t next_dice(const World& world) const;
   int delay_steps(const World& world) const;
   bool may_plan(double t) const;
   std::unique_ptr<World> predict_present(const Episode& episode, TeamController& team) const;
