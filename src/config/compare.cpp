@@ -40,6 +40,25 @@ const std::vector<std::string>& resume_free_keys() {
   return keys;
 }
 
+std::vector<std::string> run_resume_free_keys() {
+  std::vector<std::string> keys = resume_free_keys();
+  keys.push_back("eval.");
+  return keys;
+}
+
+std::vector<std::string> dataset_resume_free_keys(const std::string& stored_yaml) {
+  std::vector<std::string> keys = resume_free_keys();
+  keys.push_back("train.");
+  bool learned_driver = true;  // unreadable: keep eval.* checked
+  try {
+    const YAML::Node policy = YAML::Load(stored_yaml)["collect"]["policy"];
+    learned_driver = policy && policy.as<std::string>() != "heuristic";
+  } catch (const YAML::Exception&) {
+  }
+  if (!learned_driver) keys.push_back("eval.");
+  return keys;
+}
+
 // A stored config as this hns reads it: keys added since the file was written take
 // their defaults, which is what the file's run used. Unreadable text stays as it is.
 std::string with_defaults(const std::string& stored_yaml) {

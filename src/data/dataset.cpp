@@ -295,9 +295,10 @@ DatasetWriter DatasetWriter::resume(const std::string& path, const std::string& 
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->file = open_dataset(path, H5F_ACC_RDWR);
-  // Keys that do not shape the episodes (threads, the episode count) may change.
+  // Keys that do not shape the episodes (threads, the episode count, other commands'
+  // sections) may change.
   const std::string stored = read_string_attr(impl->file, "config");
-  if (const auto diff = first_config_difference(stored, config_yaml, resume_free_keys()))
+  if (const auto diff = first_config_difference(stored, config_yaml, dataset_resume_free_keys(stored)))
     throw DatasetError(path + ": made with another config (" + *diff + "); --resume needs the same config and flags");
   if (stored != config_yaml) {  // the file says how it was completed
     impl->file.removeAttr("config");

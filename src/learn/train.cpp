@@ -630,8 +630,8 @@ std::string train(const TrainRequest& r) {
     fs::create_directories(r.out);
     if (fs::exists(config_path)) {
       if (!r.resume) throw TrainError(r.out + ": already holds a run; use --resume or another --out");
-      // Threads, device and episode counts may change; anything that shapes the result may not.
-      if (const auto diff = first_config_difference(read_file(config_path).value_or(""), config_yaml, resume_free_keys()))
+      // Threads, device, episode counts and evaluation keys may change; anything that shapes the result may not.
+      if (const auto diff = first_config_difference(read_file(config_path).value_or(""), config_yaml, run_resume_free_keys()))
         throw TrainError(r.out + ": made with another config (" + *diff + "); --resume needs the same one");
     }
     write_text(config_path, config_yaml);

@@ -137,5 +137,36 @@ TEST(ConfigCompare, KeysAddedSinceTheFileTakeTheirDefaults) {
   EXPECT_NE(first_config_difference(old_yaml, to_yaml(seed), {}).value_or("").find("collect.seed"), std::string::npos);
 }
 
+// A dataset collected by heuristic seekers may be resumed with another evaluation
+// precision or training section (neither shapes its episodes); one a learned policy
+// drove may not change its precision, and a training run may change eval.* only.
+TEST(ConfigCompare, ResumeIgnoresOnlyTheSectionsThatDoNotShapeTheOutput) {
+  Config heuristic;
+  Config precision = heuristic;
+  precision.eval.precision = "bf16";
+  precision.train.epochs = heuristic.train.epochs + 3;
+  const std::string stored = to_yaml(heuristic);
+  EXPECT_FALSE(first_config_difference(stored, to_yaml(precision), dataset_resume_free_keys(stored)).has_value());
+  Config seed = heuristic;
+  seed.collect.seed = 9;
+  EXPECT_TRUE(first_config_difference(stored, to_yaml(seed), dataset_resume_free_keys(stored)).has_value());
+
+  Config learned = heuristic;
+  learned.collect.policy = "runs/il-long";
+  Config learned_bf16 = learned;
+  learned_bf16.eval.precision = "bf16";
+  const std::string learned_stored = to_yaml(learned);
+  const auto differs = first_config_difference(learned_stored, to_yaml(learned_bf16), dataset_resume_free_keys(learned_stored));
+  ASSERT_TRUE(differs.has_value());
+  EXPECT_NE(differs->find("eval.precision"), std::string::npos) << *differs;
+
+  EXPECT_NE(first_config_difference(stored, to_yaml(precision), run_resume_free_keys()).value_or("").find("train.epochs"),
+            std::string::npos);
+  Config only_eval = heuristic;
+  only_eval.eval.precision = "bf16";
+  EXPECT_FALSE(first_config_difference(stored, to_yaml(only_eval), run_resume_free_keys()).has_value());
+  EXPECT_TRUE(first_config_difference(stored, to_yaml(only_eval), resume_free_keys()).has_value());
+}
+
 }  // namespace
 }  // namespace hns

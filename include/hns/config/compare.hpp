@@ -12,6 +12,15 @@ namespace hns {
 // Keys ("section.key") a resume may change without changing what is written.
 const std::vector<std::string>& resume_free_keys();
 
+// A training run's resume may also change the evaluation section: no key of it
+// shapes the weights (eval.precision is how a trained policy acts later).
+std::vector<std::string> run_resume_free_keys();
+
+// A dataset's resume may also change the training section (no collection reads it)
+// and, where only heuristic seekers collected it (collect.policy in `stored_yaml`),
+// the evaluation section: eval.precision shapes a learned driver's moves only.
+std::vector<std::string> dataset_resume_free_keys(const std::string& stored_yaml);
+
 // The first key whose value differs between two resolved configs (YAML text, as
 // to_yaml writes it), ignoring `ignored` (an entry ending in "." ignores a whole
 // section, e.g. "eval."); nullopt when they agree. The message reads
