@@ -16,6 +16,7 @@
 #include "hns/eval/collect.hpp"
 #include "hns/eval/evaluate.hpp"
 #include "hns/eval/merge.hpp"
+#include "hns/eval/runner.hpp"
 #include "hns/eval/teachers.hpp"
 #include "hns/util/files.hpp"
 #include "hns/util/text.hpp"
@@ -45,6 +46,18 @@ constexpr int kBadInput = 2;
 int fail(const std::string& message, int status = kBadInput) {
   std::cerr << "hns: error: " << message << "\n";
   return status;
+}
+
+// How --policy's runs are loaded: through LibTorch, or not at all in a build without it.
+PolicyLoader policy_loader(const Config& cfg) {
+#ifdef HNS_WITH_TORCH
+  return learned_policy_loader(cfg);
+#else
+  (void)cfg;
+  return [](const std::string& run) -> std::shared_ptr<SeekerPolicy> {
+    throw std::invalid_argument(run + ": learned policies need a build with LibTorch (HNS_WITH_TORCH=ON)");
+  };
+#endif
 }
 
 // Flags are overrides of config keys, applied after the file and before trailing ones.
@@ -192,17 +205,18 @@ int run_collect(const CollectOptions& o) {
     check_writable(o.out);
     OutputLock lock(o.out);
     DatasetTarget target(o.out, o.common.overwrite, o.resume);
-    CollectSummary s;
-    if (cfg.collect.policy == "heuristic") {
-      s = collect(cfg, target.path(), target.resume(), shard);
-    } else {
-      if (!shard.whole()) return fail("--shard: collect a learned team in one process");
-#ifdef HNS_WITH_TORCH
-      s = collect_with_policy(cfg, target.path(), target.resume());
-#else
+    // A learned team is loaded per setting (its seekers' count), by the runner's caller.
+    TeamForSetting team_of;
+    if (cfg.collect.policy != "heuristic") {
+      if (!shard.whole()) return fail("--shard: collect a learned team in one process (its lockstep batches shape its moves)");
+#ifndef HNS_WITH_TORCH
       return fail("collect.policy: learned seekers need a build with LibTorch (HNS_WITH_TORCH=ON)");
 #endif
+      team_of = [&cfg](const Setting& setting) {
+        return parse_team(cfg.collect.policy, cfg.collect.team, setting, policy_loader(cfg));
+      };
     }
+    const CollectSummary s = collect(cfg, target.path(), target.resume(), shard, team_of);
     target.commit();
     write_atomically(o.out + ".config.yaml", to_yaml(cfg));
     std::cout << "collect: wrote " << s.written << " episodes (" << s.skipped << " kept from before), "
@@ -232,7 +246,7 @@ int run_guide(const GuideOptions& o) {
     DeciderFactory teammates;
     if (o.policy && *o.policy != "heuristic") {
 #ifdef HNS_WITH_TORCH
-      teammates = learned_teammates(cfg, parse_team(*o.policy, "", parse_setting(cfg.guide.setting), cfg));
+      teammates = policy_teammates(cfg, parse_team(*o.policy, "", parse_setting(cfg.guide.setting), policy_loader(cfg)));
 #else
       return fail("--policy: learned teammates need a build with LibTorch (HNS_WITH_TORCH=ON)");
 #endif
@@ -281,11 +295,15 @@ int run_eval(const EvalOptions& o) {
       if (cfg.eval.policy != "heuristic" || !cfg.eval.team.empty()) return fail("--oracle drives every seeker: leave out --policy/--team");
       guided = oracle_factory(*o.oracle);
     }
+    Setting setting;
     try {
-      parse_setting(cfg.eval.setting);
+      setting = parse_setting(cfg.eval.setting);
     } catch (const std::invalid_argument& e) {
       return fail(std::string("eval.setting: ") + e.what());
     }
+    // The team, its runs loaded before any output is opened.
+    const TeamSpec team = o.oracle ? heuristic_team(setting, "oracle " + *o.oracle)
+                                   : parse_team(cfg.eval.policy, cfg.eval.team, setting, policy_loader(cfg));
     std::optional<OutputLock> lock, rollouts_lock;
     if (o.out) {
       check_file_output(*o.out, spec_inputs(o.common, cfg.eval.policy), o.common.overwrite);
@@ -311,20 +329,11 @@ int run_eval(const EvalOptions& o) {
         rollout_writer->write(record);
       };
     }
-    EvalResult result;
-    if (cfg.eval.policy == "heuristic" && cfg.eval.team.empty()) {
-      result = evaluate(cfg, guided, o.oracle ? "oracle " + *o.oracle : cfg.eval.policy, shard, keep);
-    } else {
-#ifdef HNS_WITH_TORCH
-      const TeamSpec team = parse_team(cfg.eval.policy, cfg.eval.team, parse_setting(cfg.eval.setting), cfg);
-      LearnedEvalStats stats;
-      result = evaluate_team(cfg, team, guided, &stats, shard, keep);
+    EvalStats stats;
+    EvalResult result = evaluate(cfg, team, guided, shard, keep, &stats);
+    if (team.learned())
       std::printf("learned decisions: %ld in %.1f s = %.0f decisions/s\n", stats.decisions, stats.seconds,
                   stats.decisions / stats.seconds);
-#else
-      return fail("eval.policy: learned policies need a build with LibTorch (HNS_WITH_TORCH=ON)");
-#endif
-    }
     result.guided = o.op.has_value();
     std::cout << format_table({result});
     if (result.guided) {

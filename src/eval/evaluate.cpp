@@ -1,11 +1,12 @@
 #include "hns/eval/evaluate.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "hns/eval/collect.hpp"
-#include "hns/util/parallel.hpp"
+#include "hns/eval/runner.hpp"
 #include "hns/util/progress.hpp"
 
 namespace hns {
@@ -52,37 +53,43 @@ void summarise_seeds(EvalResult& result) {
   result.success_std = std::sqrt(sq / result.seeds.size());
 }
 
-EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const std::string& policy_name,
-                    const Shard& shard, const EpisodeSink& keep) {
+EvalResult evaluate(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider, const Shard& shard,
+                    const EpisodeSink& keep, EvalStats* stats) {
   EvalResult result;
-  result.shard = shard;
   result.setting = parse_setting(cfg.eval.setting);
-  result.policy = policy_name;
-  result.team = cfg.eval.team.empty() ? "single" : cfg.eval.team;
+  result.policy = team.label;
+  result.team = team.team;
+  result.shard = shard;
+  // The episodes of every seed (of the shard), seed by seed; job_seed[j] is job j's seed.
   const int per_seed = cfg.eval.episodes;
-  Progress progress("eval " + result.setting.name(), shard.size_of(static_cast<long>(per_seed) * cfg.eval.seeds));
-  for (int k = 0; k < cfg.eval.seeds; ++k) {
-    const int seed = cfg.eval.first_seed + k;
-    std::vector<int> items;
+  std::vector<EpisodeJob> jobs;
+  std::vector<int> job_seed;
+  for (int k = 0; k < cfg.eval.seeds; ++k)
     for (int i = 0; i < per_seed; ++i)
-      if (eval_shard_contains(shard, k, per_seed, i)) items.push_back(i);
-    std::vector<EpisodeOutcome> outcomes;
-    parallel_ordered<EpisodeRecord>(
-        items, cfg.run.jobs,
-        [&](int i) {
-          Episode episode(cfg.sim, result.setting, eval_episode_seed(seed, result.setting, i), i);
-          std::unique_ptr<Decider> decider = make_decider ? make_decider(episode) : nullptr;
-          return play(episode, decider.get());
-        },
-        [&](int, EpisodeRecord& record) {
-          outcomes.push_back(outcome_of(record));
-          if (keep) keep(record, k);
-          progress.tick();
-        });
-    result.seeds.push_back(summarise_seed(seed, outcomes));
+      if (eval_shard_contains(shard, k, per_seed, i)) {
+        jobs.push_back({eval_episode_seed(cfg.eval.first_seed + k, result.setting, i), i});
+        job_seed.push_back(k);
+      }
+  Progress progress("eval " + result.setting.name(), static_cast<long>(jobs.size()));
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<EpisodeOutcome> outcomes(jobs.size());
+  const long decisions = run_episodes(cfg, team, result.setting, jobs, {make_decider, {}}, [&](int j, EpisodeRecord& record) {
+    outcomes[j] = outcome_of(record);
+    if (keep) keep(record, job_seed[j]);
+    progress.tick();
+  });
+  for (int k = 0; k < cfg.eval.seeds; ++k) {
+    std::vector<EpisodeOutcome> seed_outcomes;
+    for (size_t j = 0; j < jobs.size(); ++j)
+      if (job_seed[j] == k) seed_outcomes.push_back(outcomes[j]);
+    result.seeds.push_back(summarise_seed(cfg.eval.first_seed + k, seed_outcomes));
   }
   progress.finish();
   summarise_seeds(result);
+  if (stats) {
+    stats->decisions = decisions;
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
   return result;
 }
 

@@ -1,1 +1,2 @@
-hns_module(policy SOURCES navigator.cpp heuristic_seeker.cpp heuristic_hider.cpp team.cpp rollout.cpp episode.cpp DEPS hns_sim)
+hns_module(policy SOURCES navigator.cpp heuristic_seeker.cpp heuristic_hider.cpp team.cpp rollout.cpp episode.cpp seeker_policy.cpp
+  DEPS hns_sim)

@@ -13,6 +13,7 @@
 #include "../../src/learn/loss.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
+#include "hns/eval/runner.hpp"
 #include "hns/guide/record.hpp"
 #include "hns/learn/model.hpp"
 #include "hns/learn/policy.hpp"
@@ -574,8 +575,8 @@ TEST(Guidance, LearnedTeammatesDriveTheSeekersTheOperatorDoesNot) {
   cfg.guide.episodes = 1;
   PolicyNet net(NetKind::Single, 20, 2);
   const std::string policy = save_il_long_32(net, "mates.pt"), out = scratch("guided_learned.h5");
-  const TeamSpec team = parse_team(policy, "", {3, 3}, cfg);
-  record_guidance(cfg, out, false, learned_teammates(cfg, team));
+  const TeamSpec team = parse_team(policy, "", {3, 3}, learned_policy_loader(cfg));
+  record_guidance(cfg, out, false, policy_teammates(cfg, team));
   const EpisodeRecord r = DatasetReader(out).read(0);
   int human = 0, learned = 0, own = 0;
   for (int t = 0; t < r.num_steps; ++t) {

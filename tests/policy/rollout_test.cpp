@@ -75,8 +75,9 @@ TEST(Oracle, RolloutTargetsWinWhereTheHeuristicTeamOftenLoses) {
   cfg.eval.setting = "2v1";
   cfg.eval.seeds = 1;
   cfg.eval.episodes = 12;
-  const EvalResult heuristic = evaluate(cfg, {}, "heuristic");
-  const EvalResult oracle = evaluate(cfg, oracle_factory("rollout:5"), "oracle");
+  const Setting setting = parse_setting(cfg.eval.setting);
+  const EvalResult heuristic = evaluate(cfg, heuristic_team(setting));
+  const EvalResult oracle = evaluate(cfg, heuristic_team(setting, "oracle"), oracle_factory("rollout:5"));
   EXPECT_GE(oracle.success_mean, 0.9);
   EXPECT_GT(oracle.success_mean, heuristic.success_mean + 0.2);
   EXPECT_THROW(oracle_factory("rollout"), std::invalid_argument);

@@ -1,9 +1,11 @@
 #pragma once
-// `hns collect`: heuristic-team episodes into an hns dataset, crash-safe and resumable.
+// `hns collect`: a team's episodes into an hns dataset, crash-safe and resumable.
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "hns/config/config.hpp"
+#include "hns/policy/seeker_policy.hpp"
 #include "hns/sim/rng.hpp"
 #include "hns/sim/setting.hpp"
 #include "hns/sim/trajectory.hpp"
@@ -44,8 +46,15 @@ inline std::vector<int> rollout_horizons(const TrainConfig& t) {
 // cfg.collect says.
 EpisodeRecord collect_episode(const Config& cfg, const Setting& setting, uint64_t seed, int index);
 
-// Collects cfg.collect.{settings, episodes, seed} into `out`. With `resume`, keeps
-// the complete episodes of an interrupted file made with the same config.
-CollectSummary collect(const Config& cfg, const std::string& out, bool resume, const Shard& shard = {});
+// The team that collects a setting's episodes (dataset aggregation: a learned one).
+using TeamForSetting = std::function<TeamSpec(const Setting& setting)>;
+
+// Collects cfg.collect.{settings, episodes, seed} into `out`: the heuristic team,
+// perturbed as cfg.collect says, or `team_of`'s team (unperturbed: its own states
+// are what aggregation wants), every state rollout-labelled with collect.label =
+// rollout. With `resume`, keeps the complete episodes of an interrupted file made
+// with the same config.
+CollectSummary collect(const Config& cfg, const std::string& out, bool resume, const Shard& shard = {},
+                       const TeamForSetting& team_of = {});
 
 }  // namespace hns

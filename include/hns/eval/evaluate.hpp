@@ -8,6 +8,7 @@
 #include "hns/config/config.hpp"
 #include "hns/eval/collect.hpp"
 #include "hns/policy/episode.hpp"
+#include "hns/policy/seeker_policy.hpp"
 
 namespace hns {
 
@@ -53,12 +54,20 @@ inline bool eval_shard_contains(const Shard& shard, int k, int per_seed, int i) 
   return shard.contains(static_cast<long>(k) * per_seed + i);
 }
 
-// Evaluates cfg.eval.{setting, seeds, first_seed, episodes} with `jobs` threads.
 // Each finished episode, in seed then episode order (hns eval --save-rollouts).
 using EpisodeSink = std::function<void(EpisodeRecord& record, int seed_k)>;
 
-EvalResult evaluate(const Config& cfg, const DeciderFactory& make_decider, const std::string& policy_name,
-                    const Shard& shard = {}, const EpisodeSink& keep = {});
+// How fast the learned seekers of an evaluation decided.
+struct EvalStats {
+  long decisions = 0;  // learned seeker decisions
+  double seconds = 0;
+};
+
+// Evaluates `team` on cfg.eval.{setting, seeds, first_seed, episodes} through the
+// episode runner; `make_decider` (may be empty) adds an operator or the oracle on
+// top. `shard` plays only its part (hns eval --shard).
+EvalResult evaluate(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider = {},
+                    const Shard& shard = {}, const EpisodeSink& keep = {}, EvalStats* stats = nullptr);
 
 std::string to_json(const EvalResult& result, const std::string& config_yaml);
 // A human-readable table of one or more results.
