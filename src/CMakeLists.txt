@@ -1,7 +1,9 @@
-# One library per module; dependencies point one way:
-#   config <- sim <- policy <- data <- eval     (policy: heuristics and the episode loop)
-#             sim <- render                     (observations: nothing above sim)
-#   render, eval <- replay, env, learn, guide <- cli
+# One library per module; dependencies point one way (tests/layering.sh checks the includes):
+#   config <- sim <- policy                      (policy: heuristics, Episode, SeekerPolicy)
+#             sim <- data, render                (render: observations, nothing above sim/data)
+#   policy, data, render <- eval                 (the episode runner; no LibTorch)
+#   policy, data, render <- learn                (LearnedPolicy; no eval)
+#   policy, data, render <- replay;  eval <- env, guide;  everything <- cli
 function(hns_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
   add_library(hns_${name} STATIC ${M_SOURCES})

@@ -54,6 +54,8 @@ if(HNS_WITH_TORCH)
 endif()
 
 # The guide window in a real X server (Xvfb), driven by xdotool.
+# The floors: which module may include which (and LibTorch only in learn/).
+add_test(NAME layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME guide_window_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide/window_test.sh $<TARGET_FILE:hns>)
 set_tests_properties(guide_window_xvfb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)
 

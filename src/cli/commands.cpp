@@ -60,6 +60,15 @@ PolicyLoader policy_loader(const Config& cfg) {
 #endif
 }
 
+// A command's own --setting (the benches'; others set a config key), parsed once here.
+Setting setting_option(const std::string& text) {
+  try {
+    return parse_setting(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--setting: ") + e.what());
+  }
+}
+
 // Flags are overrides of config keys, applied after the file and before trailing ones.
 Config resolve(const CommonOptions& common, std::vector<std::string> flag_overrides) {
   if (common.jobs >= 0) flag_overrides.push_back("run.jobs=" + std::to_string(common.jobs));
@@ -137,44 +146,6 @@ std::vector<std::string> spec_inputs(const CommonOptions& common, const std::str
   return inputs;
 }
 
-// Where a dataset command writes. A resumable output (collect, guide) is written
-// in place when fresh (finished episodes survive a kill, --resume continues).
-// --overwrite of an existing file, and every output that cannot resume (merge,
-// eval --save-rollouts), is written as "<out>.partial" and renamed over `out`
-// when complete, so an interrupted run leaves no half file and any old file as it
-// was; --resume continues a partial.
-enum class Resumable { Yes, No };
-class DatasetTarget {
- public:
-  DatasetTarget(const std::string& out, bool overwrite, bool resume, Resumable resumable = Resumable::Yes)
-      : out_(out), path_(out) {
-    if (overwrite && resume) throw OutputError(out + ": give --overwrite or --resume, not both");
-    const std::string partial = out + ".partial";
-    if (resume && fs::exists(partial)) {
-      path_ = partial;
-      replacing_ = true;
-    } else if (resumable == Resumable::No || (overwrite && fs::exists(out))) {
-      fs::remove(partial);
-      path_ = partial;
-      replacing_ = true;
-    }
-    resume_ = resume;
-  }
-  ~DatasetTarget() {
-    std::error_code ec;
-    if (replacing_ && !committed_) fs::remove(path_, ec);  // a failed command leaves no partial
-  }
-  const std::string& path() const { return path_; }
-  bool resume() const { return resume_; }
-  void commit() {
-    if (replacing_) fs::rename(path_, out_);
-    committed_ = true;
-  }
-
- private:
-  std::string out_, path_;
-  bool replacing_ = false, resume_ = false, committed_ = false;
-};
 
 }  // namespace
 
@@ -190,11 +161,6 @@ int run_collect(const CollectOptions& o) {
     if (o.label) flags.push_back("collect.label=" + *o.label);
     if (o.team) flags.push_back("collect.team=" + *o.team);
     const Config cfg = resolve(o.common, flags);
-    try {
-      parse_settings(cfg.collect.settings);
-    } catch (const std::invalid_argument& e) {
-      return fail(std::string("collect.settings: ") + e.what());
-    }
     Shard shard;
     try {
       if (o.shard) shard = parse_shard(*o.shard);
@@ -234,11 +200,6 @@ int run_guide(const GuideOptions& o) {
     if (o.op) flags.push_back("guide.operator=" + *o.op);
     if (o.time_scale) flags.push_back("guide.time_scale=" + std::to_string(*o.time_scale));
     const Config cfg = resolve(o.common, flags);
-    try {
-      parse_setting(cfg.guide.setting);
-    } catch (const std::invalid_argument& e) {
-      return fail(std::string("guide.setting: ") + e.what());
-    }
     if (cfg.guide.operator_kind == "human") {
       const std::string problem = display_problem();
       if (!problem.empty()) return fail(problem);
@@ -246,7 +207,7 @@ int run_guide(const GuideOptions& o) {
     DeciderFactory teammates;
     if (o.policy && *o.policy != "heuristic") {
 #ifdef HNS_WITH_TORCH
-      teammates = policy_teammates(cfg, parse_team(*o.policy, "", parse_setting(cfg.guide.setting), policy_loader(cfg)));
+      teammates = policy_teammates(cfg, parse_team(*o.policy, "", cfg.guide.setting, policy_loader(cfg)));
 #else
       return fail("--policy: learned teammates need a build with LibTorch (HNS_WITH_TORCH=ON)");
 #endif
@@ -295,12 +256,7 @@ int run_eval(const EvalOptions& o) {
       if (cfg.eval.policy != "heuristic" || !cfg.eval.team.empty()) return fail("--oracle drives every seeker: leave out --policy/--team");
       guided = oracle_factory(*o.oracle);
     }
-    Setting setting;
-    try {
-      setting = parse_setting(cfg.eval.setting);
-    } catch (const std::invalid_argument& e) {
-      return fail(std::string("eval.setting: ") + e.what());
-    }
+    const Setting& setting = cfg.eval.setting;
     // The team, its runs loaded before any output is opened.
     const TeamSpec team = o.oracle ? heuristic_team(setting, "oracle " + *o.oracle)
                                    : parse_team(cfg.eval.policy, cfg.eval.team, setting, policy_loader(cfg));
@@ -483,12 +439,7 @@ int run_bench_sim(const BenchSimOptions& o) {
   return guarded([&]() -> int {
     const Config cfg = resolve(o.common, {});
     if (o.episodes <= 0) return fail("--episodes must be positive");
-    try {
-      parse_setting(o.setting);
-    } catch (const std::invalid_argument& e) {
-      return fail(std::string("--setting: ") + e.what());
-    }
-    const SimBenchResult r = bench_sim(cfg.sim, o.setting, static_cast<int>(o.episodes), static_cast<int>(o.seed));
+    const SimBenchResult r = bench_sim(cfg.sim, setting_option(o.setting), static_cast<int>(o.episodes), static_cast<int>(o.seed));
     std::printf("bench sim: setting %s, %ld episodes, 1 thread\n", o.setting.c_str(), o.episodes);
     std::printf("physics_steps=%ld\nwall_seconds=%.3f\nsimulated_seconds=%.1f\n", r.physics_steps, r.wall_seconds,
                 r.simulated_seconds);
@@ -574,12 +525,7 @@ int run_export(const ExportOptions& o) {
 int run_bench_env(const BenchEnvOptions& o) {
   return guarded([&]() -> int {
     const Config cfg = resolve(o.common, {});
-    Setting setting;
-    try {
-      setting = parse_setting(o.setting);
-    } catch (const std::invalid_argument& e) {
-      return fail(std::string("--setting: ") + e.what());
-    }
+    const Setting setting = setting_option(o.setting);
     if (o.steps <= 0) return fail("--steps must be positive");
     std::printf("bench env: setting %s, %ldx%ld maps, %d-frame stacks, %ld decision steps per arena\n", o.setting.c_str(),
                 static_cast<long>(cfg.observation.size), static_cast<long>(cfg.observation.size),
@@ -598,12 +544,7 @@ int run_bench_render(const BenchRenderOptions& o) {
   return guarded([&]() -> int {
     const Config cfg = resolve(o.common, {"observation.size=" + std::to_string(o.size)});
     if (o.episodes <= 0) return fail("--episodes must be positive");
-    try {
-      parse_setting(o.setting);
-    } catch (const std::invalid_argument& e) {
-      return fail(std::string("--setting: ") + e.what());
-    }
-    const RenderBenchResult r = bench_render(cfg, o.setting, static_cast<int>(o.episodes));
+    const RenderBenchResult r = bench_render(cfg, setting_option(o.setting), static_cast<int>(o.episodes));
     const double total = r.sim_seconds + r.render_seconds;
     std::printf("bench render: setting %s, %ld episodes, %ldx%ld maps, %d-frame stacks, 1 thread\n", o.setting.c_str(),
                 o.episodes, o.size, o.size, cfg.observation.frames);

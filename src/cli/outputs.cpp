@@ -88,4 +88,29 @@ OutputLock::~OutputLock() {
   ::close(fd_);
 }
 
+DatasetTarget::DatasetTarget(const std::string& out, bool overwrite, bool resume, Resumable resumable)
+    : out_(out), path_(out) {
+  if (overwrite && resume) throw OutputError(out + ": give --overwrite or --resume, not both");
+  const std::string partial = out + ".partial";
+  if (resume && fs::exists(partial)) {
+    path_ = partial;
+    replacing_ = true;
+  } else if (resumable == Resumable::No || (overwrite && fs::exists(out))) {
+    fs::remove(partial);
+    path_ = partial;
+    replacing_ = true;
+  }
+  resume_ = resume;
+}
+
+DatasetTarget::~DatasetTarget() {
+  std::error_code ec;
+  if (replacing_ && !committed_) fs::remove(path_, ec);
+}
+
+void DatasetTarget::commit() {
+  if (replacing_) fs::rename(path_, out_);
+  committed_ = true;
+}
+
 }  // namespace hns::cli

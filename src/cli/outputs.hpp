@@ -43,4 +43,26 @@ class OutputLock {
   int fd_ = -1;
 };
 
+// Where a dataset command writes. A resumable output (collect, guide) is written
+// in place when fresh (finished episodes survive a kill, --resume continues).
+// --overwrite of an existing file, and every output that cannot resume (merge,
+// eval --save-rollouts), is written as "<out>.partial" and renamed over `out`
+// when complete, so an interrupted run leaves no half file and any old file as it
+// was; --resume continues a partial.
+enum class Resumable { Yes, No };
+class DatasetTarget {
+ public:
+  DatasetTarget(const std::string& out, bool overwrite, bool resume, Resumable resumable = Resumable::Yes);
+  ~DatasetTarget();  // a failed command leaves no partial
+  DatasetTarget(const DatasetTarget&) = delete;
+  DatasetTarget& operator=(const DatasetTarget&) = delete;
+  const std::string& path() const { return path_; }
+  bool resume() const { return resume_; }
+  void commit();
+
+ private:
+  std::string out_, path_;
+  bool replacing_ = false, resume_ = false, committed_ = false;
+};
+
 }  // namespace hns::cli

@@ -1,4 +1,5 @@
 #include "hns/config/config.hpp"
+#include "hns/config/setting.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -129,6 +130,12 @@ void validate(const Config& cfg, const std::string& source) {
     if (!kinds) fail("sim.obstacles.scatter_kinds", "'" + s.obstacles.scatter_kinds + "': give wall, cylinder, l or cross, comma-separated");
     if (s.obstacles.scatter_extent + s.agents.radius > s.arena.half_size)
       fail("sim.obstacles.scatter_extent", "obstacle centres would reach outside the arena");
+  }
+  // The settings list is read where it is used (collect, merge); its names are checked here.
+  try {
+    parse_settings(cfg.collect.settings);
+  } catch (const std::invalid_argument& e) {
+    fail("collect.settings", e.what());
   }
 }
 

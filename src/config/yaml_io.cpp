@@ -1,5 +1,7 @@
 #include "hns/config/yaml_io.hpp"
 
+#include <stdexcept>
+
 namespace hns {
 
 YamlReader::YamlReader(YAML::Node node, std::string prefix, std::string source)
@@ -57,6 +59,17 @@ void YamlReader::text(const char* key, std::string& value, const char*) {
   if (!n) return;
   if (!n.IsScalar()) fail(key, "expected a string");
   value = n.Scalar();
+}
+
+void YamlReader::setting(const char* key, Setting& value, const char*) {
+  YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsScalar()) fail(key, "expected a setting such as 3v3");
+  try {
+    value = parse_setting(n.Scalar());
+  } catch (const std::invalid_argument& e) {
+    fail(key, e.what());
+  }
 }
 
 void YamlReader::reject_unknown() const {

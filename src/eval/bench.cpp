@@ -6,8 +6,7 @@
 
 namespace hns {
 
-SimBenchResult bench_sim(const SimConfig& cfg, const std::string& setting_name, int episodes, int seed) {
-  const Setting setting = parse_setting(setting_name);
+SimBenchResult bench_sim(const SimConfig& cfg, const Setting& setting, int episodes, int seed) {
   SimBenchResult result;
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < episodes; ++i) {

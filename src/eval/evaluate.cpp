@@ -56,7 +56,7 @@ void summarise_seeds(EvalResult& result) {
 EvalResult evaluate(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider, const Shard& shard,
                     const EpisodeSink& keep, EvalStats* stats) {
   EvalResult result;
-  result.setting = parse_setting(cfg.eval.setting);
+  result.setting = cfg.eval.setting;
   result.policy = team.label;
   result.team = team.team;
   result.shard = shard;

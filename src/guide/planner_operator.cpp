@@ -52,12 +52,7 @@ std::unique_ptr<World> PlannerOperator::predict_present(const Episode& episode, 
   team.release_all();
   if (controlled_ >= 0 && session_.human_controlled(controlled_))
     team.command(*world, controlled_, commanded_, ControllerKind::Human);
-  std::vector<double> seekers, hiders;
-  const int every = world->config().time.decision_every;
-  for (size_t k = 0; k < back * every && !world->done(); ++k) {
-    team.headings(*world, seekers, hiders);
-    world->step(seekers, hiders);
-  }
+  team.advance(*world, static_cast<int>(back) * world->config().time.decision_every);
   return world;
 }
 
@@ -73,12 +68,8 @@ double PlannerOperator::simulate(const World& present, TeamController team, int 
   }
   const int every = world->config().time.decision_every;
   const int steps = static_cast<int>(std::lround(cfg_.planner_horizon / (every * world->dt())));
-  std::vector<double> seekers, hiders;
   for (int k = 0; k < steps && !world->done(); ++k) {
-    for (int i = 0; i < every && !world->done(); ++i) {
-      team.headings(*world, seekers, hiders);
-      world->step(seekers, hiders);
-    }
+    team.advance(*world, every);
     if (hider_path) {
       std::vector<Vec2> at;
       for (const Agent& a : world->hiders()) at.push_back(a.pose.position);

@@ -63,7 +63,7 @@ bool guide_stop_requested() { return stop_flag.load(); }
 
 GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume,
                              const DeciderFactory& teammates) {
-  const Setting setting = parse_setting(cfg.guide.setting);
+  const Setting setting = cfg.guide.setting;
   const bool headless = headless_operator(cfg.guide.operator_kind);
   const std::string config_yaml = to_yaml(cfg);
   DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);

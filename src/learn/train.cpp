@@ -36,9 +36,31 @@ struct StageDef {
   Mode mode = Mode::Full;
 };
 
-// The network kind each method's final policy has.
-NetKind final_kind(const std::string& method) {
-  return method == "pe-n" ? NetKind::PeN : method == "pe-h" ? NetKind::PeH : NetKind::Single;
+// The seven methods, each described once: the stages it trains on D_heuristic
+// (in order), how it uses D_human, its final network and its fine-tuning target.
+enum class HumanData { Required, Expected };  // il-ft, il-long-ft / PE-*: skipped only with --no-finetune
+struct MethodDef {
+  std::string name;
+  std::vector<std::string> stages;
+  HumanData human = HumanData::Expected;
+  NetKind kind = NetKind::Single;
+  Target finetune_target = Target::OwnLong;
+  bool fine_tunes = true;
+};
+
+const MethodDef& method_def(const std::string& name) {
+  static const std::vector<MethodDef> methods{
+      {"il", {"il"}, HumanData::Expected, NetKind::Single, Target::OwnIl, false},
+      {"il-long", {"il-long"}, HumanData::Expected, NetKind::Single, Target::OwnLong, false},
+      {"il-ft", {"il"}, HumanData::Required, NetKind::Single, Target::OwnIl, true},
+      {"il-long-ft", {"il-long"}, HumanData::Required, NetKind::Single, Target::OwnLong, true},
+      {"pe-t", {"team", "pe-t-head"}, HumanData::Expected, NetKind::Single, Target::OwnLong, true},
+      {"pe-n", {"mates", "pe-n"}, HumanData::Expected, NetKind::PeN, Target::OwnLong, true},
+      {"pe-h", {"il-long", "mates", "pe-h-head"}, HumanData::Expected, NetKind::PeH, Target::OwnLong, true},
+  };
+  for (const auto& m : methods)
+    if (m.name == name) return m;
+  throw TrainError("unknown method '" + name + "'");
 }
 
 StageDef stage_def(const std::string& name, const std::string& method, const TrainConfig& t) {
@@ -51,8 +73,7 @@ StageDef stage_def(const std::string& name, const std::string& method, const Tra
   if (name == "pe-t-head") return {name, NetKind::Single, 2, Target::OwnLong, head_mode};
   if (name == "pe-n") return {name, NetKind::PeN, 2, Target::OwnLong, Mode::Full};
   if (name == "pe-h-head") return {name, NetKind::PeH, 2, Target::OwnLong, head_mode};
-  if (name == "ft")
-    return {name, final_kind(method), 2, method == "il-ft" ? Target::OwnIl : Target::OwnLong, Mode::FineTune};
+  if (name == "ft") return {name, method_def(method).kind, 2, method_def(method).finetune_target, Mode::FineTune};
   throw TrainError("unknown stage '" + name + "'");
 }
 
@@ -425,10 +446,174 @@ torch::Tensor step_loss(Context& c, Forward& forward, const SampleSet& set, cons
   return loss;
 }
 
-// Trains one stage, resuming from its last checkpoint; returns its best network.
-PolicyNet run_stage(Context& c, const StageDef& s) {
+// A stage's sample pools. Fine-tuning draws balanced batches of human-controlled
+// (a) and heuristic-controlled (b) samples of D_human; the other stages use (a) of
+// D_heuristic alone.
+struct StagePools {
+  std::vector<size_t> train_a, train_b, val_a, val_b, train_pool;
+};
+StagePools stage_pools(const Context& c, const StageDef& s, const SampleSet& set) {
+  StagePools p;
+  if (s.mode != Mode::FineTune) {
+    p.train_a = c.heuristic_split.train;
+    p.val_a = c.heuristic_split.val;
+    return p;
+  }
+  const Split split = split_by_episode(set.episode, c.cfg.train.val_fraction, c.cfg.train.seed);
+  p.train_pool = split.train;
+  for (size_t i : split.train) (set.human[i] ? p.train_a : p.train_b).push_back(i);
+  for (size_t i : split.val) (set.human[i] ? p.val_a : p.val_b).push_back(i);
+  if (p.train_a.empty()) throw TrainError("stage ft: D_human has no human-controlled samples");
+  if (p.train_b.empty()) p.train_b = p.train_a;
+  return p;
+}
+
+// Where a stage's training stands: its optimiser, the next epoch, the best
+// validation loss so far.
+struct StageProgress {
+  std::vector<torch::Tensor> params;
+  torch::optim::Adam optimizer;
+  int start_epoch = 0;
+  double best_val = std::numeric_limits<double>::infinity();
+};
+
+// The trained parameters and their optimiser, resumed from the stage's last
+// checkpoint when there is one; every rank starts from the writer's state.
+StageProgress resume_stage(Context& c, const StageDef& s, PolicyNet& net) {
   const std::string dir = c.run.stage_dir(s.name);
   const std::string best = dir + "/best.pt", last = dir + "/last.pt", optim_path = dir + "/last_optim.pt";
+  std::vector<torch::Tensor> params;
+  for (auto& p : (s.mode == Mode::Full ? net->parameters() : net->head_parameters()))
+    if (p.requires_grad()) params.push_back(p);
+  StageProgress st{params, torch::optim::Adam(params, torch::optim::AdamOptions(c.cfg.train.lr))};
+  if (c.run.writer() && c.request.resume && fs::exists(last) && fs::exists(optim_path)) {
+    CheckpointMeta saved;
+    PolicyNet resumed = load_checkpoint(last, &saved);
+    copy_parameters(*net, *resumed);
+    torch::load(st.optimizer, optim_path);
+    st.start_epoch = saved.epoch + 1;
+    st.best_val = fs::exists(best) ? read_checkpoint_meta(best).best_val : st.best_val;
+    c.run.log("stage " + s.name + ": resumed after epoch " + std::to_string(saved.epoch));
+  }
+  if (c.group) {
+    broadcast_module(*c.group, *net);
+    broadcast_adam_state(*c.group, st.optimizer, st.params);
+    torch::Tensor epoch0 = torch::tensor({static_cast<int64_t>(st.start_epoch)}, torch::kInt64);
+    c.group->broadcast(epoch0);
+    st.start_epoch = static_cast<int>(epoch0[0].item<int64_t>());
+  }
+  return st;
+}
+
+// What one epoch of steps did.
+struct EpochSteps {
+  double loss_sum = 0;  // loss x samples, over the (human) batches
+  long seen = 0;        // samples stepped on, both halves of a fine-tuning batch
+  long steps = 0;
+};
+
+// One epoch of optimiser steps over the epoch's shuffled batches.
+EpochSteps train_epoch(Context& c, const StageDef& s, Forward& forward, const SampleSet& set, const StagePools& pools,
+                       StageProgress& st, int epoch, int epochs, uint64_t stage_seed, Progress& progress) {
+  const bool finetune = s.mode == Mode::FineTune;
+  const int batch = c.cfg.train.batch;
+  set_training(forward.net, s.mode);
+  std::vector<std::vector<size_t>> batches, other;
+  if (finetune) {
+    for (auto& step : balanced_epoch(set, pools.train_pool, batch, derive_seed(stage_seed, epoch))) {
+      batches.push_back(std::move(step.human));
+      other.push_back(std::move(step.heuristic));
+    }
+  } else {
+    batches = epoch_batches(pools.train_a, batch, derive_seed(stage_seed, epoch));
+  }
+  EpochSteps done;
+  const long steps = static_cast<long>(batches.size());
+  for (size_t k = 0; k < batches.size(); ++k) {
+    set_learning_rate(st.optimizer, scheduled_lr(c.cfg.train, epoch * steps + static_cast<long>(k), epochs * steps));
+    // Each rank its slice of the same global batch; gradients summed.
+    const auto mine = local_batch(batches[k], c.group);
+    if (!mine) continue;
+    std::optional<std::vector<size_t>> mine_other;
+    if (finetune) mine_other = c.group ? rank_slice(other[k], c.rank(), c.world()) : other[k];
+    torch::Tensor loss = step_loss(c, forward, set, s, *mine, mine_other ? &*mine_other : nullptr);
+    st.optimizer.zero_grad();
+    loss.backward();
+    const double value = c.group ? allreduce_gradients(*c.group, st.params, loss) : loss.item<double>();
+    st.optimizer.step();
+    if (!std::isfinite(value))
+      throw TrainError("stage " + s.name + " epoch " + std::to_string(epoch) + ": the loss is not finite (" +
+                       std::to_string(value) + ")");
+    done.loss_sum += value * batches[k].size();
+    done.seen += static_cast<long>(batches[k].size() * (finetune ? 2 : 1));
+    ++done.steps;
+    char note[64];
+    std::snprintf(note, sizeof note, "epoch %d loss %.4g", epoch, done.loss_sum / std::max<long>(1, done.seen / (finetune ? 2 : 1)));
+    progress.note(note);
+    progress.tick(static_cast<long>(batches[k].size() * (finetune ? 2 : 1)));
+  }
+  return done;
+}
+
+// The validation loss (fine-tuning: the mean of its two halves); the training
+// loss where too few samples were held out.
+double validation_loss(Context& c, const StageDef& s, Forward& forward, const StagePools& pools, double train_loss) {
+  const int batch = c.cfg.train.batch;
+  const bool mask = c.cfg.train.mask_padding;
+  const double val = s.mode == Mode::FineTune ? 0.5 * mean_loss(forward, pools.val_a, s.target, batch, mask, c.group) +
+                                                    0.5 * mean_loss(forward, pools.val_b, s.target, batch, mask, c.group)
+                                              : mean_loss(forward, pools.val_a, s.target, batch, mask, c.group);
+  return std::isnan(val) ? train_loss : val;
+}
+
+// The epoch's checkpoints (best when validation improved, last always, with the
+// optimiser) and its metrics and log line.
+void record_epoch(Context& c, const StageDef& s, PolicyNet& net, CheckpointMeta& meta, StageProgress& st, int epoch,
+                  int epochs, double train_loss, double val, double samples_per_s, double comm0, long steps_done) {
+  const std::string dir = c.run.stage_dir(s.name);
+  meta.epoch = epoch;
+  if (val < st.best_val) {
+    st.best_val = val;
+    meta.best_val = val;
+    if (c.run.writer()) save_checkpoint(dir + "/best.pt", net, meta);
+  }
+  meta.best_val = st.best_val;
+  if (c.run.writer()) {
+    save_checkpoint(dir + "/last.pt", net, meta);
+    torch::save(st.optimizer, dir + "/last_optim.pt");
+  }
+  c.run.metric(s.name, epoch, train_loss, val, samples_per_s);
+  std::string comm;
+  if (c.group) {
+    const double per_step = (c.group->comm_seconds() - comm0) / std::max<long>(1, steps_done);
+    c.run.distributed_metric(s.name, epoch, c.world(), samples_per_s, per_step);
+    comm = " comm " + std::to_string(per_step * 1000) + " ms/step";
+  }
+  c.run.log("stage " + s.name + " epoch " + std::to_string(epoch) + " train " + std::to_string(train_loss) + " val " +
+                std::to_string(val) + " (" + std::to_string(static_cast<long>(samples_per_s)) + " samples/s, " +
+                std::to_string(epochs - 1 - epoch) + " epochs left)" + comm,
+            true);
+}
+
+// Marks the stage done and returns its best epoch's network, from the writer.
+PolicyNet finish_stage(Context& c, const StageDef& s, PolicyNet& net, double best_val) {
+  const std::string dir = c.run.stage_dir(s.name);
+  if (c.run.writer()) {
+    std::ofstream(dir + "/inputs.txt") << stage_inputs(c.request, s.name);
+    std::ofstream(dir + "/done") << "best_val " << best_val << "\n";
+  }
+  PolicyNet result = c.run.writer() ? load_checkpoint(dir + "/best.pt") : net;
+  if (c.group) {
+    result->to(c.device);
+    broadcast_module(*c.group, *result);
+  }
+  return result;
+}
+
+// Trains one stage, resuming from its last checkpoint; returns its best network.
+// Phases: reuse a finished stage, build the network, pools, resume, then per epoch
+// steps, BatchNorm re-estimate, validation and checkpoints; finish.
+PolicyNet run_stage(Context& c, const StageDef& s) {
   PolicyNet ready{nullptr};
   if (agree_stage_start(c, s, ready) == StageStart::Done) return ready;
 
@@ -438,137 +623,30 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   const SampleSet& set = finetune ? c.human : c.heuristic;
   if (set.size_n() == 0) throw TrainError("stage " + s.name + ": no samples");
   Forward forward{net, &set, {}, c.device, c.channels_last()};
-
-  // Pools: train/val; fine-tuning balances human- and heuristic-controlled samples.
-  std::vector<size_t> train_a, train_b, val_a, val_b, train_pool;
-  if (finetune) {
-    const Split split = split_by_episode(set.episode, c.cfg.train.val_fraction, c.cfg.train.seed);
-    train_pool = split.train;
-    for (size_t i : split.train) (set.human[i] ? train_a : train_b).push_back(i);
-    for (size_t i : split.val) (set.human[i] ? val_a : val_b).push_back(i);
-    if (train_a.empty()) throw TrainError("stage ft: D_human has no human-controlled samples");
-    if (train_b.empty()) train_b = train_a;
-  } else {
-    train_a = c.heuristic_split.train;
-    val_a = c.heuristic_split.val;
-  }
-
-  std::vector<torch::Tensor> params;
-  for (auto& p : (s.mode == Mode::Full ? net->parameters() : net->head_parameters()))
-    if (p.requires_grad()) params.push_back(p);
-  torch::optim::Adam optimizer(params, torch::optim::AdamOptions(c.cfg.train.lr));
+  const StagePools pools = stage_pools(c, s, set);
+  StageProgress st = resume_stage(c, s, net);
   CheckpointMeta meta = meta_for(c, s);
-  int start_epoch = 0;
-  double best_val = std::numeric_limits<double>::infinity();
-  if (c.run.writer() && c.request.resume && fs::exists(last) && fs::exists(optim_path)) {
-    CheckpointMeta saved;
-    PolicyNet resumed = load_checkpoint(last, &saved);
-    copy_parameters(*net, *resumed);
-    torch::load(optimizer, optim_path);
-    start_epoch = saved.epoch + 1;
-    best_val = fs::exists(best) ? read_checkpoint_meta(best).best_val : best_val;
-    c.run.log("stage " + s.name + ": resumed after epoch " + std::to_string(saved.epoch));
-  }
-  // Every rank starts from the writer's weights, optimiser state and epoch.
-  if (c.group) {
-    broadcast_module(*c.group, *net);
-    broadcast_adam_state(*c.group, optimizer, params);
-    torch::Tensor epoch0 = torch::tensor({static_cast<int64_t>(start_epoch)}, torch::kInt64);
-    c.group->broadcast(epoch0);
-    start_epoch = static_cast<int>(epoch0[0].item<int64_t>());
-  }
   if (s.mode != Mode::Full) forward.features = cache_features(net, set, c.device, c.cfg.train.batch, c.channels_last());
 
   const int epochs = finetune ? c.cfg.train.finetune_epochs : c.cfg.train.epochs;
-  const int batch = c.cfg.train.batch;
-  const bool mask = c.cfg.train.mask_padding;
   const uint64_t stage_seed = derive_seed(static_cast<uint64_t>(c.cfg.train.seed), std::hash<std::string>{}(s.name));
   // Per batch on a terminal: samples/s, ETA and the epoch's running loss.
-  const long per_epoch = static_cast<long>(finetune ? 2 * train_a.size() : train_a.size());
-  Progress progress("train " + s.name, static_cast<long>(epochs - start_epoch) * per_epoch, "samples", c.run.writer());
-  for (int epoch = start_epoch; epoch < epochs; ++epoch) {
+  const long per_epoch = static_cast<long>(finetune ? 2 * pools.train_a.size() : pools.train_a.size());
+  Progress progress("train " + s.name, static_cast<long>(epochs - st.start_epoch) * per_epoch, "samples", c.run.writer());
+  for (int epoch = st.start_epoch; epoch < epochs; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
     const double comm0 = c.group ? c.group->comm_seconds() : 0.0;
-    set_training(net, s.mode);
-    double loss_sum = 0;
-    long seen = 0, steps_done = 0;
-    std::vector<std::vector<size_t>> batches, other;
-    if (finetune) {
-      for (auto& step : balanced_epoch(set, train_pool, batch, derive_seed(stage_seed, epoch))) {
-        batches.push_back(std::move(step.human));
-        other.push_back(std::move(step.heuristic));
-      }
-    } else {
-      batches = epoch_batches(train_a, batch, derive_seed(stage_seed, epoch));
-    }
-    const long steps = static_cast<long>(batches.size());
-    for (size_t k = 0; k < batches.size(); ++k) {
-      set_learning_rate(optimizer, scheduled_lr(c.cfg.train, epoch * steps + static_cast<long>(k), epochs * steps));
-      // Each rank its slice of the same global batch; gradients summed.
-      const auto mine = local_batch(batches[k], c.group);
-      if (!mine) continue;
-      std::optional<std::vector<size_t>> mine_other;
-      if (finetune) mine_other = c.group ? rank_slice(other[k], c.rank(), c.world()) : other[k];
-      torch::Tensor loss = step_loss(c, forward, set, s, *mine, mine_other ? &*mine_other : nullptr);
-      optimizer.zero_grad();
-      loss.backward();
-      const double value = c.group ? allreduce_gradients(*c.group, params, loss) : loss.item<double>();
-      optimizer.step();
-      if (!std::isfinite(value))
-        throw TrainError("stage " + s.name + " epoch " + std::to_string(epoch) + ": the loss is not finite (" +
-                         std::to_string(value) + ")");
-      loss_sum += value * batches[k].size();
-      seen += static_cast<long>(batches[k].size() * (finetune ? 2 : 1));
-      ++steps_done;
-      char note[64];
-      std::snprintf(note, sizeof note, "epoch %d loss %.4g", epoch, loss_sum / std::max<long>(1, seen / (finetune ? 2 : 1)));
-      progress.note(note);
-      progress.tick(static_cast<long>(batches[k].size() * (finetune ? 2 : 1)));
-    }
+    const EpochSteps steps = train_epoch(c, s, forward, set, pools, st, epoch, epochs, stage_seed, progress);
     if (s.mode == Mode::Full)
-      recalibrate_batchnorm(net, forward, train_a, c.cfg.train.bn_recalibrate, batch,
+      recalibrate_batchnorm(net, forward, pools.train_a, c.cfg.train.bn_recalibrate, c.cfg.train.batch,
                             derive_seed(stage_seed, 0xB4 + epoch), c.group);
-    const double train_loss = loss_sum / std::max<size_t>(1, train_a.size());
-    double val = finetune ? 0.5 * mean_loss(forward, val_a, s.target, batch, mask, c.group) +
-                                0.5 * mean_loss(forward, val_b, s.target, batch, mask, c.group)
-                          : mean_loss(forward, val_a, s.target, batch, mask, c.group);
-    if (std::isnan(val)) val = train_loss;  // too few samples to hold any out
+    const double train_loss = steps.loss_sum / std::max<size_t>(1, pools.train_a.size());
+    const double val = validation_loss(c, s, forward, pools, train_loss);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    meta.epoch = epoch;
-    if (val < best_val) {
-      best_val = val;
-      meta.best_val = val;
-      if (c.run.writer()) save_checkpoint(best, net, meta);
-    }
-    meta.best_val = best_val;
-    if (c.run.writer()) {
-      save_checkpoint(last, net, meta);
-      torch::save(optimizer, optim_path);
-    }
-    c.run.metric(s.name, epoch, train_loss, val, seen / seconds);
-    std::string comm;
-    if (c.group) {
-      const double per_step = (c.group->comm_seconds() - comm0) / std::max<long>(1, steps_done);
-      c.run.distributed_metric(s.name, epoch, c.world(), seen / seconds, per_step);
-      comm = " comm " + std::to_string(per_step * 1000) + " ms/step";
-    }
-    c.run.log("stage " + s.name + " epoch " + std::to_string(epoch) + " train " + std::to_string(train_loss) + " val " +
-                  std::to_string(val) + " (" + std::to_string(static_cast<long>(seen / seconds)) + " samples/s, " +
-                  std::to_string(epochs - 1 - epoch) + " epochs left)" + comm,
-              true);
+    record_epoch(c, s, net, meta, st, epoch, epochs, train_loss, val, steps.seen / seconds, comm0, steps.steps);
   }
   progress.finish();
-  if (c.run.writer()) {
-    std::ofstream(dir + "/inputs.txt") << stage_inputs(c.request, s.name);
-    std::ofstream(dir + "/done") << "best_val " << best_val << "\n";
-  }
-  // The best epoch's network, from the writer.
-  PolicyNet result = c.run.writer() ? load_checkpoint(best) : net;
-  if (c.group) {
-    result->to(c.device);
-    broadcast_module(*c.group, *result);
-  }
-  return result;
+  return finish_stage(c, s, net, st.best_val);
 }
 
 void write_text(const std::string& path, const std::string& text) {
@@ -583,15 +661,9 @@ double scheduled_lr(const TrainConfig& t, long step, long total) {
 }
 
 std::vector<std::string> method_stages(const std::string& method, bool with_human) {
-  std::vector<std::string> stages;
-  if (method == "il" || method == "il-ft") stages = {"il"};
-  if (method == "il-long" || method == "il-long-ft") stages = {"il-long"};
-  if (method == "pe-t") stages = {"team", "pe-t-head"};
-  if (method == "pe-n") stages = {"mates", "pe-n"};
-  if (method == "pe-h") stages = {"il-long", "mates", "pe-h-head"};
-  if (stages.empty()) throw TrainError("unknown method '" + method + "'");
-  const bool wants_ft = method == "il-ft" || method == "il-long-ft" || method.rfind("pe-", 0) == 0;
-  if (wants_ft && with_human) stages.push_back("ft");
+  const MethodDef& m = method_def(method);
+  std::vector<std::string> stages = m.stages;
+  if (m.fine_tunes && with_human) stages.push_back("ft");
   return stages;
 }
 
@@ -602,10 +674,11 @@ void check_device(const std::string& device) {
 
 void check_train_request(const TrainRequest& r) {
   const std::string& method = r.cfg.train.method;
-  const bool ft_method = method == "il-ft" || method == "il-long-ft";
-  if (ft_method && r.human.empty()) throw TrainError("method " + method + " fine-tunes on D_human: give --human");
+  const MethodDef& m = method_def(method);
+  if (m.fine_tunes && m.human == HumanData::Required && r.human.empty())
+    throw TrainError("method " + method + " fine-tunes on D_human: give --human");
   // A PE method without D_human is not the paper's method: only on request.
-  if (method.rfind("pe-", 0) == 0 && r.human.empty() && !r.no_finetune)
+  if (m.fine_tunes && m.human == HumanData::Expected && r.human.empty() && !r.no_finetune)
     throw TrainError("method " + method +
                      " fine-tunes on D_human: give --human, or --no-finetune for its D_heuristic stages only");
   if (r.no_finetune && !r.human.empty()) throw TrainError("--no-finetune and --human: give one of them");

@@ -58,11 +58,7 @@ void Episode::run_decision_step() {
     record_.waypoint.push_back(slot.waypoint ? float(slot.waypoint->x()) : kNone);
     record_.waypoint.push_back(slot.waypoint ? float(slot.waypoint->y()) : kNone);
   }
-  const int every = world_->config().time.decision_every;
-  for (int k = 0; k < every && !world_->done(); ++k) {
-    team_->headings(*world_, seeker_headings_, hider_headings_);
-    world_->step(seeker_headings_, hider_headings_);
-  }
+  team_->advance(*world_, world_->config().time.decision_every);
   ++decision_step_;
   state_recorded_ = false;
 }

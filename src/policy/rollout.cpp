@@ -10,16 +10,11 @@ std::vector<std::vector<Vec2>> heuristic_rollout(const World& world, const TeamC
   TeamController heuristic = team;
   heuristic.release_all();
   const int every = world.config().time.decision_every;
-  std::vector<double> seekers, hiders;
   std::vector<std::vector<Vec2>> result;
   int stepped = 0;
   for (int h : horizons) {
     // Decision steps up to this horizon, then read every seeker's position.
-    for (; stepped < h; ++stepped)
-      for (int k = 0; k < every && !future->done(); ++k) {
-        heuristic.headings(*future, seekers, hiders);
-        future->step(seekers, hiders);
-      }
+    for (; stepped < h; ++stepped) heuristic.advance(*future, every);
     std::vector<Vec2> at;
     for (const Agent& a : future->seekers()) at.push_back(a.pose.position);
     result.push_back(std::move(at));

@@ -9,6 +9,13 @@ TeamController::TeamController(const World& world) {
   slots_.assign(world.seekers().size(), {});
 }
 
+void TeamController::advance(World& world, int physics_steps) {
+  for (int k = 0; k < physics_steps && !world.done(); ++k) {
+    headings(world, seeker_headings_, hider_headings_);
+    world.step(seeker_headings_, hider_headings_);
+  }
+}
+
 void TeamController::headings(const World& world, std::vector<double>& seekers, std::vector<double>& hiders) {
   const auto& nav = world.config().navigator;
   seekers.resize(seekers_.size());

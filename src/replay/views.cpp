@@ -186,9 +186,8 @@ void export_observations(const std::string& in, const std::string& out, const Co
   cleanup.done = true;
 }
 
-RenderBenchResult bench_render(const Config& cfg, const std::string& setting_name, int episodes) {
+RenderBenchResult bench_render(const Config& cfg, const Setting& setting, int episodes) {
   using Clock = std::chrono::steady_clock;
-  const Setting setting = parse_setting(setting_name);
   SceneRenderer renderer(cfg.sim, cfg.observation.size);
   SeekerMaps maps(cfg.sim, cfg.observation, renderer);
   std::vector<FrameHistory> history(setting.seekers,

@@ -65,7 +65,7 @@ TEST(Guidance, AStoppedSessionKeepsTheEpisodeInProgress) {
   Config cfg;
   cfg.sim.time.episode_seconds = 20;
   cfg.guide.operator_kind = "scripted";
-  cfg.guide.setting = "2v1";
+  cfg.guide.setting = {2, 1};
   cfg.guide.episodes = 3;
   const std::string out =
       (std::filesystem::temp_directory_path() / ("hns_guide_stop_" + std::to_string(::getpid()) + ".h5")).string();

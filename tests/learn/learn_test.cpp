@@ -391,7 +391,7 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   cfg.train.subset = 0.5;
   cfg.guide.operator_kind = "scripted";
   cfg.guide.episodes = 2;
-  cfg.guide.setting = "3v3";
+  cfg.guide.setting = {3, 3};
   const std::string heuristic = scratch("ft_h.h5"), human = scratch("ft_g.h5");
   collect(cfg, heuristic, false);
   record_guidance(cfg, human, false);
@@ -571,7 +571,7 @@ TEST(Guidance, LearnedTeammatesDriveTheSeekersTheOperatorDoesNot) {
   cfg.sim.time.episode_seconds = 10;
   cfg.observation.size = 32;
   cfg.guide.operator_kind = "scripted";
-  cfg.guide.setting = "3v3";
+  cfg.guide.setting = {3, 3};
   cfg.guide.episodes = 1;
   PolicyNet net(NetKind::Single, 20, 2);
   const std::string policy = save_il_long_32(net, "mates.pt"), out = scratch("guided_learned.h5");
@@ -629,7 +629,7 @@ TEST(Analysis, GuidanceMeasuresTheHumanControlledSteps) {
   cfg.observation.size = 32;
   cfg.guide.operator_kind = "planner";
   cfg.guide.episodes = 2;
-  cfg.guide.setting = "2v1";
+  cfg.guide.setting = {2, 1};
   const std::string human = scratch("analyze_guided.h5");
   record_guidance(cfg, human, false);
   PolicyNet net(NetKind::Single, 20, 2);

@@ -72,10 +72,10 @@ TEST(Rollout, StopsMovingWhenTheEpisodeEnds) {
 
 TEST(Oracle, RolloutTargetsWinWhereTheHeuristicTeamOftenLoses) {
   Config cfg;
-  cfg.eval.setting = "2v1";
+  cfg.eval.setting = {2, 1};
   cfg.eval.seeds = 1;
   cfg.eval.episodes = 12;
-  const Setting setting = parse_setting(cfg.eval.setting);
+  const Setting setting = cfg.eval.setting;
   const EvalResult heuristic = evaluate(cfg, heuristic_team(setting));
   const EvalResult oracle = evaluate(cfg, heuristic_team(setting, "oracle"), oracle_factory("rollout:5"));
   EXPECT_GE(oracle.success_mean, 0.9);

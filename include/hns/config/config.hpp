@@ -312,7 +312,7 @@ struct CollectConfig {
 };
 
 struct EvalConfig {
-  std::string setting = "3v3";
+  Setting setting{3, 3};
   int seeds = 3;
   int first_seed = 1000;  // evaluation seeds 1000, 1001, ... in their own seed stream
   int episodes = 150;     // per seed
@@ -323,7 +323,7 @@ struct EvalConfig {
   std::string precision = "fp32";
   template <class V>
   void visit(V& v) {
-    v.text("setting", setting, "NvM: N seekers against M hiders");
+    v.setting("setting", setting, "NvM: N seekers against M hiders");
     v.number("seeds", seeds, 1, 1000, "number of evaluation seeds");
     v.number("first_seed", first_seed, 0, 2000000000, "first evaluation seed");
     v.number("episodes", episodes, 1, 100000000, "episodes per seed");
@@ -399,7 +399,7 @@ struct TrainConfig {
 // Single-human guidance (environment.md "Single-human guidance") and the headless operators.
 struct GuideConfig {
   std::string operator_kind = "human";  // human (window), scripted or planner (headless)
-  std::string setting = "3v3";
+  Setting setting{3, 3};
   int episodes = 10;
   int seed = 0;
   double time_scale = 1.0;
@@ -418,7 +418,7 @@ struct GuideConfig {
   void visit(V& v) {
     v.choice("operator", operator_kind, {"human", "scripted", "planner"},
              "who guides: a person in the window, the scripted play, or the planner (the expert stand-in)");
-    v.text("setting", setting, "NvM");
+    v.setting("setting", setting, "NvM");
     v.number("episodes", episodes, 1, 100000, "episodes to record");
     v.number("seed", seed, 0, 2000000000, "run seed (human-guidance seed stream)");
     v.number("time_scale", time_scale, 0.05, 100.0, "window speed, 1 = real time");

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "hns/config/setting.hpp"
+
 namespace hns {
 
 // A bad config: the message names the file (or override) and the key.
@@ -20,7 +22,7 @@ struct ConfigError : std::runtime_error {
 // One entry of a config schema, as listed by a struct's visit().
 struct FieldInfo {
   std::string path;  // dotted key, e.g. "sim.agents.seeker_speed"
-  std::string kind;  // "number", "integer", "flag", "choice", "text"
+  std::string kind;  // "number", "integer", "flag", "choice", "text", "setting"
   std::string doc;   // unit and meaning
 };
 
@@ -38,6 +40,7 @@ class FieldCollector {
     add(key, "choice", doc);
   }
   void text(const char* key, std::string&, const char* doc) { add(key, "text", doc); }
+  void setting(const char* key, Setting&, const char* doc) { add(key, "setting", doc); }
   template <class S>
   void section(const char* key, S& sub, const char*) {
     FieldCollector child(path(key));

@@ -24,6 +24,8 @@ class YamlReader {
   void choice(const char* key, std::string& value, std::initializer_list<const char*> options,
               const char* doc);
   void text(const char* key, std::string& value, const char* doc);
+  // "NvM", parsed here once: every command gets a valid Setting.
+  void setting(const char* key, Setting& value, const char* doc);
   template <class S>
   void section(const char* key, S& sub, const char* doc);
 
@@ -59,6 +61,9 @@ class YamlWriter {
   }
   void text(const char* key, std::string& value, const char* doc) {
     out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << value << YAML::Comment(doc);
+  }
+  void setting(const char* key, Setting& value, const char* doc) {
+    out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << value.name() << YAML::Comment(doc);
   }
   template <class S>
   void section(const char* key, S& sub, const char* doc) {

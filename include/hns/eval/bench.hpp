@@ -15,6 +15,6 @@ struct SimBenchResult {
 };
 
 // Runs `episodes` heuristic episodes of `setting` on the calling thread.
-SimBenchResult bench_sim(const SimConfig& cfg, const std::string& setting, int episodes, int seed);
+SimBenchResult bench_sim(const SimConfig& cfg, const Setting& setting, int episodes, int seed);
 
 }  // namespace hns

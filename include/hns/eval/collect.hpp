@@ -7,7 +7,7 @@
 #include "hns/config/config.hpp"
 #include "hns/policy/seeker_policy.hpp"
 #include "hns/sim/rng.hpp"
-#include "hns/sim/setting.hpp"
+#include "hns/config/setting.hpp"
 #include "hns/sim/trajectory.hpp"
 
 namespace hns {

@@ -51,7 +51,6 @@ class Episode {
   EpisodeRecord record_;
   int decision_step_ = 0;
   bool state_recorded_ = false;
-  std::vector<double> seeker_headings_, hider_headings_;
 };
 
 // Gives seekers waypoints at each decision step (a learned policy, an operator).

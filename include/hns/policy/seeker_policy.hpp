@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "hns/sim/geometry.hpp"
-#include "hns/sim/setting.hpp"
+#include "hns/config/setting.hpp"
 
 namespace hns {
 

@@ -32,6 +32,11 @@ class TeamController {
   // Desired headings of every seeker and hider for the next physics step.
   void headings(const World& world, std::vector<double>& seekers, std::vector<double>& hiders);
 
+  // Runs up to `physics_steps` physics steps of `world` (fewer once its episode is
+  // over), every agent heading where this team sends it: the step loop of episodes,
+  // rollouts and the planner's look-ahead.
+  void advance(World& world, int physics_steps);
+
   // Gives seeker i a waypoint (pushed out to the navigator's minimum distance).
   void command(const World& world, int seeker, const Vec2& target, ControllerKind kind);
   // Hands seeker i back to its own heuristic.
@@ -45,6 +50,7 @@ class TeamController {
   std::vector<HeuristicSeeker> seekers_;
   std::vector<HeuristicHider> hiders_;
   std::vector<SeekerSlot> slots_;
+  std::vector<double> seeker_headings_, hider_headings_;  // advance()'s scratch
 };
 
 }  // namespace hns

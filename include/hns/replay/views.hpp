@@ -38,6 +38,6 @@ struct RenderBenchResult {
 };
 
 // Live heuristic episodes of `setting` with every seeker's map drawn at each decision step.
-RenderBenchResult bench_render(const Config& cfg, const std::string& setting, int episodes);
+RenderBenchResult bench_render(const Config& cfg, const Setting& setting, int episodes);
 
 }  // namespace hns

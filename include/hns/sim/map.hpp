@@ -9,7 +9,7 @@
 #include "hns/config/config.hpp"
 #include "hns/sim/geometry.hpp"
 #include "hns/sim/rng.hpp"
-#include "hns/sim/setting.hpp"
+#include "hns/config/setting.hpp"
 
 namespace hns {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "hns/sim/map.hpp"
-#include "hns/sim/setting.hpp"
+#include "hns/config/setting.hpp"
 
 namespace hns {
 

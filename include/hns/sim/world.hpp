@@ -11,7 +11,7 @@
 #include "hns/config/config.hpp"
 #include "hns/sim/map.hpp"
 #include "hns/sim/noise.hpp"
-#include "hns/sim/setting.hpp"
+#include "hns/config/setting.hpp"
 
 class b2World;
 class b2Body;

@@ -1,4 +1,4 @@
-#include "hns/sim/setting.hpp"
+#include "hns/config/setting.hpp"
 
 #include "hns/util/text.hpp"
 
