@@ -5,6 +5,7 @@ add_executable(hns_tests
   sim/noise_test.cpp
   policy/policy_test.cpp
   policy/rollout_test.cpp
+  eval/runner_test.cpp
   data/dataset_test.cpp
   cli/cli_test.cpp
   cli/shard_test.cpp
