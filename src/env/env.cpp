@@ -13,10 +13,7 @@ namespace hns {
 
 SeekerEnv::SeekerEnv(const Config& cfg, Setting setting, uint64_t seed)
     : cfg_(cfg), setting_(setting), run_seed_(setting_run_seed(seed, setting)) {
-  renderer_ = std::make_unique<SceneRenderer>(cfg_.sim, cfg_.observation.size);
-  maps_ = std::make_unique<SeekerMaps>(cfg_.sim, cfg_.observation, *renderer_);
-  histories_.assign(setting_.seekers,
-                    FrameHistory(cfg_.observation.frames, cfg_.observation.frame_spacing, cfg_.observation.size));
+  observer_ = std::make_unique<TeamObserver>(cfg_.sim, cfg_.observation);
   reset();
 }
 
@@ -31,8 +28,7 @@ void SeekerEnv::reset(std::optional<uint64_t> seed) {
   }
   const int index = index_++;
   episode_ = std::make_unique<Episode>(cfg_.sim, setting_, hns::episode_seed(SeedPurpose::Collect, run_seed_, index), index);
-  maps_->begin_episode(episode_->world().map().obstacles, setting_.seekers);
-  for (auto& h : histories_) h.clear();
+  observer_->begin_episode(episode_->world().map().obstacles, setting_.seekers);
   observe_step();
 }
 
@@ -40,8 +36,7 @@ void SeekerEnv::reset(std::optional<uint64_t> seed) {
 // first, as hns collect records the state before deciding.
 void SeekerEnv::observe_step() {
   episode_->begin_decision_step();
-  maps_->update(state_of(episode_->world()));
-  for (int s = 0; s < setting_.seekers; ++s) histories_[s].push(maps_->planes(s));
+  observer_->observe(state_of(episode_->world()));
 }
 
 EnvStep SeekerEnv::step(const std::vector<std::optional<Vec2>>& actions) {
@@ -67,7 +62,7 @@ EnvStep SeekerEnv::step(const std::vector<std::optional<Vec2>>& actions) {
 }
 
 void SeekerEnv::observe(uint8_t* out) const {
-  for (int s = 0; s < setting_.seekers; ++s) histories_[s].stack(out + s * stack_bytes());
+  for (int s = 0; s < setting_.seekers; ++s) observer_->stack(s, out + s * stack_bytes());
 }
 
 std::vector<uint8_t> SeekerEnv::render(int size) {

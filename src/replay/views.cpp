@@ -12,6 +12,7 @@
 
 #include "hns/data/dataset.hpp"
 #include "hns/policy/episode.hpp"
+#include "hns/render/observer.hpp"
 #include "hns/render/seeker_maps.hpp"
 
 namespace fs = std::filesystem;
@@ -188,23 +189,18 @@ void export_observations(const std::string& in, const std::string& out, const Co
 
 RenderBenchResult bench_render(const Config& cfg, const Setting& setting, int episodes) {
   using Clock = std::chrono::steady_clock;
-  SceneRenderer renderer(cfg.sim, cfg.observation.size);
-  SeekerMaps maps(cfg.sim, cfg.observation, renderer);
-  std::vector<FrameHistory> history(setting.seekers,
-                                    FrameHistory(cfg.observation.frames, cfg.observation.frame_spacing, cfg.observation.size));
-  std::vector<uint8_t> stack(history[0].stack_bytes());
+  // What a learned team's lanes do per decision step: observe, then every stack.
+  TeamObserver observer(cfg.sim, cfg.observation);
+  std::vector<uint8_t> stack;
   RenderBenchResult result;
   for (int i = 0; i < episodes; ++i) {
     Episode episode(cfg.sim, setting, episode_seed(SeedPurpose::Bench, 0, i), i);
-    maps.begin_episode(episode.world().map().obstacles, setting.seekers);
-    for (auto& h : history) h.clear();
+    observer.begin_episode(episode.world().map().obstacles, setting.seekers);
+    stack.resize(observer.stack_bytes());
     while (!episode.done()) {
       const auto t0 = Clock::now();
-      maps.update(state_of(episode.world()));
-      for (int s = 0; s < setting.seekers; ++s) {
-        history[s].push(maps.planes(s));
-        history[s].stack(stack.data());
-      }
+      observer.observe(state_of(episode.world()));
+      for (int s = 0; s < setting.seekers; ++s) observer.stack(s, stack.data());
       const auto t1 = Clock::now();
       episode.step();
       const auto t2 = Clock::now();

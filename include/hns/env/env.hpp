@@ -15,7 +15,7 @@
 
 #include "hns/config/config.hpp"
 #include "hns/policy/episode.hpp"
-#include "hns/render/seeker_maps.hpp"
+#include "hns/render/observer.hpp"
 
 namespace hns {
 
@@ -44,7 +44,7 @@ class SeekerEnv {
   const World& world() const { return episode_->world(); }
   const Episode& episode() const { return *episode_; }
   // Bytes of one seeker's stack: frames * 4 * size * size.
-  size_t stack_bytes() const { return histories_.front().stack_bytes(); }
+  size_t stack_bytes() const { return observer_->stack_bytes(); }
   // Every seeker's stack at the current step, uint8 [S, frames*4, size, size].
   void observe(uint8_t* out) const;
   // The god view of the current step, RGB [size, size, 3], row 0 at +y.
@@ -58,9 +58,8 @@ class SeekerEnv {
   int index_ = 0;  // the next episode's index
   int god_episode_ = -1;  // the episode god_renderer_'s static layer is of
   std::unique_ptr<Episode> episode_;
-  std::unique_ptr<SceneRenderer> renderer_, god_renderer_;
-  std::unique_ptr<SeekerMaps> maps_;
-  std::vector<FrameHistory> histories_;
+  std::unique_ptr<TeamObserver> observer_;  // the seekers' maps and stacks
+  std::unique_ptr<SceneRenderer> god_renderer_;
 };
 
 // n environments of one setting stepped together on worker threads; environment
