@@ -53,6 +53,29 @@ PolicyGroups group_policies(const TeamSpec& team) {
   return g;
 }
 
+// One seeker a policy decides for at this step: its episode and its team's observer.
+struct Request {
+  Episode* episode;
+  const TeamObserver* observer;
+  int seeker;
+};
+
+// One batched predict() for `requests`, each seeker commanded to its waypoint;
+// `batch` is the caller's reused buffer. The one place a policy drives seekers.
+void decide_batch(SeekerPolicy& policy, const std::vector<Request>& requests, std::vector<uint8_t>& batch) {
+  const size_t stack_bytes = requests[0].observer->stack_bytes();
+  batch.resize(requests.size() * stack_bytes);
+  std::vector<Vec2> positions;
+  positions.reserve(requests.size());
+  for (size_t i = 0; i < requests.size(); ++i) {
+    requests[i].observer->stack(requests[i].seeker, batch.data() + i * stack_bytes);
+    positions.push_back(requests[i].episode->world().seekers()[requests[i].seeker].pose.position);
+  }
+  const std::vector<Vec2> targets = policy.predict(batch.data(), positions);
+  for (size_t i = 0; i < requests.size(); ++i)
+    requests[i].episode->team().command(requests[i].episode->world(), requests[i].seeker, targets[i], ControllerKind::Learned);
+}
+
 // One episode in flight in the lockstep pool, with its own observer.
 struct Lane {
   int job = -1;
@@ -92,31 +115,19 @@ long run_in_lockstep(const Config& cfg, const TeamSpec& team, const Setting& set
   for (;;) {
     bool any = false;
     // Observe: every active episode's maps, then one forward pass per policy.
-    std::vector<std::vector<std::pair<Lane*, int>>> requests(groups.policies.size());
+    std::vector<std::vector<Request>> requests(groups.policies.size());
     for (auto& lane : pool) {
       if (lane.job < 0) continue;
       any = true;
       lane.episode->begin_decision_step();
       lane.observer->observe(state_of(lane.episode->world()));
       for (int s = 0; s < S; ++s)
-        if (groups.group[s] >= 0) requests[groups.group[s]].emplace_back(&lane, s);
+        if (groups.group[s] >= 0) requests[groups.group[s]].push_back({lane.episode.get(), lane.observer.get(), s});
     }
     if (!any) break;
     for (size_t g = 0; g < groups.policies.size(); ++g) {
       if (requests[g].empty()) continue;
-      const size_t stack_bytes = requests[g][0].first->observer->stack_bytes();
-      batch.resize(requests[g].size() * stack_bytes);
-      std::vector<Vec2> positions;
-      for (size_t i = 0; i < requests[g].size(); ++i) {
-        const auto [lane, s] = requests[g][i];
-        lane->observer->stack(s, batch.data() + i * stack_bytes);
-        positions.push_back(lane->episode->world().seekers()[s].pose.position);
-      }
-      const auto targets = groups.policies[g]->predict(batch.data(), positions);
-      for (size_t i = 0; i < requests[g].size(); ++i) {
-        Lane& lane = *requests[g][i].first;
-        lane.episode->team().command(lane.episode->world(), requests[g][i].second, targets[i], ControllerKind::Learned);
-      }
+      decide_batch(*groups.policies[g], requests[g], batch);
       decisions += static_cast<long>(requests[g].size());
     }
     // Act: the decider (an operator) may take over, then the physics steps run.
@@ -152,20 +163,11 @@ class PolicyTeammates : public Decider {
       SeekerPolicy* policy = team_.per_seeker[first].get();
       if (!policy || std::find(done.begin(), done.end(), policy) != done.end()) continue;
       done.push_back(policy);
-      std::vector<int> seekers;
-      std::vector<Vec2> positions;
-      for (int s = first; s < S; ++s) {
-        if (team_.per_seeker[s].get() != policy || episode.team().slots()[s].kind == ControllerKind::Human) continue;
-        seekers.push_back(s);
-        positions.push_back(episode.world().seekers()[s].pose.position);
-      }
-      if (seekers.empty()) continue;
-      const size_t bytes = observer_.stack_bytes();
-      stacks_.resize(seekers.size() * bytes);
-      for (size_t i = 0; i < seekers.size(); ++i) observer_.stack(seekers[i], stacks_.data() + i * bytes);
-      const std::vector<Vec2> targets = policy->predict(stacks_.data(), positions);
-      for (size_t i = 0; i < seekers.size(); ++i)
-        episode.team().command(episode.world(), seekers[i], targets[i], ControllerKind::Learned);
+      std::vector<Request> requests;
+      for (int s = first; s < S; ++s)
+        if (team_.per_seeker[s].get() == policy && episode.team().slots()[s].kind != ControllerKind::Human)
+          requests.push_back({&episode, &observer_, s});
+      if (!requests.empty()) decide_batch(*policy, requests, stacks_);
     }
   }
 

@@ -38,25 +38,25 @@ struct StageDef {
 
 // The seven methods, each described once: the stages it trains on D_heuristic
 // (in order), how it uses D_human, its final network and its fine-tuning target.
-enum class HumanData { Required, Expected };  // il-ft, il-long-ft / PE-*: skipped only with --no-finetune
+// FineTune::Required: il-ft, il-long-ft; Expected: the PE methods, which skip it only on --no-finetune.
+enum class FineTune { None, Required, Expected };
 struct MethodDef {
   std::string name;
   std::vector<std::string> stages;
-  HumanData human = HumanData::Expected;
+  FineTune fine_tune = FineTune::Expected;
   NetKind kind = NetKind::Single;
   Target finetune_target = Target::OwnLong;
-  bool fine_tunes = true;
 };
 
 const MethodDef& method_def(const std::string& name) {
   static const std::vector<MethodDef> methods{
-      {"il", {"il"}, HumanData::Expected, NetKind::Single, Target::OwnIl, false},
-      {"il-long", {"il-long"}, HumanData::Expected, NetKind::Single, Target::OwnLong, false},
-      {"il-ft", {"il"}, HumanData::Required, NetKind::Single, Target::OwnIl, true},
-      {"il-long-ft", {"il-long"}, HumanData::Required, NetKind::Single, Target::OwnLong, true},
-      {"pe-t", {"team", "pe-t-head"}, HumanData::Expected, NetKind::Single, Target::OwnLong, true},
-      {"pe-n", {"mates", "pe-n"}, HumanData::Expected, NetKind::PeN, Target::OwnLong, true},
-      {"pe-h", {"il-long", "mates", "pe-h-head"}, HumanData::Expected, NetKind::PeH, Target::OwnLong, true},
+      {"il", {"il"}, FineTune::None},
+      {"il-long", {"il-long"}, FineTune::None},
+      {"il-ft", {"il"}, FineTune::Required, NetKind::Single, Target::OwnIl},
+      {"il-long-ft", {"il-long"}, FineTune::Required},
+      {"pe-t", {"team", "pe-t-head"}, FineTune::Expected},
+      {"pe-n", {"mates", "pe-n"}, FineTune::Expected, NetKind::PeN},
+      {"pe-h", {"il-long", "mates", "pe-h-head"}, FineTune::Expected, NetKind::PeH},
   };
   for (const auto& m : methods)
     if (m.name == name) return m;
@@ -73,7 +73,10 @@ StageDef stage_def(const std::string& name, const std::string& method, const Tra
   if (name == "pe-t-head") return {name, NetKind::Single, 2, Target::OwnLong, head_mode};
   if (name == "pe-n") return {name, NetKind::PeN, 2, Target::OwnLong, Mode::Full};
   if (name == "pe-h-head") return {name, NetKind::PeH, 2, Target::OwnLong, head_mode};
-  if (name == "ft") return {name, method_def(method).kind, 2, method_def(method).finetune_target, Mode::FineTune};
+  if (name == "ft") {
+    const MethodDef& m = method_def(method);
+    return {name, m.kind, 2, m.finetune_target, Mode::FineTune};
+  }
   throw TrainError("unknown stage '" + name + "'");
 }
 
@@ -663,7 +666,7 @@ double scheduled_lr(const TrainConfig& t, long step, long total) {
 std::vector<std::string> method_stages(const std::string& method, bool with_human) {
   const MethodDef& m = method_def(method);
   std::vector<std::string> stages = m.stages;
-  if (m.fine_tunes && with_human) stages.push_back("ft");
+  if (m.fine_tune != FineTune::None && with_human) stages.push_back("ft");
   return stages;
 }
 
@@ -675,10 +678,10 @@ void check_device(const std::string& device) {
 void check_train_request(const TrainRequest& r) {
   const std::string& method = r.cfg.train.method;
   const MethodDef& m = method_def(method);
-  if (m.fine_tunes && m.human == HumanData::Required && r.human.empty())
+  if (m.fine_tune == FineTune::Required && r.human.empty())
     throw TrainError("method " + method + " fine-tunes on D_human: give --human");
   // A PE method without D_human is not the paper's method: only on request.
-  if (m.fine_tunes && m.human == HumanData::Expected && r.human.empty() && !r.no_finetune)
+  if (m.fine_tune == FineTune::Expected && r.human.empty() && !r.no_finetune)
     throw TrainError("method " + method +
                      " fine-tunes on D_human: give --human, or --no-finetune for its D_heuristic stages only");
   if (r.no_finetune && !r.human.empty()) throw TrainError("--no-finetune and --human: give one of them");
