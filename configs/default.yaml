@@ -107,6 +107,7 @@ eval:  # hns eval
   policy: "heuristic"  # heuristic, a run folder, or name=path,... for a mixed team
   team: ""  # k+m split of a mixed team, empty for a single policy
   precision: fp32  # learned policies' arithmetic when they act (bf16: cpu only)
+  small_convs: dense  # learned policies' convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster) or kernels (oneDNN's, as trained and as builds before the option)
 train:  # hns train (learning.md)
   method: pe-t  # the method
   epochs: 150  # epochs of each stage on D_heuristic

@@ -711,6 +711,8 @@ int run_bench_infer(const BenchInferOptions& o) {
     std::printf("fp32_per_s=%.1f\nbf16_per_s=%.1f\nbf16_speedup=%.2f\n", r.fp32_per_s, r.bf16_per_s,
                 r.bf16_per_s / r.fp32_per_s);
     std::printf("target_gap_mean_m=%.4f\ntarget_gap_max_m=%.4f\n", r.mean_gap_m, r.max_gap_m);
+    std::printf("fp32_direct_per_s=%.1f\ndense_small_convs_speedup=%.2f\ndense_target_gap_max_m=%.6f\n",
+                r.fp32_direct_per_s, r.fp32_per_s / r.fp32_direct_per_s, r.direct_max_gap_m);
     return 0;
   });
 #else

@@ -111,18 +111,26 @@ InferBenchResult bench_infer(const Config& base, const std::string& policy, cons
   InferBenchResult r;
   r.samples = static_cast<long>(set.size_n());
   if (set.size_n() == 0) return r;
-  Config fp32 = base, bf16 = base;
+  Config fp32 = base, bf16 = base, kernels = base;
   fp32.eval.precision = "fp32";
+  fp32.eval.small_convs = "dense";
   bf16.eval.precision = "bf16";
+  kernels.eval.precision = "fp32";
+  kernels.eval.small_convs = "kernels";
   auto exact = LearnedPolicy::load(policy, fp32);
+  auto direct = LearnedPolicy::load(policy, kernels);
   auto fast = LearnedPolicy::load(policy, bf16);
   // Warm-up: oneDNN builds its kernels on the first passes.
   act_on(*exact, set, batch);
+  act_on(*direct, set, batch);
   act_on(*fast, set, batch);
   const auto [ref, fp32_s] = act_on(*exact, set, batch);
+  const auto [plain, direct_s] = act_on(*direct, set, batch);
   const auto [got, bf16_s] = act_on(*fast, set, batch);
   r.fp32_per_s = r.samples / fp32_s;
+  r.fp32_direct_per_s = r.samples / direct_s;
   r.bf16_per_s = r.samples / bf16_s;
+  for (size_t i = 0; i < ref.size(); ++i) r.direct_max_gap_m = std::max(r.direct_max_gap_m, (plain[i] - ref[i]).norm());
   for (size_t i = 0; i < ref.size(); ++i) {
     const double gap = (got[i] - ref[i]).norm();
     r.mean_gap_m += gap / ref.size();

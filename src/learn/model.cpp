@@ -1,6 +1,7 @@
 #include "hns/learn/model.hpp"
 
 #include <ATen/Parallel.h>
+#include <ATen/autocast_mode.h>
 
 #include <malloc.h>
 
@@ -52,10 +53,70 @@ BasicBlockImpl::BasicBlockImpl(int in, int out, int stride) {
   }
 }
 
+void DenseConv::build(const nn::Conv2dImpl& conv, int64_t height, int64_t width) {
+  matrix = torch::Tensor();
+  if (height > 2 || width > 2) return;
+  torch::NoGradGuard no_grad;
+  const torch::Tensor w = conv.weight.detach().to(torch::kCPU);
+  const int64_t O = w.size(0), C = w.size(1), kh = w.size(2), kw = w.size(3);
+  const auto& o = conv.options;
+  const int64_t sh = o.stride()->at(0), sw = o.stride()->at(1);
+  const auto* pad = c10::get_if<torch::ExpandingArray<2>>(&o.padding());
+  const int64_t ph = pad ? (**pad)[0] : 0, pw = pad ? (**pad)[1] : 0;
+  in_h = height, in_w = width, out_channels = O;
+  out_h = (height + 2 * ph - kh) / sh + 1, out_w = (width + 2 * pw - kw) / sw + 1;
+  // Row (h, w, c) of the channels-last input, column (oh, ow, o) of the output:
+  // every kernel tap that lands inside the input adds its [C, O] slice.
+  torch::Tensor m = torch::zeros({height * width * C, out_h * out_w * O});
+  for (int64_t oh = 0; oh < out_h; ++oh)
+    for (int64_t ow = 0; ow < out_w; ++ow)
+      for (int64_t i = 0; i < kh; ++i)
+        for (int64_t j = 0; j < kw; ++j) {
+          const int64_t h = oh * sh - ph + i, x = ow * sw - pw + j;
+          if (h < 0 || h >= height || x < 0 || x >= width) continue;
+          m.narrow(0, (h * width + x) * C, C).narrow(1, (oh * out_w + ow) * O, O).add_(w.select(3, j).select(2, i).t());
+        }
+  matrix = m.to(conv.weight.device());
+  weight_version = static_cast<int64_t>(conv.weight._version());
+}
+
+bool DenseConv::usable(const nn::Conv2dImpl& conv, const torch::Tensor& x, bool training) const {
+  return matrix.defined() && !training && x.dim() == 4 && x.size(2) == in_h && x.size(3) == in_w &&
+         x.scalar_type() == torch::kFloat32 && x.device() == matrix.device() &&
+         static_cast<int64_t>(conv.weight._version()) == weight_version && !at::autocast::is_cpu_enabled();
+}
+
+torch::Tensor DenseConv::apply(const torch::Tensor& x) const {
+  const int64_t batch = x.size(0);
+  // A channels-last input is already [B, H, W, C] in memory: the permute is a view.
+  const torch::Tensor flat = x.permute({0, 2, 3, 1}).reshape({batch, -1});
+  return torch::mm(flat, matrix).view({batch, out_h, out_w, out_channels}).permute({0, 3, 1, 2});
+}
+
+namespace {
+torch::Tensor convolve(nn::Conv2dImpl& conv, const DenseConv& dense, const torch::Tensor& x, bool training) {
+  return dense.usable(conv, x, training) ? dense.apply(x) : conv.forward(x);
+}
+}  // namespace
+
 torch::Tensor BasicBlockImpl::forward(const torch::Tensor& x) {
-  torch::Tensor y = torch::relu(bn1(conv1(x)));
-  y = bn2(conv2(y));
-  return torch::relu(y + (downsample ? downsample->forward(x) : x));
+  const bool training = is_training();
+  torch::Tensor y = torch::relu(bn1(convolve(*conv1, dense1, x, training)));
+  y = bn2(convolve(*conv2, dense2, y, training));
+  torch::Tensor shortcut = x;
+  if (downsample)
+    shortcut = downsample[1]->as<SyncBatchNorm2d>()->forward(
+        convolve(*downsample[0]->as<nn::Conv2d>(), dense_down, x, training));
+  return torch::relu(y + shortcut);
+}
+
+int64_t BasicBlockImpl::prepare_small_inputs(int64_t size, int& dense) {
+  const int64_t stride = conv1->options.stride()->at(0), out = (size + 2 - 3) / stride + 1;
+  dense1.build(*conv1, size, size);
+  dense2.build(*conv2, out, out);
+  if (downsample) dense_down.build(*downsample[0]->as<nn::Conv2d>(), size, size);
+  dense += dense1.matrix.defined() + dense2.matrix.defined() + dense_down.matrix.defined();
+  return out;
 }
 
 namespace {
@@ -79,6 +140,16 @@ torch::Tensor EncoderImpl::forward(const torch::Tensor& x) {
   y = torch::max_pool2d(y, 3, 2, 1);
   y = layer4->forward(layer3->forward(layer2->forward(layer1->forward(y))));
   return torch::adaptive_avg_pool2d(y, {1, 1}).flatten(1);
+}
+
+int EncoderImpl::prepare_small_inputs(int64_t size) {
+  // conv1 (7x7/2, pad 3) and the max-pool (3/2, pad 1) before the stages.
+  int64_t h = (size + 6 - 7) / 2 + 1;
+  h = (h + 2 - 3) / 2 + 1;
+  int dense = 0;
+  for (const auto& layer : {layer1, layer2, layer3, layer4})
+    for (const auto& block : layer->children()) h = block->as<BasicBlock>()->prepare_small_inputs(h, dense);
+  return dense;
 }
 
 HeadImpl::HeadImpl(int in, int out) {
@@ -155,6 +226,10 @@ void PolicyNetImpl::freeze_encoders() {
     for (auto& p : mates_encoder->parameters()) p.set_requires_grad(false);
   if (mates_head)
     for (auto& p : mates_head->parameters()) p.set_requires_grad(false);
+}
+
+int PolicyNetImpl::prepare_small_inputs(int64_t size) {
+  return encoder->prepare_small_inputs(size) + (mates_encoder ? mates_encoder->prepare_small_inputs(size) : 0);
 }
 
 void to_channels_last(torch::nn::Module& module) {

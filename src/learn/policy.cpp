@@ -85,6 +85,7 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   // Weights in the layout of the channels-last inputs predict() builds.
   if (impl->device.is_cpu()) to_channels_last(*impl->net);
   impl->net->eval();
+  if (cfg.eval.small_convs == "dense") impl->net->prepare_small_inputs(m.size);
   return std::shared_ptr<LearnedPolicy>(new LearnedPolicy(std::move(impl)));
 }
 

@@ -271,6 +271,40 @@ TEST(Network, ShapesOfEveryMethod) {
   EXPECT_EQ(team->encoder->conv1->weight.sizes(), (std::vector<int64_t>{64, 20, 7, 7}));
 }
 
+// Inference's dense small convolutions compute what oneDNN's do, only in eval mode
+// and only while the weights are the ones they were built from.
+TEST(Network, DenseSmallConvolutionsMatchTheKernelsAndStepAsideWhenStale) {
+  torch::manual_seed(11);
+  PolicyNet net(NetKind::PeH, 20, 2);
+  for (auto& buffer : net->named_buffers())
+    if (buffer.key().find("running_mean") != std::string::npos) buffer.value().normal_(0.0, 0.1);
+  to_channels_last(*net);
+  net->eval();
+  const torch::Tensor x = torch::rand({6, 20, 32, 32}).contiguous(torch::MemoryFormat::ChannelsLast);
+  torch::NoGradGuard no_grad;
+  const torch::Tensor kernels = net->forward(x);
+  const torch::Tensor wide = torch::rand({2, 20, 64, 64}).contiguous(torch::MemoryFormat::ChannelsLast);
+  const torch::Tensor wide_kernels = net->forward(wide);
+  // At 32 x 32: layer3 sees 4 then 2 pixels (3 convolutions at 2 x 2), layer4 2 then 1 (5), per encoder.
+  EXPECT_EQ(net->prepare_small_inputs(32), 16);
+  const torch::Tensor dense = net->forward(x);
+  EXPECT_TRUE(torch::allclose(dense, kernels, 1e-4, 1e-5)) << (dense - kernels).abs().max().item<float>();
+  // Another input size: the matrices do not fit it, the kernels run (same bytes).
+  EXPECT_TRUE(torch::equal(net->forward(wide), wide_kernels));
+  // Weights changed in place after the matrices were built: they are not used.
+  auto& last = net->encoder->layer4[1]->as<BasicBlock>()->conv2->weight;
+  last.add_(0.05);
+  ASSERT_TRUE(net->encoder->layer4[1]->as<BasicBlock>()->dense2.matrix.defined());
+  const torch::Tensor changed = net->forward(x);
+  EXPECT_FALSE(torch::allclose(changed, dense, 1e-4, 1e-5));
+  EXPECT_EQ(net->prepare_small_inputs(32), 16);
+  EXPECT_TRUE(torch::allclose(net->forward(x), changed, 1e-4, 1e-5));
+  // Training mode never takes them.
+  net->train();
+  EXPECT_FALSE(net->encoder->layer4[1]->as<BasicBlock>()->dense2.usable(
+      *net->encoder->layer4[1]->as<BasicBlock>()->conv2, torch::rand({2, 512, 1, 1}), true));
+}
+
 TEST(Network, LossFallsWhenOverfittingATinyBatch) {
   torch::manual_seed(1);
   PolicyNet net(NetKind::Single, 20, 2);
@@ -364,6 +398,9 @@ TEST(Policy, Bf16ActsCloseToFp32AndFp32MatchesTheNetwork) {
   Config cfg;
   cfg.observation.size = 32;
   const auto exact = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
+  cfg.eval.small_convs = "kernels";
+  const auto kernels = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
+  cfg.eval.small_convs = "dense";
   cfg.eval.precision = "bf16";
   const auto fast = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
   torch::NoGradGuard no_grad;
@@ -372,6 +409,8 @@ TEST(Policy, Bf16ActsCloseToFp32AndFp32MatchesTheNetwork) {
   for (int i = 0; i < n; ++i) {
     EXPECT_NEAR(exact[i].x(), direct[i][0].item<float>(), 1e-4);
     EXPECT_NEAR(exact[i].y(), direct[i][1].item<float>(), 1e-4);
+    EXPECT_NEAR(kernels[i].x(), direct[i][0].item<float>(), 1e-4);
+    EXPECT_NEAR(kernels[i].y(), direct[i][1].item<float>(), 1e-4);
     max_gap = std::max(max_gap, (fast[i] - exact[i]).norm());
   }
   EXPECT_GT(max_gap, 0.0);

@@ -321,6 +321,11 @@ struct EvalConfig {
   // Arithmetic of learned policies when they act (evaluation, guidance teammates):
   // fp32 (as trained), or bf16 on the CPU (oneDNN; about 1.9x faster with AMX).
   std::string precision = "fp32";
+  // Their convolutions on inputs of at most 2 x 2 pixels (ResNet-18's last stages
+  // at 32 x 32): dense matrix products (~1.45x faster inference here, the same sums
+  // rounded in another order) or oneDNN's kernels, as training runs them (and as
+  // every build before this option acted: its results replay bit for bit).
+  std::string small_convs = "dense";
   template <class V>
   void visit(V& v) {
     v.setting("setting", setting, "NvM: N seekers against M hiders");
@@ -330,6 +335,8 @@ struct EvalConfig {
     v.text("policy", policy, "heuristic, a run folder, or name=path,... for a mixed team");
     v.text("team", team, "k+m split of a mixed team, empty for a single policy");
     v.choice("precision", precision, {"fp32", "bf16"}, "learned policies' arithmetic when they act (bf16: cpu only)");
+    v.choice("small_convs", small_convs, {"dense", "kernels"},
+             "learned policies' convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster) or kernels (oneDNN's, as trained and as builds before the option)");
   }
 };
 

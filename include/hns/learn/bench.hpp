@@ -33,6 +33,9 @@ struct InferBenchResult {
   long samples = 0;           // stacks fed to each precision, batch by batch
   double fp32_per_s = 0, bf16_per_s = 0;
   double mean_gap_m = 0, max_gap_m = 0;  // |target_bf16 - target_fp32|
+  // fp32 (small_convs = dense) against fp32 with eval.small_convs = kernels, and
+  // the largest |target - target_fp32| between the two.
+  double fp32_direct_per_s = 0, direct_max_gap_m = 0;
 };
 
 InferBenchResult bench_infer(const Config& cfg, const std::string& policy, const std::string& data, int batch,

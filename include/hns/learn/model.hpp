@@ -22,20 +22,43 @@ struct SyncBatchNorm2dImpl : torch::nn::Module {
 };
 TORCH_MODULE(SyncBatchNorm2d);
 
+// A convolution on an input of at most 2 x 2 pixels (ResNet-18's last stages at
+// 32 x 32) as one dense matrix [H*W*C, Ho*Wo*O]: the same sums, in a GEMM instead of
+// oneDNN's direct kernel, which ran such layers at a twentieth of its rate on the
+// first layer (layer4 was 28% of an inference pass for 2% of its arithmetic).
+// Inference only: used in eval mode while the weight is the one it was built from
+// (its version counter unchanged), otherwise the convolution runs as usual.
+struct DenseConv {
+  torch::Tensor matrix;
+  int64_t in_h = 0, in_w = 0, out_h = 0, out_w = 0, out_channels = 0;
+  int64_t weight_version = -1;
+  // Builds the matrix for `conv` on inputs of in_h x in_w, if that small.
+  void build(const torch::nn::Conv2dImpl& conv, int64_t height, int64_t width);
+  bool usable(const torch::nn::Conv2dImpl& conv, const torch::Tensor& x, bool training) const;
+  torch::Tensor apply(const torch::Tensor& x) const;  // [B, C, H, W] -> [B, O, Ho, Wo], channels-last
+};
+
 // ResNet-18 trunk: conv 7x7/2, max-pool, 4 stages of 2 basic blocks, global
 // average pool: 512 features.
 struct BasicBlockImpl : torch::nn::Module {
   BasicBlockImpl(int in, int out, int stride);
   torch::Tensor forward(const torch::Tensor& x);
+  // Dense forms of the convolutions whose inputs are at most 2 x 2 at this input
+  // size; returns the block's output size and counts the dense ones in `dense`.
+  int64_t prepare_small_inputs(int64_t size, int& dense);
   torch::nn::Conv2d conv1{nullptr}, conv2{nullptr};
   SyncBatchNorm2d bn1{nullptr}, bn2{nullptr};
   torch::nn::Sequential downsample{nullptr};
+  DenseConv dense1, dense2, dense_down;
 };
 TORCH_MODULE(BasicBlock);
 
 struct EncoderImpl : torch::nn::Module {
   explicit EncoderImpl(int in_channels);
   torch::Tensor forward(const torch::Tensor& x);  // [B, C, H, W] float in [0, 1] -> [B, 512]
+  // For inference on size x size inputs: the small late convolutions as dense
+  // matrices (DenseConv). Returns how many convolutions took the dense form.
+  int prepare_small_inputs(int64_t size);
   torch::nn::Conv2d conv1{nullptr};
   SyncBatchNorm2d bn1{nullptr};
   torch::nn::Sequential layer1{nullptr}, layer2{nullptr}, layer3{nullptr}, layer4{nullptr};
@@ -76,6 +99,9 @@ struct PolicyNetImpl : torch::nn::Module {
   // The parameters trained in a head-only stage.
   std::vector<torch::Tensor> head_parameters();
   void freeze_encoders();
+  // Inference on size x size inputs with the dense small convolutions (every
+  // encoder); the count of dense convolutions. Training ignores them.
+  int prepare_small_inputs(int64_t size);
 
   NetKind kind;
   int outputs;

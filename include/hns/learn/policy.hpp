@@ -21,6 +21,8 @@ class LearnedPolicy : public SeekerPolicy {
  public:
   // A run folder (its policy.pt) or a checkpoint file. Throws TrainError when the
   // checkpoint's input spec (frames, size) does not match cfg.observation.
+  // cfg.eval.small_convs = dense: the encoders' convolutions on inputs of at most
+  // 2 x 2 pixels run as dense matrix products (model.hpp DenseConv).
   static std::shared_ptr<LearnedPolicy> load(const std::string& run_or_checkpoint, const Config& cfg);
   ~LearnedPolicy() override;
 
