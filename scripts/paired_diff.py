@@ -3,8 +3,12 @@ paired 95% interval: `hns eval` JSONs of two policies (or teams) on the same set
 seeds and episode counts. Each episode (seed, index) is one pair; the interval is
 mean(d) +- 1.96 * sd(d) / sqrt(n) over the per-episode differences d in {-1, 0, 1}.
 
-    /usr/bin/python3 scripts/paired_diff.py A.json B.json
+    /usr/bin/python3 scripts/paired_diff.py A.json B.json [--common]
     # diff_points=<100 * (A - B)> ci95_points=<half-width> pairs=<n> a=<%> b=<%> resolved=<yes|no>
+
+--common pairs the episodes both hold (episode (seed, k) is the same game whatever the
+count, so a 3 x 50 evaluation pairs with the first 50 of each seed of a 3 x 150 one);
+without it, evaluations of different episodes are refused.
 
 `resolved=yes` where the interval excludes 0: only then is the difference a claim.
 """
@@ -31,14 +35,16 @@ def paired(a, b):
 
 
 def main():
-    if len(sys.argv) != 3:
+    args = [a for a in sys.argv[1:] if a != "--common"]
+    common = len(args) < len(sys.argv) - 1
+    if len(args) != 2:
         sys.exit(__doc__)
-    (sa, a), (sb, b) = outcomes(sys.argv[1]), outcomes(sys.argv[2])
+    (sa, a), (sb, b) = outcomes(args[0]), outcomes(args[1])
     if sa != sb:
-        sys.exit(f"{sys.argv[1]} is {sa} and {sys.argv[2]} is {sb}: not the same episodes")
-    if set(a) != set(b):
-        sys.exit(f"{sys.argv[1]} and {sys.argv[2]} hold different (seed, episode) pairs: "
-                 f"{len(set(a) ^ set(b))} in one only")
+        sys.exit(f"{args[0]} is {sa} and {args[1]} is {sb}: not the same episodes")
+    if not set(a) & set(b) or (set(a) != set(b) and not common):
+        sys.exit(f"{args[0]} and {args[1]} hold different (seed, episode) pairs: "
+                 f"{len(set(a) ^ set(b))} in one only (--common pairs those both hold)")
     mean, half, n, ra, rb = paired(a, b)
     resolved = "yes" if abs(mean) > half else "no"
     print(f"diff_points={100 * mean:.1f} ci95_points={100 * half:.1f} pairs={n} a={100 * ra:.1f} b={100 * rb:.1f} "

@@ -337,3 +337,7 @@ def test_paired_diff_gives_the_paired_interval(scratch):
     assert subprocess.run([sys.executable, script, a, other], capture_output=True, text=True).returncode != 0
     fewer = write("d.json", [True] * 4)
     assert subprocess.run([sys.executable, script, a, fewer], capture_output=True, text=True).returncode != 0
+    # --common pairs the episodes both hold: d's 4 are a's first 4 (seed 1000), all won by both.
+    out = subprocess.run([sys.executable, script, a, fewer, "--common"], capture_output=True, text=True,
+                         check=True).stdout
+    assert "pairs=4" in out and "diff_points=0.0" in out and "a=100.0" in out
