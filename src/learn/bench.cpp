@@ -111,11 +111,11 @@ InferBenchResult bench_infer(const Config& base, const std::string& policy, cons
   InferBenchResult r;
   r.samples = static_cast<long>(set.size_n());
   if (set.size_n() == 0) return r;
-  Config fp32 = base, bf16 = base, kernels = base;
+  Config fp32 = base;
   fp32.eval.precision = "fp32";
   fp32.eval.small_convs = "dense";
+  Config bf16 = fp32, kernels = fp32;
   bf16.eval.precision = "bf16";
-  kernels.eval.precision = "fp32";
   kernels.eval.small_convs = "kernels";
   auto exact = LearnedPolicy::load(policy, fp32);
   auto direct = LearnedPolicy::load(policy, kernels);
@@ -130,8 +130,8 @@ InferBenchResult bench_infer(const Config& base, const std::string& policy, cons
   r.fp32_per_s = r.samples / fp32_s;
   r.fp32_direct_per_s = r.samples / direct_s;
   r.bf16_per_s = r.samples / bf16_s;
-  for (size_t i = 0; i < ref.size(); ++i) r.direct_max_gap_m = std::max(r.direct_max_gap_m, (plain[i] - ref[i]).norm());
   for (size_t i = 0; i < ref.size(); ++i) {
+    r.direct_max_gap_m = std::max(r.direct_max_gap_m, (plain[i] - ref[i]).norm());
     const double gap = (got[i] - ref[i]).norm();
     r.mean_gap_m += gap / ref.size();
     r.max_gap_m = std::max(r.max_gap_m, gap);

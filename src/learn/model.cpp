@@ -53,18 +53,28 @@ BasicBlockImpl::BasicBlockImpl(int in, int out, int stride) {
   }
 }
 
+namespace {
+// The symmetric padding of a convolution (ResNet-18's are all square and explicit).
+int64_t conv_padding(const nn::Conv2dImpl& conv) {
+  const auto* pad = c10::get_if<torch::ExpandingArray<2>>(&conv.options.padding());
+  return pad ? (**pad)[0] : 0;
+}
+}  // namespace
+
+int64_t conv_output_size(const nn::Conv2dImpl& conv, int64_t size) {
+  const auto& o = conv.options;
+  return (size + 2 * conv_padding(conv) - o.kernel_size()->at(0)) / o.stride()->at(0) + 1;
+}
+
 void DenseConv::build(const nn::Conv2dImpl& conv, int64_t height, int64_t width) {
   matrix = torch::Tensor();
   if (height > 2 || width > 2) return;
   torch::NoGradGuard no_grad;
   const torch::Tensor w = conv.weight.detach().to(torch::kCPU);
   const int64_t O = w.size(0), C = w.size(1), kh = w.size(2), kw = w.size(3);
-  const auto& o = conv.options;
-  const int64_t sh = o.stride()->at(0), sw = o.stride()->at(1);
-  const auto* pad = c10::get_if<torch::ExpandingArray<2>>(&o.padding());
-  const int64_t ph = pad ? (**pad)[0] : 0, pw = pad ? (**pad)[1] : 0;
-  in_h = height, in_w = width, out_channels = O;
-  out_h = (height + 2 * ph - kh) / sh + 1, out_w = (width + 2 * pw - kw) / sw + 1;
+  const int64_t stride = conv.options.stride()->at(0), pad = conv_padding(conv);
+  in_h = height, in_w = width;
+  out_h = conv_output_size(conv, height), out_w = conv_output_size(conv, width);
   // Row (h, w, c) of the channels-last input, column (oh, ow, o) of the output:
   // every kernel tap that lands inside the input adds its [C, O] slice.
   torch::Tensor m = torch::zeros({height * width * C, out_h * out_w * O});
@@ -72,7 +82,7 @@ void DenseConv::build(const nn::Conv2dImpl& conv, int64_t height, int64_t width)
     for (int64_t ow = 0; ow < out_w; ++ow)
       for (int64_t i = 0; i < kh; ++i)
         for (int64_t j = 0; j < kw; ++j) {
-          const int64_t h = oh * sh - ph + i, x = ow * sw - pw + j;
+          const int64_t h = oh * stride - pad + i, x = ow * stride - pad + j;
           if (h < 0 || h >= height || x < 0 || x >= width) continue;
           m.narrow(0, (h * width + x) * C, C).narrow(1, (oh * out_w + ow) * O, O).add_(w.select(3, j).select(2, i).t());
         }
@@ -90,7 +100,7 @@ torch::Tensor DenseConv::apply(const torch::Tensor& x) const {
   const int64_t batch = x.size(0);
   // A channels-last input is already [B, H, W, C] in memory: the permute is a view.
   const torch::Tensor flat = x.permute({0, 2, 3, 1}).reshape({batch, -1});
-  return torch::mm(flat, matrix).view({batch, out_h, out_w, out_channels}).permute({0, 3, 1, 2});
+  return torch::mm(flat, matrix).view({batch, out_h, out_w, -1}).permute({0, 3, 1, 2});
 }
 
 namespace {
@@ -111,7 +121,7 @@ torch::Tensor BasicBlockImpl::forward(const torch::Tensor& x) {
 }
 
 int64_t BasicBlockImpl::prepare_small_inputs(int64_t size, int& dense) {
-  const int64_t stride = conv1->options.stride()->at(0), out = (size + 2 - 3) / stride + 1;
+  const int64_t out = conv_output_size(*conv1, size);
   dense1.build(*conv1, size, size);
   dense2.build(*conv2, out, out);
   if (downsample) dense_down.build(*downsample[0]->as<nn::Conv2d>(), size, size);
@@ -143,9 +153,8 @@ torch::Tensor EncoderImpl::forward(const torch::Tensor& x) {
 }
 
 int EncoderImpl::prepare_small_inputs(int64_t size) {
-  // conv1 (7x7/2, pad 3) and the max-pool (3/2, pad 1) before the stages.
-  int64_t h = (size + 6 - 7) / 2 + 1;
-  h = (h + 2 - 3) / 2 + 1;
+  // conv1, then the max-pool (3/2, pad 1) before the stages.
+  int64_t h = (conv_output_size(*conv1, size) + 2 - 3) / 2 + 1;
   int dense = 0;
   for (const auto& layer : {layer1, layer2, layer3, layer4})
     for (const auto& block : layer->children()) h = block->as<BasicBlock>()->prepare_small_inputs(h, dense);

@@ -30,7 +30,7 @@ TORCH_MODULE(SyncBatchNorm2d);
 // (its version counter unchanged), otherwise the convolution runs as usual.
 struct DenseConv {
   torch::Tensor matrix;
-  int64_t in_h = 0, in_w = 0, out_h = 0, out_w = 0, out_channels = 0;
+  int64_t in_h = 0, in_w = 0, out_h = 0, out_w = 0;
   int64_t weight_version = -1;
   // Builds the matrix for `conv` on inputs of in_h x in_w, if that small.
   void build(const torch::nn::Conv2dImpl& conv, int64_t height, int64_t width);
@@ -38,13 +38,17 @@ struct DenseConv {
   torch::Tensor apply(const torch::Tensor& x) const;  // [B, C, H, W] -> [B, O, Ho, Wo], channels-last
 };
 
+// The side of a convolution's output on size x size inputs (its kernel, stride, padding).
+int64_t conv_output_size(const torch::nn::Conv2dImpl& conv, int64_t size);
+
 // ResNet-18 trunk: conv 7x7/2, max-pool, 4 stages of 2 basic blocks, global
 // average pool: 512 features.
 struct BasicBlockImpl : torch::nn::Module {
   BasicBlockImpl(int in, int out, int stride);
   torch::Tensor forward(const torch::Tensor& x);
   // Dense forms of the convolutions whose inputs are at most 2 x 2 at this input
-  // size; returns the block's output size and counts the dense ones in `dense`.
+  // size (conv_output_size gives each one's); returns the block's output size and
+  // counts the dense ones in `dense`.
   int64_t prepare_small_inputs(int64_t size, int& dense);
   torch::nn::Conv2d conv1{nullptr}, conv2{nullptr};
   SyncBatchNorm2d bn1{nullptr}, bn2{nullptr};
