@@ -107,7 +107,7 @@ eval:  # hns eval
   policy: "heuristic"  # heuristic, a run folder, or name=path,... for a mixed team
   team: ""  # k+m split of a mixed team, empty for a single policy
   precision: fp32  # learned policies' arithmetic when they act (bf16: cpu only)
-  small_convs: dense  # learned policies' convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster) or kernels (oneDNN's, as trained and as builds before the option)
+  small_convs: dense  # learned policies' convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster) or kernels (oneDNN's, as builds before the option)
 train:  # hns train (learning.md)
   method: pe-t  # the method
   epochs: 150  # epochs of each stage on D_heuristic
@@ -132,6 +132,7 @@ train:  # hns train (learning.md)
   guidance_minutes: 0  # min of guidance for fine-tuning: whole D_human episodes, in turn from each dataset, up to this session length in all (0: guidance_fraction)
   device: cpu  # torch device
   threads: 0  # intra-op threads, 0 = all cores
+  small_convs: dense  # convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster; the same sums in another order) or kernels (oneDNN's, as builds before the option trained)
 guide:  # hns guide and its headless operators
   operator: human  # who guides: a person in the window, the scripted play, or the planner (the expert stand-in)
   setting: "3v3"  # NvM

@@ -5,6 +5,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 
@@ -66,34 +67,112 @@ int64_t conv_output_size(const nn::Conv2dImpl& conv, int64_t size) {
   return (size + 2 * conv_padding(conv) - o.kernel_size()->at(0)) / o.stride()->at(0) + 1;
 }
 
-void DenseConv::build(const nn::Conv2dImpl& conv, int64_t height, int64_t width) {
+void DenseConv::plan(const nn::Conv2dImpl& conv, int64_t height, int64_t width) {
+  taps = torch::Tensor();
   matrix = torch::Tensor();
-  if (height > 2 || width > 2) return;
-  torch::NoGradGuard no_grad;
-  const torch::Tensor w = conv.weight.detach().to(torch::kCPU);
-  const int64_t O = w.size(0), C = w.size(1), kh = w.size(2), kw = w.size(3);
+  trainable = false;
+  if (height > 2 || width > 2 || conv.options.bias()) return;
+  const int64_t kh = conv.options.kernel_size()->at(0), kw = conv.options.kernel_size()->at(1);
   const int64_t stride = conv.options.stride()->at(0), pad = conv_padding(conv);
   in_h = height, in_w = width;
   out_h = conv_output_size(conv, height), out_w = conv_output_size(conv, width);
-  // Row (h, w, c) of the channels-last input, column (oh, ow, o) of the output:
-  // every kernel tap that lands inside the input adds its [C, O] slice.
-  torch::Tensor m = torch::zeros({height * width * C, out_h * out_w * O});
+  // Output pixel (oh, ow) meets input pixel (h, x) through tap (h - oh * stride + pad, ...)
+  // when that lies inside the kernel.
+  std::vector<int64_t> pairs;
   for (int64_t oh = 0; oh < out_h; ++oh)
     for (int64_t ow = 0; ow < out_w; ++ow)
-      for (int64_t i = 0; i < kh; ++i)
-        for (int64_t j = 0; j < kw; ++j) {
-          const int64_t h = oh * stride - pad + i, x = ow * stride - pad + j;
-          if (h < 0 || h >= height || x < 0 || x >= width) continue;
-          m.narrow(0, (h * width + x) * C, C).narrow(1, (oh * out_w + ow) * O, O).add_(w.select(3, j).select(2, i).t());
+      for (int64_t h = 0; h < height; ++h)
+        for (int64_t x = 0; x < width; ++x) {
+          const int64_t i = h - oh * stride + pad, j = x - ow * stride + pad;
+          pairs.push_back(i >= 0 && i < kh && j >= 0 && j < kw ? i * kw + j : kh * kw);
         }
-  matrix = m.to(conv.weight.device());
+  gaps = std::count(pairs.begin(), pairs.end(), kh * kw) > 0;
+  taps = torch::tensor(pairs, torch::kInt64).to(conv.weight.device());
+}
+
+namespace {
+
+// [O, C, kh, kw] -> [O * Ho*Wo, H*W * C]: row (o, output pixel), column (input
+// pixel, c) holds the weight of the tap joining the two pixels (0 where none does).
+// The weights' channels-last layout is [O, kh, kw, C] in memory, so the view by tap
+// is free and each gathered run of C values is contiguous.
+torch::Tensor gather_taps(const torch::Tensor& weight, const DenseConv& d) {
+  const int64_t O = weight.size(0), C = weight.size(1);
+  torch::Tensor by_tap = weight.permute({0, 2, 3, 1}).reshape({O, -1, C});
+  if (d.gaps) by_tap = torch::cat({by_tap, torch::zeros({O, 1, C}, by_tap.options())}, 1);
+  return by_tap.index_select(1, d.taps).view({O * d.out_h * d.out_w, d.in_h * d.in_w * C});
+}
+
+using torch::autograd::AutogradContext;
+using torch::autograd::variable_list;
+
+// y = x_flat . M^T with M gathered from the weight (gather_taps), and its gradients:
+// dx = dy . M, dM = dy^T . x_flat, dW = dM summed back onto the taps. Written out
+// because autograd's own index_select backward, fed the transposed dM of the
+// product, ran at a fifth of this speed.
+struct SmallConvFunction : torch::autograd::Function<SmallConvFunction> {
+  static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& weight,
+                               const DenseConv* d) {
+    const int64_t batch = x.size(0);
+    const torch::Tensor matrix = gather_taps(weight, *d);
+    const torch::Tensor flat = x.permute({0, 2, 3, 1}).reshape({batch, -1});
+    ctx->save_for_backward({flat, matrix, d->taps});
+    ctx->saved_data["x_sizes"] = x.sizes().vec();
+    ctx->saved_data["w_sizes"] = weight.sizes().vec();
+    ctx->saved_data["gaps"] = d->gaps;
+    return torch::mm(flat, matrix.t()).view({batch, weight.size(0), d->out_h, d->out_w});
+  }
+
+  static variable_list backward(AutogradContext* ctx, variable_list grads) {
+    const variable_list saved = ctx->get_saved_variables();
+    const torch::Tensor &flat = saved[0], &matrix = saved[1], &taps = saved[2];
+    const std::vector<int64_t> xs = ctx->saved_data["x_sizes"].toIntVector(), ws = ctx->saved_data["w_sizes"].toIntVector();
+    const bool gaps = ctx->saved_data["gaps"].toBool();
+    const int64_t batch = xs[0], C = xs[1], O = ws[0], kernel_taps = ws[2] * ws[3];
+    const torch::Tensor dy = grads[0].reshape({batch, -1});  // columns (o, output pixel)
+    torch::Tensor dx, dw;
+    if (ctx->needs_input_grad(0)) dx = torch::mm(dy, matrix).view({batch, xs[2], xs[3], C}).permute({0, 3, 1, 2});
+    if (ctx->needs_input_grad(1)) {
+      const torch::Tensor dm = torch::mm(dy.t(), flat).view({O, -1, C});
+      torch::Tensor by_tap = torch::zeros({O, kernel_taps + (gaps ? 1 : 0), C}, dm.options()).index_add_(1, taps, dm);
+      if (gaps) by_tap = by_tap.narrow(1, 0, kernel_taps);
+      dw = by_tap.reshape({O, ws[2], ws[3], C}).permute({0, 3, 1, 2});  // channels-last strides, as the weight
+    }
+    return {dx, dw, torch::Tensor()};
+  }
+};
+
+}  // namespace
+
+void DenseConv::build(const nn::Conv2dImpl& conv, int64_t height, int64_t width) {
+  plan(conv, height, width);
+  if (!planned()) return;
+  torch::NoGradGuard no_grad;
+  // The gathered [O, Ho*Wo, H*W, C] as [H*W * C, Ho*Wo * O]: every entry a single
+  // weight or 0, so the same matrix, bit for bit, as summing each tap into zeros.
+  const int64_t O = conv.weight.size(0), C = conv.weight.size(1);
+  matrix = gather_taps(conv.weight.detach(), *this)
+               .view({O, out_h * out_w, in_h * in_w, C})
+               .permute({2, 3, 1, 0})
+               .reshape({in_h * in_w * C, out_h * out_w * O})
+               .contiguous();
   weight_version = static_cast<int64_t>(conv.weight._version());
+}
+
+void DenseConv::plan_training(const nn::Conv2dImpl& conv, int64_t height, int64_t width) {
+  plan(conv, height, width);
+  trainable = planned();
 }
 
 bool DenseConv::usable(const nn::Conv2dImpl& conv, const torch::Tensor& x, bool training) const {
   return matrix.defined() && !training && x.dim() == 4 && x.size(2) == in_h && x.size(3) == in_w &&
          x.scalar_type() == torch::kFloat32 && x.device() == matrix.device() &&
          static_cast<int64_t>(conv.weight._version()) == weight_version && !at::autocast::is_cpu_enabled();
+}
+
+bool DenseConv::trainable_for(const torch::Tensor& x) const {
+  return trainable && x.dim() == 4 && x.size(2) == in_h && x.size(3) == in_w &&
+         (x.scalar_type() == torch::kFloat32 || x.scalar_type() == torch::kFloat64) && x.device() == taps.device() && !at::autocast::is_cpu_enabled() && !at::autocast::is_enabled();
 }
 
 torch::Tensor DenseConv::apply(const torch::Tensor& x) const {
@@ -103,9 +182,15 @@ torch::Tensor DenseConv::apply(const torch::Tensor& x) const {
   return torch::mm(flat, matrix).view({batch, out_h, out_w, -1}).permute({0, 3, 1, 2});
 }
 
+torch::Tensor DenseConv::apply_trainable(const torch::Tensor& weight, const torch::Tensor& x) const {
+  return SmallConvFunction::apply(x, weight, this);
+}
+
 namespace {
 torch::Tensor convolve(nn::Conv2dImpl& conv, const DenseConv& dense, const torch::Tensor& x, bool training) {
-  return dense.usable(conv, x, training) ? dense.apply(x) : conv.forward(x);
+  if (dense.usable(conv, x, training)) return dense.apply(x);
+  if (dense.trainable_for(x)) return dense.apply_trainable(conv.weight, x);
+  return conv.forward(x);
 }
 }  // namespace
 
@@ -120,12 +205,15 @@ torch::Tensor BasicBlockImpl::forward(const torch::Tensor& x) {
   return torch::relu(y + shortcut);
 }
 
-int64_t BasicBlockImpl::prepare_small_inputs(int64_t size, int& dense) {
+int64_t BasicBlockImpl::prepare_small_inputs(int64_t size, bool training, int& dense) {
   const int64_t out = conv_output_size(*conv1, size);
-  dense1.build(*conv1, size, size);
-  dense2.build(*conv2, out, out);
-  if (downsample) dense_down.build(*downsample[0]->as<nn::Conv2d>(), size, size);
-  dense += dense1.matrix.defined() + dense2.matrix.defined() + dense_down.matrix.defined();
+  auto prepare = [&](DenseConv& d, const nn::Conv2dImpl& conv, int64_t in) {
+    training ? d.plan_training(conv, in, in) : d.build(conv, in, in);
+    dense += d.planned();
+  };
+  prepare(dense1, *conv1, size);
+  prepare(dense2, *conv2, out);
+  if (downsample) prepare(dense_down, *downsample[0]->as<nn::Conv2d>(), size);
   return out;
 }
 
@@ -152,12 +240,12 @@ torch::Tensor EncoderImpl::forward(const torch::Tensor& x) {
   return torch::adaptive_avg_pool2d(y, {1, 1}).flatten(1);
 }
 
-int EncoderImpl::prepare_small_inputs(int64_t size) {
+int EncoderImpl::prepare_small_inputs(int64_t size, bool training) {
   // conv1, then the max-pool (3/2, pad 1) before the stages.
   int64_t h = (conv_output_size(*conv1, size) + 2 - 3) / 2 + 1;
   int dense = 0;
   for (const auto& layer : {layer1, layer2, layer3, layer4})
-    for (const auto& block : layer->children()) h = block->as<BasicBlock>()->prepare_small_inputs(h, dense);
+    for (const auto& block : layer->children()) h = block->as<BasicBlock>()->prepare_small_inputs(h, training, dense);
   return dense;
 }
 
@@ -239,6 +327,10 @@ void PolicyNetImpl::freeze_encoders() {
 
 int PolicyNetImpl::prepare_small_inputs(int64_t size) {
   return encoder->prepare_small_inputs(size) + (mates_encoder ? mates_encoder->prepare_small_inputs(size) : 0);
+}
+
+int PolicyNetImpl::prepare_small_training(int64_t size) {
+  return encoder->prepare_small_inputs(size, true) + (mates_encoder ? mates_encoder->prepare_small_inputs(size, true) : 0);
 }
 
 void to_channels_last(torch::nn::Module& module) {

@@ -622,6 +622,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
 
   PolicyNet net = initial_net(c, s);
   if (c.channels_last()) to_channels_last(*net);
+  if (c.cfg.train.small_convs == "dense") net->prepare_small_training(c.cfg.observation.size);
   const bool finetune = s.mode == Mode::FineTune;
   const SampleSet& set = finetune ? c.human : c.heuristic;
   if (set.size_n() == 0) throw TrainError("stage " + s.name + ": no samples");

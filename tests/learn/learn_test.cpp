@@ -8,6 +8,7 @@
 #include <cstring>
 #include <numeric>
 #include <set>
+#include <tuple>
 
 #include "../../src/learn/checkpoint.hpp"
 #include "../../src/learn/loss.hpp"
@@ -289,6 +290,28 @@ TEST(Network, DenseSmallConvolutionsMatchTheKernelsAndStepAsideWhenStale) {
   EXPECT_EQ(net->prepare_small_inputs(32), 16);
   const torch::Tensor dense = net->forward(x);
   EXPECT_TRUE(torch::allclose(dense, kernels, 1e-4, 1e-5)) << (dense - kernels).abs().max().item<float>();
+  // The matrix, bit for bit, is every in-bounds tap's [C, O] slice summed into zeros
+  // (how builds before the gathered form made it: their outputs replay exactly).
+  for (const auto& [block, conv, dense_conv, in] :
+       {std::tuple{0, net->encoder->layer4[0]->as<BasicBlock>()->conv1.get(),
+                   &net->encoder->layer4[0]->as<BasicBlock>()->dense1, int64_t{2}},
+        std::tuple{1, net->encoder->layer4[1]->as<BasicBlock>()->conv2.get(),
+                   &net->encoder->layer4[1]->as<BasicBlock>()->dense2, int64_t{1}},
+        std::tuple{2, net->encoder->layer3[1]->as<BasicBlock>()->conv1.get(),
+                   &net->encoder->layer3[1]->as<BasicBlock>()->dense1, int64_t{2}}}) {
+    const torch::Tensor w = conv->weight.detach();
+    const int64_t C = w.size(1), O = w.size(0), s = conv->options.stride()->at(0), out = conv_output_size(*conv, in);
+    torch::Tensor summed = torch::zeros({in * in * C, out * out * O});
+    for (int64_t oh = 0; oh < out; ++oh)
+      for (int64_t ow = 0; ow < out; ++ow)
+        for (int64_t i = 0; i < 3; ++i)
+          for (int64_t j = 0; j < 3; ++j) {
+            const int64_t h = oh * s - 1 + i, v = ow * s - 1 + j;
+            if (h < 0 || h >= in || v < 0 || v >= in) continue;
+            summed.narrow(0, (h * in + v) * C, C).narrow(1, (oh * out + ow) * O, O).add_(w.select(3, j).select(2, i).t());
+          }
+    EXPECT_TRUE(torch::equal(dense_conv->matrix, summed)) << "convolution " << block;
+  }
   // Another input size: the matrices do not fit it, the kernels run (same bytes).
   EXPECT_TRUE(torch::equal(net->forward(wide), wide_kernels));
   // Weights changed in place after the matrices were built: they are not used.
@@ -303,6 +326,67 @@ TEST(Network, DenseSmallConvolutionsMatchTheKernelsAndStepAsideWhenStale) {
   net->train();
   EXPECT_FALSE(net->encoder->layer4[1]->as<BasicBlock>()->dense2.usable(
       *net->encoder->layer4[1]->as<BasicBlock>()->conv2, torch::rand({2, 512, 1, 1}), true));
+}
+
+// Training's dense small convolutions (gathered from the weights at each pass) give
+// the kernels' outputs and gradients, in channels-last and standard layouts, with
+// and without tap-less pairs (layer4's stride-2 1 x 1 shortcut at 32 x 32), and keep
+// doing so after the weights move. Gradients are compared in double precision:
+// in float the BatchNorms over 6 samples of 1 x 1 pixels amplify the last bits.
+TEST(Network, DenseTrainingMatchesTheKernelsGradientsAndFollowsTheWeights) {
+  for (const bool channels_last : {true, false}) {
+    torch::manual_seed(12);
+    PolicyNet kernels(NetKind::Single, 20, 2), dense(NetKind::Single, 20, 2);
+    copy_parameters(*dense, *kernels);
+    kernels->to(torch::kFloat64);
+    dense->to(torch::kFloat64);
+    if (channels_last) {
+      to_channels_last(*kernels);
+      to_channels_last(*dense);
+    }
+    // 32 x 32: layer3's three 2 x 2 convolutions and all five of layer4.
+    EXPECT_EQ(dense->prepare_small_training(32), 8);
+    EXPECT_TRUE(dense->encoder->layer4[0]->as<BasicBlock>()->dense_down.gaps);
+    EXPECT_FALSE(dense->encoder->layer4[1]->as<BasicBlock>()->dense1.gaps);
+    kernels->train();
+    dense->train();
+    torch::optim::SGD step(dense->parameters(), torch::optim::SGDOptions(0.05));
+    torch::optim::SGD step_k(kernels->parameters(), torch::optim::SGDOptions(0.05));
+    for (int round = 0; round < 2; ++round) {
+      torch::Tensor x = torch::rand({6, 20, 32, 32}, torch::kFloat64);
+      if (channels_last) x = x.contiguous(torch::MemoryFormat::ChannelsLast);
+      const torch::Tensor target = torch::randn({6, 2}, torch::kFloat64);
+      const torch::Tensor yk = kernels->forward(x), yd = dense->forward(x);
+      EXPECT_TRUE(torch::allclose(yd, yk, 1e-9, 1e-10)) << (yd - yk).abs().max().item<double>();
+      step.zero_grad();
+      step_k.zero_grad();
+      torch::mse_loss(yk, target).backward();
+      torch::mse_loss(yd, target).backward();
+      const auto pk = kernels->named_parameters(), pd = dense->named_parameters();
+      for (const auto& item : pk) {
+        const torch::Tensor &gk = item.value().grad(), &gd = pd[item.key()].grad();
+        const double scale = gk.abs().max().item<double>() + 1e-30;
+        EXPECT_LT((gd - gk).abs().max().item<double>() / scale, 1e-8) << item.key();
+      }
+      step.step();
+      step_k.step();
+    }
+  }
+  // In float, training mode takes the dense path (other roundings, close values).
+  torch::manual_seed(13);
+  PolicyNet kernels(NetKind::Single, 20, 2), dense(NetKind::Single, 20, 2);
+  copy_parameters(*dense, *kernels);
+  to_channels_last(*kernels);
+  to_channels_last(*dense);
+  dense->prepare_small_training(32);
+  const torch::Tensor x = torch::rand({16, 20, 32, 32}).contiguous(torch::MemoryFormat::ChannelsLast);
+  const torch::Tensor yk = kernels->forward(x), yd = dense->forward(x);
+  EXPECT_TRUE(torch::allclose(yd, yk, 1e-3, 1e-4)) << (yd - yk).abs().max().item<float>();
+  EXPECT_FALSE(torch::equal(yd, yk));
+  // At 40 x 40 (and 64 x 64) only layer4's three 2 x 2 convolutions; 128 x 128 has none.
+  PolicyNet at40(NetKind::Single, 20, 2);
+  EXPECT_EQ(at40->prepare_small_training(40), 3);
+  EXPECT_EQ(at40->prepare_small_training(128), 0);
 }
 
 TEST(Network, LossFallsWhenOverfittingATinyBatch) {

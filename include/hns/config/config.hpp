@@ -323,8 +323,8 @@ struct EvalConfig {
   std::string precision = "fp32";
   // Their convolutions on inputs of at most 2 x 2 pixels (ResNet-18's last stages
   // at 32 x 32): dense matrix products (~1.45x faster inference here, the same sums
-  // rounded in another order) or oneDNN's kernels, as training runs them (and as
-  // every build before this option acted: its results replay bit for bit).
+  // rounded in another order) or oneDNN's kernels (as every build before this
+  // option acted: its results replay bit for bit). train.small_convs is training's.
   std::string small_convs = "dense";
   template <class V>
   void visit(V& v) {
@@ -336,7 +336,7 @@ struct EvalConfig {
     v.text("team", team, "k+m split of a mixed team, empty for a single policy");
     v.choice("precision", precision, {"fp32", "bf16"}, "learned policies' arithmetic when they act (bf16: cpu only)");
     v.choice("small_convs", small_convs, {"dense", "kernels"},
-             "learned policies' convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster) or kernels (oneDNN's, as trained and as builds before the option)");
+             "learned policies' convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster) or kernels (oneDNN's, as builds before the option)");
   }
 };
 
@@ -368,6 +368,9 @@ struct TrainConfig {
   double guidance_minutes = 0.0;   // or: whole guided episodes up to this many minutes (0: use the fraction)
   std::string device = "cpu";
   int threads = 0;             // intra-op threads, 0 = all cores
+  // The same for training (gathered from the weights each step; ~1.3x faster steps
+  // at 40 x 40, ~2x at 32 x 32 here) or oneDNN's kernels (builds before the option).
+  std::string small_convs = "dense";
   template <class V>
   void visit(V& v) {
     v.choice("method", method, {"il", "il-long", "il-ft", "il-long-ft", "pe-n", "pe-h", "pe-t"}, "the method");
@@ -400,6 +403,9 @@ struct TrainConfig {
              "length in all (0: guidance_fraction)");
     v.choice("device", device, {"cpu", "cuda"}, "torch device");
     v.number("threads", threads, 0, 1024, "intra-op threads, 0 = all cores");
+    v.choice("small_convs", small_convs, {"dense", "kernels"},
+             "convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster; the same sums in another "
+             "order) or kernels (oneDNN's, as builds before the option trained)");
   }
 };
 

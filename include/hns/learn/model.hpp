@@ -23,19 +23,36 @@ struct SyncBatchNorm2dImpl : torch::nn::Module {
 TORCH_MODULE(SyncBatchNorm2d);
 
 // A convolution on an input of at most 2 x 2 pixels (ResNet-18's last stages at
-// 32 x 32) as one dense matrix [H*W*C, Ho*Wo*O]: the same sums, in a GEMM instead of
-// oneDNN's direct kernel, which ran such layers at a twentieth of its rate on the
-// first layer (layer4 was 28% of an inference pass for 2% of its arithmetic).
-// Inference only: used in eval mode while the weight is the one it was built from
-// (its version counter unchanged), otherwise the convolution runs as usual.
+// 32 x 32 and 40 x 40) as one dense matrix product: the same sums, in a GEMM instead
+// of oneDNN's direct kernel, which ran such layers at a twentieth of its rate on the
+// first layer (layer4 was 28% of an inference pass for 2% of its arithmetic, and
+// its three 2 x 2 convolutions a third of a training step at 40 x 40).
+// Two uses, each switched on by the network's owner:
+// - inference (`build`): the matrix is made once, used in eval mode while the
+//   weight is the one it was built from (its version counter unchanged);
+// - training (`plan_training`): the matrix is gathered from the weight on every
+//   forward pass and the product differentiated (SmallConvFunction in model.cpp);
+//   also the eval-mode passes of a training run (validation, cached features).
+// Otherwise, and on any other input size, the convolution runs as usual.
 struct DenseConv {
-  torch::Tensor matrix;
   int64_t in_h = 0, in_w = 0, out_h = 0, out_w = 0;
+  // kLong [Ho*Wo * H*W]: for each (output pixel, input pixel) the kernel tap
+  // (i * kw + j) that joins them, kh * kw where none does (`gaps`).
+  torch::Tensor taps;
+  bool gaps = false;
+  bool trainable = false;
+  torch::Tensor matrix;  // inference: [H*W*C, Ho*Wo*O], rows (h, w, c), columns (oh, ow, o)
   int64_t weight_version = -1;
-  // Builds the matrix for `conv` on inputs of in_h x in_w, if that small.
+  // The pairs for `conv` on inputs of height x width, if that small (else none).
+  void plan(const torch::nn::Conv2dImpl& conv, int64_t height, int64_t width);
   void build(const torch::nn::Conv2dImpl& conv, int64_t height, int64_t width);
+  void plan_training(const torch::nn::Conv2dImpl& conv, int64_t height, int64_t width);
+  bool planned() const { return taps.defined(); }
   bool usable(const torch::nn::Conv2dImpl& conv, const torch::Tensor& x, bool training) const;
+  bool trainable_for(const torch::Tensor& x) const;
   torch::Tensor apply(const torch::Tensor& x) const;  // [B, C, H, W] -> [B, O, Ho, Wo], channels-last
+  // The differentiable product: [B, C, H, W] -> [B, O, Ho, Wo] (standard layout).
+  torch::Tensor apply_trainable(const torch::Tensor& weight, const torch::Tensor& x) const;
 };
 
 // The side of a convolution's output on size x size inputs (its kernel, stride, padding).
@@ -47,9 +64,9 @@ struct BasicBlockImpl : torch::nn::Module {
   BasicBlockImpl(int in, int out, int stride);
   torch::Tensor forward(const torch::Tensor& x);
   // Dense forms of the convolutions whose inputs are at most 2 x 2 at this input
-  // size (conv_output_size gives each one's); returns the block's output size and
-  // counts the dense ones in `dense`.
-  int64_t prepare_small_inputs(int64_t size, int& dense);
+  // size (conv_output_size gives each one's), for inference or for training;
+  // returns the block's output size and counts the dense ones in `dense`.
+  int64_t prepare_small_inputs(int64_t size, bool training, int& dense);
   torch::nn::Conv2d conv1{nullptr}, conv2{nullptr};
   SyncBatchNorm2d bn1{nullptr}, bn2{nullptr};
   torch::nn::Sequential downsample{nullptr};
@@ -60,9 +77,10 @@ TORCH_MODULE(BasicBlock);
 struct EncoderImpl : torch::nn::Module {
   explicit EncoderImpl(int in_channels);
   torch::Tensor forward(const torch::Tensor& x);  // [B, C, H, W] float in [0, 1] -> [B, 512]
-  // For inference on size x size inputs: the small late convolutions as dense
-  // matrices (DenseConv). Returns how many convolutions took the dense form.
-  int prepare_small_inputs(int64_t size);
+  // On size x size inputs: the small late convolutions as dense products
+  // (DenseConv), for inference or for training. Returns how many convolutions
+  // took the dense form.
+  int prepare_small_inputs(int64_t size, bool training = false);
   torch::nn::Conv2d conv1{nullptr};
   SyncBatchNorm2d bn1{nullptr};
   torch::nn::Sequential layer1{nullptr}, layer2{nullptr}, layer3{nullptr}, layer4{nullptr};
@@ -106,6 +124,9 @@ struct PolicyNetImpl : torch::nn::Module {
   // Inference on size x size inputs with the dense small convolutions (every
   // encoder); the count of dense convolutions. Training ignores them.
   int prepare_small_inputs(int64_t size);
+  // Training on size x size inputs with the dense small convolutions, gathered
+  // from the weights at each pass (train.small_convs = dense); the count.
+  int prepare_small_training(int64_t size);
 
   NetKind kind;
   int outputs;
