@@ -316,7 +316,7 @@ CLI::App* group_app(CLI::App& app, const std::string& group) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  hns::cli::prefer_passive_openmp(argc, argv);
+  hns::cli::prefer_passive_workers(argc, argv);
   CLI::App app{"hns: multi-robot hide-and-seek from single-human guidance"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hns " HNS_VERSION);

@@ -34,11 +34,20 @@ bool runs_torch(int argc, char** argv) {
 
 }  // namespace
 
-void prefer_passive_openmp(int argc, char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT") || !runs_torch(argc, argv)) return;
-  setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-  execv("/proc/self/exe", argv);
-  // Not re-executed (no /proc): run on with libgomp's default.
+void prefer_passive_workers(int argc, char** argv) {
+  if (!runs_torch(argc, argv)) return;
+  bool changed = false;
+  if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT")) {
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    changed = true;
+  }
+  // 2^4 cycles of spinning (OpenBLAS's minimum) instead of its default 2^28.
+  if (!std::getenv("OPENBLAS_THREAD_TIMEOUT") && !std::getenv("GOTO_THREAD_TIMEOUT")) {
+    setenv("OPENBLAS_THREAD_TIMEOUT", "4", 1);
+    changed = true;
+  }
+  if (changed) execv("/proc/self/exe", argv);
+  // Not re-executed (no /proc): run on with the libraries' defaults.
 }
 
 }  // namespace hns::cli
