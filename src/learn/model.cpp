@@ -291,19 +291,22 @@ torch::Tensor PolicyNetImpl::features(const torch::Tensor& x) {
   switch (kind) {
     case NetKind::Single:
       return encoder(x);
-    case NetKind::PeN: {
-      torch::Tensor predictions;
-      {
-        // Network A is frozen: its predictions are inputs, not something to train.
-        torch::NoGradGuard no_grad;
-        predictions = mates_head(mates_encoder(x));
-      }
-      return torch::cat({encoder(x), predictions}, 1);
-    }
+    case NetKind::PeN:
+      return features_given(x, mate_predictions(x));
     case NetKind::PeH:
       return torch::cat({encoder(x), mates_encoder(x)}, 1);
   }
   return {};
+}
+
+torch::Tensor PolicyNetImpl::mate_predictions(const torch::Tensor& x) {
+  // Network A is frozen: its predictions are inputs, not something to train.
+  torch::NoGradGuard no_grad;
+  return mates_head(mates_encoder(x));
+}
+
+torch::Tensor PolicyNetImpl::features_given(const torch::Tensor& x, const torch::Tensor& predictions) {
+  return torch::cat({encoder(x), predictions}, 1);
 }
 
 torch::Tensor PolicyNetImpl::head_forward(const torch::Tensor& f) {

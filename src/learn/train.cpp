@@ -164,35 +164,58 @@ torch::Tensor gather_input(const SampleSet& set, const std::vector<size_t>& idx,
   return to_input(stacks, set.frames * 4, set.size, device, channels_last);
 }
 
-// The head's inputs for every sample of a set, computed once with the frozen encoders.
-torch::Tensor cache_features(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
-                             bool channels_last) {
+// `compute` (a frozen part of the network) for every sample of a set, once, in
+// eval mode and in batches.
+template <class Compute>
+torch::Tensor cache_per_sample(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
+                               bool channels_last, const char* what, Compute compute) {
   torch::NoGradGuard no_grad;
   net->eval();
   std::vector<torch::Tensor> parts;
-  Progress progress("encode features", static_cast<long>(set.size_n()), "samples");
+  Progress progress(what, static_cast<long>(set.size_n()), "samples");
   for (size_t start = 0; start < set.size_n(); start += batch) {
     std::vector<size_t> idx;
     for (size_t i = start; i < std::min(set.size_n(), start + batch); ++i) idx.push_back(i);
-    parts.push_back(net->features(gather_input(set, idx, device, channels_last)));
+    parts.push_back(compute(gather_input(set, idx, device, channels_last)));
     progress.tick(static_cast<long>(idx.size()));
   }
   return torch::cat(parts, 0);
 }
 
-// A forward pass over some samples of one set: full network or cached features.
+// The head's inputs for every sample of a set, computed once with the frozen encoders.
+torch::Tensor cache_features(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
+                             bool channels_last) {
+  return cache_per_sample(net, set, device, batch, channels_last, "encode features",
+                          [&](const torch::Tensor& x) { return net->features(x); });
+}
+
+// PE-N's frozen network A on every sample, once: it is in eval mode and frozen, so
+// its predictions are the same on every pass (a quarter of each step's work).
+torch::Tensor cache_mate_predictions(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
+                                     bool channels_last) {
+  return cache_per_sample(net, set, device, batch, channels_last, "network A",
+                          [&](const torch::Tensor& x) { return net->mate_predictions(x); });
+}
+
+torch::Tensor rows_of(const torch::Tensor& cache, const std::vector<size_t>& idx, const torch::Device& device) {
+  const torch::Tensor rows = torch::tensor(std::vector<int64_t>(idx.begin(), idx.end()), torch::kInt64);
+  return cache.index_select(0, rows.to(device));
+}
+
+// A forward pass over some samples of one set: full network, cached features, or
+// (PE-N) the trained encoder beside network A's cached predictions.
 struct Forward {
   PolicyNet net;
   const SampleSet* set = nullptr;
   torch::Tensor features;  // defined in head-only modes
   torch::Device device;
   bool channels_last = false;
+  torch::Tensor mate_predictions;  // defined in PE-N's full stage
   torch::Tensor operator()(const std::vector<size_t>& idx) {
-    if (features.defined()) {
-      const torch::Tensor rows = torch::tensor(std::vector<int64_t>(idx.begin(), idx.end()), torch::kInt64);
-      return net->head_forward(features.index_select(0, rows.to(device)));
-    }
-    return net->forward(gather_input(*set, idx, device, channels_last));
+    if (features.defined()) return net->head_forward(rows_of(features, idx, device));
+    const torch::Tensor x = gather_input(*set, idx, device, channels_last);
+    if (mate_predictions.defined()) return net->head_forward(net->features_given(x, rows_of(mate_predictions, idx, device)));
+    return net->forward(x);
   }
 };
 
@@ -631,6 +654,8 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   StageProgress st = resume_stage(c, s, net);
   CheckpointMeta meta = meta_for(c, s);
   if (s.mode != Mode::Full) forward.features = cache_features(net, set, c.device, c.cfg.train.batch, c.channels_last());
+  if (s.mode == Mode::Full && net->kind == NetKind::PeN)
+    forward.mate_predictions = cache_mate_predictions(net, set, c.device, c.cfg.train.batch, c.channels_last());
 
   const int epochs = finetune ? c.cfg.train.finetune_epochs : c.cfg.train.epochs;
   const uint64_t stage_seed = derive_seed(static_cast<uint64_t>(c.cfg.train.seed), std::hash<std::string>{}(s.name));

@@ -117,6 +117,10 @@ struct PolicyNetImpl : torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x);
   // What the head sees (for frozen-encoder stages): Single 512, PeN 512 + 6, PeH 1024.
   torch::Tensor features(const torch::Tensor& x);
+  // PE-N: frozen network A's predictions of the teammates [B, 6] (no gradient).
+  torch::Tensor mate_predictions(const torch::Tensor& x);
+  // PE-N's features with A's predictions given (a stage caches them once).
+  torch::Tensor features_given(const torch::Tensor& x, const torch::Tensor& predictions);
   torch::Tensor head_forward(const torch::Tensor& features);
   // The parameters trained in a head-only stage.
   std::vector<torch::Tensor> head_parameters();
