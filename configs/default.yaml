@@ -132,7 +132,7 @@ train:  # hns train (learning.md)
   guidance_minutes: 0  # min of guidance for fine-tuning: whole D_human episodes, in turn from each dataset, up to this session length in all (0: guidance_fraction)
   device: cpu  # torch device
   threads: 0  # intra-op threads, 0 = all cores
-  small_convs: dense  # convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster; the same sums in another order) or kernels (oneDNN's, as builds before the option trained)
+  small_convs: dense  # training's convolutions on inputs of 2 x 2 pixels or less, on the CPU: dense (matrix products, faster; the same sums in another order) or kernels (oneDNN's, as builds before the option trained)
 guide:  # hns guide and its headless operators
   operator: human  # who guides: a person in the window, the scripted play, or the planner (the expert stand-in)
   setting: "3v3"  # NvM

@@ -645,7 +645,9 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
 
   PolicyNet net = initial_net(c, s);
   if (c.channels_last()) to_channels_last(*net);
-  if (c.cfg.train.small_convs == "dense") net->prepare_small_training(c.cfg.observation.size);
+  // On the CPU only: on a GPU index_add_'s atomics would make the weight gradient's
+  // sums, and so the trained bytes, vary from run to run.
+  if (c.cfg.train.small_convs == "dense" && c.device.is_cpu()) net->prepare_small_training(c.cfg.observation.size);
   const bool finetune = s.mode == Mode::FineTune;
   const SampleSet& set = finetune ? c.human : c.heuristic;
   if (set.size_n() == 0) throw TrainError("stage " + s.name + ": no samples");

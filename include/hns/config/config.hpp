@@ -368,8 +368,9 @@ struct TrainConfig {
   double guidance_minutes = 0.0;   // or: whole guided episodes up to this many minutes (0: use the fraction)
   std::string device = "cpu";
   int threads = 0;             // intra-op threads, 0 = all cores
-  // The same for training (gathered from the weights each step; ~1.3x faster steps
-  // at 40 x 40, ~2x at 32 x 32 here) or oneDNN's kernels (builds before the option).
+  // The same for training on the CPU (gathered from the weights each step; ~1.3x
+  // faster steps at 40 x 40, ~2x at 32 x 32 here) or oneDNN's kernels (builds
+  // before the option). CUDA training always runs the kernels.
   std::string small_convs = "dense";
   template <class V>
   void visit(V& v) {
@@ -404,8 +405,8 @@ struct TrainConfig {
     v.choice("device", device, {"cpu", "cuda"}, "torch device");
     v.number("threads", threads, 0, 1024, "intra-op threads, 0 = all cores");
     v.choice("small_convs", small_convs, {"dense", "kernels"},
-             "convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster; the same sums in another "
-             "order) or kernels (oneDNN's, as builds before the option trained)");
+             "training's convolutions on inputs of 2 x 2 pixels or less, on the CPU: dense (matrix products, faster; the "
+             "same sums in another order) or kernels (oneDNN's, as builds before the option trained)");
   }
 };
 
