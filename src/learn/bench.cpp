@@ -42,8 +42,7 @@ TrainBenchResult bench_train(const Config& base, const std::string& data, int si
   // Batches -> optimizer steps of the IL-Long network, as hns train gathers them.
   torch::manual_seed(0);
   PolicyNet net(NetKind::Single, set.frames * 4, 2);
-  to_channels_last(*net);  // as hns train on the CPU
-  if (cfg.train.small_convs == "dense") net->prepare_small_training(size);
+  prepare_for_training(net, torch::kCPU, size, cfg.train.small_convs == "dense");  // as hns train
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(cfg.train.lr));
   const int batch = cfg.train.batch;
   std::vector<const uint8_t*> stacks(batch);

@@ -164,16 +164,18 @@ void DenseConv::plan_training(const nn::Conv2dImpl& conv, int64_t height, int64_
   trainable = planned();
 }
 
+bool DenseConv::fits(const torch::Tensor& x) const {
+  return planned() && x.dim() == 4 && x.size(2) == in_h && x.size(3) == in_w && x.device() == taps.device() &&
+         !at::autocast::is_cpu_enabled() && !at::autocast::is_enabled();
+}
+
 bool DenseConv::usable(const nn::Conv2dImpl& conv, const torch::Tensor& x, bool training) const {
-  return matrix.defined() && !training && x.dim() == 4 && x.size(2) == in_h && x.size(3) == in_w &&
-         x.scalar_type() == torch::kFloat32 && x.device() == matrix.device() &&
-         static_cast<int64_t>(conv.weight._version()) == weight_version && !at::autocast::is_cpu_enabled();
+  return matrix.defined() && !training && fits(x) && x.scalar_type() == torch::kFloat32 &&
+         static_cast<int64_t>(conv.weight._version()) == weight_version;
 }
 
 bool DenseConv::trainable_for(const torch::Tensor& x) const {
-  return trainable && x.dim() == 4 && x.size(2) == in_h && x.size(3) == in_w &&
-         (x.scalar_type() == torch::kFloat32 || x.scalar_type() == torch::kFloat64) && x.device() == taps.device() &&
-         !at::autocast::is_cpu_enabled() && !at::autocast::is_enabled();
+  return trainable && fits(x) && (x.scalar_type() == torch::kFloat32 || x.scalar_type() == torch::kFloat64);
 }
 
 torch::Tensor DenseConv::apply(const torch::Tensor& x) const {
@@ -329,12 +331,19 @@ void PolicyNetImpl::freeze_encoders() {
     for (auto& p : mates_head->parameters()) p.set_requires_grad(false);
 }
 
-int PolicyNetImpl::prepare_small_inputs(int64_t size) {
-  return encoder->prepare_small_inputs(size) + (mates_encoder ? mates_encoder->prepare_small_inputs(size) : 0);
+int PolicyNetImpl::prepare_small_inputs(int64_t size) { return prepare_encoders(size, false); }
+
+int PolicyNetImpl::prepare_small_training(int64_t size) { return prepare_encoders(size, true); }
+
+int PolicyNetImpl::prepare_encoders(int64_t size, bool training) {
+  return encoder->prepare_small_inputs(size, training) +
+         (mates_encoder ? mates_encoder->prepare_small_inputs(size, training) : 0);
 }
 
-int PolicyNetImpl::prepare_small_training(int64_t size) {
-  return encoder->prepare_small_inputs(size, true) + (mates_encoder ? mates_encoder->prepare_small_inputs(size, true) : 0);
+void prepare_for_training(PolicyNet& net, const torch::Device& device, int64_t size, bool dense_small_convs) {
+  if (!device.is_cpu()) return;
+  to_channels_last(*net);
+  if (dense_small_convs) net->prepare_small_training(size);
 }
 
 void to_channels_last(torch::nn::Module& module) {

@@ -644,10 +644,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   if (agree_stage_start(c, s, ready) == StageStart::Done) return ready;
 
   PolicyNet net = initial_net(c, s);
-  if (c.channels_last()) to_channels_last(*net);
-  // On the CPU only: on a GPU index_add_'s atomics would make the weight gradient's
-  // sums, and so the trained bytes, vary from run to run.
-  if (c.cfg.train.small_convs == "dense" && c.device.is_cpu()) net->prepare_small_training(c.cfg.observation.size);
+  prepare_for_training(net, c.device, c.cfg.observation.size, c.cfg.train.small_convs == "dense");
   const bool finetune = s.mode == Mode::FineTune;
   const SampleSet& set = finetune ? c.human : c.heuristic;
   if (set.size_n() == 0) throw TrainError("stage " + s.name + ": no samples");

@@ -48,6 +48,8 @@ struct DenseConv {
   void build(const torch::nn::Conv2dImpl& conv, int64_t height, int64_t width);
   void plan_training(const torch::nn::Conv2dImpl& conv, int64_t height, int64_t width);
   bool planned() const { return taps.defined(); }
+  // x is what the plan was made for: 4-d, its size, its device, no autocast.
+  bool fits(const torch::Tensor& x) const;
   bool usable(const torch::nn::Conv2dImpl& conv, const torch::Tensor& x, bool training) const;
   bool trainable_for(const torch::Tensor& x) const;
   torch::Tensor apply(const torch::Tensor& x) const;  // [B, C, H, W] -> [B, O, Ho, Wo], channels-last
@@ -131,6 +133,7 @@ struct PolicyNetImpl : torch::nn::Module {
   // Training on size x size inputs with the dense small convolutions, gathered
   // from the weights at each pass (train.small_convs = dense); the count.
   int prepare_small_training(int64_t size);
+  int prepare_encoders(int64_t size, bool training);
 
   NetKind kind;
   int outputs;
@@ -144,6 +147,13 @@ TORCH_MODULE(PolicyNet);
 // one oneDNN's CPU convolutions run fastest on (~1.2x training, ~1.1x inference
 // at 40 x 40 here, with channels-last inputs); values unchanged.
 void to_channels_last(torch::nn::Module& module);
+
+// A network about to train on `device` at size x size, as `hns train` and `hns bench
+// train` both set it up: on the CPU channels-last weights and, with
+// dense_small_convs (train.small_convs = dense), the dense small convolutions (CPU
+// only: on a GPU index_add_'s atomics would make the weight gradient's sums, and so
+// the trained bytes, vary from run to run).
+void prepare_for_training(PolicyNet& net, const torch::Device& device, int64_t size, bool dense_small_convs);
 
 // Intra-op threads: n, or all cores for 0 (Debian's LibTorch starts with one).
 void set_torch_threads(int n);
