@@ -1,5 +1,5 @@
 # One library per module; dependencies point one way (tests/layering.sh checks the includes):
-#   config <- sim <- policy                      (policy: heuristics, Episode, SeekerPolicy)
+#   util <- config <- sim <- policy                      (policy: heuristics, Episode, SeekerPolicy)
 #             sim <- data, render                (render: observations, nothing above sim/data)
 #   policy, data, render <- eval                 (the episode runner; no LibTorch)
 #   policy, data, render <- learn                (LearnedPolicy; no eval)
@@ -11,6 +11,7 @@ function(hns_module name)
   target_link_libraries(hns_${name} PUBLIC ${M_DEPS})
 endfunction()
 
+add_subdirectory(util)
 add_subdirectory(config)
 add_subdirectory(sim)
 add_subdirectory(policy)

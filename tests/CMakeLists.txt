@@ -11,6 +11,7 @@ add_executable(hns_tests
   cli/shard_test.cpp
   render/render_test.cpp
   guide/guide_test.cpp
+  util/files_test.cpp
 )
 target_link_libraries(hns_tests PRIVATE hns_guide GTest::gtest GTest::gtest_main ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(hns_tests PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -59,6 +60,12 @@ endif()
 add_test(NAME layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME guide_window_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide/window_test.sh $<TARGET_FILE:hns>)
 set_tests_properties(guide_window_xvfb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)
+
+# Every writer on a full disk (a tmpfs in a private mount namespace; skipped where none can be had).
+if(HNS_WITH_TORCH)
+  add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/full_disk_test.sh $<TARGET_FILE:hns> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(full_disk PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
 
 # cmake --install into a scratch prefix: the binary and the Python package work from there.
 if(HNS_WITH_PYTHON)

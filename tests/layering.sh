@@ -6,6 +6,7 @@ set -euo pipefail
 root=${1:-$(dirname "$0")/..}
 cd "$root"
 declare -A allowed=(
+  [util]="util"
   [config]="config util"
   [sim]="config sim util"
   [policy]="config sim policy util"

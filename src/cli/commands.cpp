@@ -82,16 +82,15 @@ void check_writable(const std::string& out) {
   std::error_code ec;
   fs::create_directories(parent, ec);
   if (ec || !fs::is_directory(parent)) throw DatasetError(out + ": cannot create folder " + parent.string());
+  // A probe file says whether the folder takes files, and why not (read-only, full).
   const fs::path probe = parent / (".hns-write-test-" + std::to_string(::getpid()));
-  std::ofstream test(probe);
-  if (!test) throw DatasetError(out + ": folder " + parent.string() + " is not writable");
-  test.close();
+  try {
+    write_file_atomically(probe.string(), "");
+  } catch (const WriteError& e) {
+    throw DatasetError(write_failure(out, "folder " + parent.string() + " takes no new file", e.error));
+  }
   fs::remove(probe, ec);
   if (fs::is_directory(out)) throw DatasetError(out + ": is a folder, expected a file path");
-}
-
-void write_atomically(const std::string& path, const std::string& text) {
-  if (!write_file_atomically(path, text)) throw DatasetError(path + ": cannot write");
 }
 
 // The first line of an error message (library messages can carry a trace).
@@ -114,6 +113,8 @@ int guarded(Body&& body) {
   } catch (const RenderError& e) {
     return fail(e.what());
   } catch (const MergeError& e) {
+    return fail(e.what());
+  } catch (const WriteError& e) {
     return fail(e.what());
 #ifdef HNS_WITH_TORCH
   } catch (const TrainError& e) {
@@ -184,7 +185,7 @@ int run_collect(const CollectOptions& o) {
     }
     const CollectSummary s = collect(cfg, target.path(), target.resume(), shard, team_of);
     target.commit();
-    write_atomically(o.out + ".config.yaml", to_yaml(cfg));
+    write_file_atomically(o.out + ".config.yaml", to_yaml(cfg));
     std::cout << "collect: wrote " << s.written << " episodes (" << s.skipped << " kept from before), "
               << s.successes << " successful, to " << o.out << "\n";
     return 0;
@@ -218,7 +219,7 @@ int run_guide(const GuideOptions& o) {
     DatasetTarget target(o.out, o.common.overwrite, o.resume);
     const GuideSummary s = record_guidance(cfg, target.path(), target.resume(), teammates);
     target.commit();
-    write_atomically(o.out + ".config.yaml", to_yaml(cfg));
+    write_file_atomically(o.out + ".config.yaml", to_yaml(cfg));
     std::printf("guide: wrote %d episodes (%d kept from before), %d successful, %d interventions, %.0f s under human "
                 "control%s -> %s\n",
                 s.written, s.skipped, s.successes, s.interventions, s.human_seconds,
@@ -297,7 +298,7 @@ int run_eval(const EvalOptions& o) {
       for (const auto& s : result.seeds) share += s.human_share / result.seeds.size();
       std::printf("guided by the %s operator: human-controlled share of seeker-steps %.1f%%\n", o.op->c_str(), 100 * share);
     }
-    if (o.out) write_atomically(*o.out, to_json(result, to_yaml(cfg)));
+    if (o.out) write_file_atomically(*o.out, to_json(result, to_yaml(cfg)));
     if (rollout_writer) {
       rollout_writer->close();
       rollouts->commit();
@@ -320,7 +321,7 @@ int run_merge(const MergeOptions& o) {
     check_writable(o.out);
     OutputLock lock(o.out);
     if (json) {
-      write_atomically(o.out, merge_eval_json(o.inputs));
+      write_file_atomically(o.out, merge_eval_json(o.inputs));
       std::cout << "merge: " << o.inputs.size() << " eval parts -> " << o.out << "\n";
       return 0;
     }
@@ -478,7 +479,13 @@ int run_replay(const ReplayCliOptions& o) {
     if (o.video) check_file_output(*o.video, inputs, o.common.overwrite);
     if (o.frames) check_folder_output(*o.frames, kReplayFramesMarker, inputs);
     if (o.video) check_writable(*o.video);
-    if (o.frames) check_writable(*o.frames + "/x");
+    // The folder's parent, through the name of the frames' temporary folder: a failed
+    // replay leaves no folder it made.
+    if (o.frames) {
+      std::string dir = *o.frames;
+      while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+      check_writable(dir + ".partial");
+    }
     OutputLock lock(o.video ? *o.video : *o.frames);
     const std::string codec = replay_episode(reader.read(static_cast<size_t>(o.episode)), cfg, options);
     std::cout << "replay: " << reader.episodes()[o.episode] << " -> " << (o.video ? *o.video : *o.frames) << " ("
@@ -730,12 +737,17 @@ int run_gradcam(const GradcamOptions& o) {
     std::vector<std::string> inputs = spec_inputs(o.common, o.policy);
     inputs.push_back(o.data);
     check_folder_output(o.out, kGradcamMarker, inputs);
+    // A folder this run makes goes again if the run fails (a full disk): no empty or
+    // partial output is left.
+    RemoveOnFailure fresh_folder{fs::exists(o.out) ? "" : o.out};
     check_writable(o.out + "/x.png");
     OutputLock lock(o.out);
     GradcamRequest r{o.policy, o.data, static_cast<int>(o.episode), static_cast<int>(o.seeker), o.out,
                      static_cast<int>(o.every)};
+    // Marked first: a run stopped part-way (a full disk) leaves a folder a rerun may write into.
+    write_file_atomically(o.out + "/" + kGradcamMarker, "overlays written by hns analyze gradcam\n");
     const int n = gradcam(r, cfg);
-    std::ofstream(o.out + "/" + kGradcamMarker) << "overlays written by hns analyze gradcam\n";
+    fresh_folder.done = true;
     std::cout << "gradcam: " << n << " overlays -> " << o.out << "\n";
     return 0;
   });

@@ -5,7 +5,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <filesystem>
+
+#include "hns/util/files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -66,7 +69,10 @@ OutputLock::OutputLock(const std::string& out) : path_(out + ".lock") {
   // just removed is retried on the new one, so two writers never both hold it.
   for (int attempt = 0; attempt < 8; ++attempt) {
     fd_ = ::open(path_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw OutputError(out + ": cannot create the lock file " + path_);
+    if (fd_ < 0) {
+      const int err = errno;
+      throw OutputError(write_failure(out, "cannot create the lock file " + path_, err));
+    }
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
       fd_ = -1;
@@ -109,7 +115,7 @@ DatasetTarget::~DatasetTarget() {
 }
 
 void DatasetTarget::commit() {
-  if (replacing_) fs::rename(path_, out_);
+  if (replacing_) rename_file(path_, out_);
   committed_ = true;
 }
 

@@ -1,1 +1,1 @@
-hns_module(config SOURCES setting.cpp config.cpp yaml_io.cpp compare.cpp DEPS yaml-cpp)
+hns_module(config SOURCES setting.cpp config.cpp yaml_io.cpp compare.cpp DEPS yaml-cpp hns_util)

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <thread>
 #include <filesystem>
@@ -260,22 +261,39 @@ struct DatasetWriter::Impl {
   H5::H5File file;
   H5::Group episodes;
   int complete = 0;
+  bool created = false;  // made by this writer, not resumed
+  bool failed = false;   // a write failed (a full disk)
 };
+
+namespace {
+
+// The cause of a failed HDF5 call, from the errno its file driver left.
+std::string io_cause(int err, const char* otherwise) {
+  return err != 0 ? std::string(": ") + std::strerror(err) : std::string(otherwise);
+}
+
+}  // namespace
 
 DatasetWriter::DatasetWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DatasetWriter::DatasetWriter(DatasetWriter&&) noexcept = default;
 DatasetWriter::~DatasetWriter() {
-  // Never throws: a destructor runs while an error is already on its way out.
+  // Never throws: a destructor runs while an error is already on its way out. A file
+  // this writer made that holds no finished episode is not left behind on failure.
+  const bool remove = impl_ && impl_->failed && impl_->created && impl_->complete == 0;
+  const std::string path = impl_ ? impl_->path : "";
   try {
     if (impl_) close();
   } catch (const DatasetError&) {
   }
+  if (remove) std::remove(path.c_str());
 }
 
 DatasetWriter DatasetWriter::create(const std::string& path, const std::string& config_yaml) {
   H5::Exception::dontPrint();
   auto impl = std::make_unique<Impl>();
   impl->path = path;
+  impl->created = true;
+  errno = 0;
   try {
     impl->file = H5::H5File(path, H5F_ACC_TRUNC);
     write_string_attr(impl->file, "format", kDatasetFormat);
@@ -284,7 +302,16 @@ DatasetWriter DatasetWriter::create(const std::string& path, const std::string& 
     impl->episodes = create_group(impl->file, impl->file.getId(), "episodes");
     impl->file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception&) {
-    throw DatasetError(path + ": cannot create the output file (check the folder exists and is writable)");
+    const int err = errno;
+    {
+      const QuietCerr quiet;
+      try {
+        impl->file.close();
+      } catch (const H5::Exception&) {
+      }
+    }
+    std::remove(path.c_str());  // no empty dataset under the output's name
+    throw DatasetError(path + ": cannot create the output file" + io_cause(err, " (check the folder exists and is writable)"));
   }
   return DatasetWriter(std::move(impl));
 }
@@ -320,6 +347,13 @@ DatasetWriter DatasetWriter::resume(const std::string& path, const std::string& 
     throw DatasetError(path + ": damaged HDF5 structure, cannot resume it (was it written to a full disk by another tool?)");
   }
   return DatasetWriter(std::move(impl));
+}
+
+// What a failed write leaves: the finished episodes, or (none finished in a new
+// file) no file at all.
+std::string DatasetWriter::kept_note() const {
+  if (impl_->created && impl_->complete == 0) return "; nothing is kept: free space and rerun";
+  return "; the episodes before it are kept: free space and rerun with --resume";
 }
 
 bool DatasetWriter::has(const std::string& name) const { return impl_->episodes.nameExists(name); }
@@ -381,20 +415,22 @@ void DatasetWriter::write(const EpisodeRecord& r, const std::vector<uint8_t>* ob
   const size_t needed = 2 * bytes + (1u << 20);
   struct statvfs fs_info {};
   if (::statvfs(impl_->path.c_str(), &fs_info) == 0 &&
-      static_cast<size_t>(fs_info.f_bavail) * fs_info.f_frsize < needed)
-    throw DatasetError(impl_->path + ": no space left on the device for episode " + episode_name(r.setting, r.index) +
-                       " (" + std::to_string(static_cast<size_t>(fs_info.f_bavail) * fs_info.f_frsize >> 10) +
+      static_cast<size_t>(fs_info.f_bavail) * fs_info.f_frsize < needed) {
+    impl_->failed = true;
+    throw DatasetError(impl_->path + ": cannot write episode " + episode_name(r.setting, r.index) + ": " +
+                       std::strerror(ENOSPC) + " (" + std::to_string(static_cast<size_t>(fs_info.f_bavail) * fs_info.f_frsize >> 10) +
                        " KiB free, about " + std::to_string(needed >> 10) +
-                       " KiB needed); the episodes before it are kept: free space and rerun with --resume");
+                       " KiB needed)" + kept_note());
+  }
   const QuietCerr quiet;
   errno = 0;
   try {
     write_episode();
   } catch (const H5::Exception&) {
-    const bool full = errno == ENOSPC;
+    const int err = errno;
+    impl_->failed = true;
     throw DatasetError(impl_->path + ": cannot write episode " + episode_name(r.setting, r.index) +
-                       (full ? ": no space left on the device" : " (disk full or the file is damaged)") +
-                       "; free space and rerun with --resume");
+                       io_cause(err, " (disk full or the file is damaged)") + kept_note());
   }
 }
 
@@ -402,14 +438,17 @@ void DatasetWriter::close() {
   if (!impl_) return;
   const QuietCerr quiet;
   const std::string path = impl_->path;
+  errno = 0;
   try {
     impl_->episodes.close();
     impl_->file.close();
   } catch (const H5::Exception&) {
     // HDF5 crashes closing a file a second time after a failed close: the handle is
     // left to the process's exit.
+    const int err = errno;
     (void)impl_.release();
-    throw DatasetError(path + ": cannot finish writing (disk full?); its whole episodes are kept, --resume continues");
+    throw DatasetError(path + ": cannot finish writing" + io_cause(err, " (disk full?)") +
+                       "; its whole episodes are kept, --resume continues");
   }
   impl_.reset();
 }

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "hns/util/files.hpp"
+
 #include "hns/learn/train.hpp"
 
 namespace hns {
@@ -69,14 +71,22 @@ void save_contiguous(const torch::nn::Module& module, torch::serialize::OutputAr
 
 }  // namespace
 
-void save_checkpoint(const std::string& path, PolicyNet& net, const CheckpointMeta& meta) {
+std::string checkpoint_bytes(PolicyNet& net, const CheckpointMeta& meta) {
   torch::serialize::OutputArchive archive;
   save_contiguous(*net, archive);
   archive.write("hns_meta", c10::IValue(meta.to_json().dump()));
-  // Written whole, then renamed: a kill never leaves half a checkpoint.
-  const std::string tmp = path + ".tmp";
-  archive.save_to(tmp);
-  std::filesystem::rename(tmp, path);
+  // Serialised to memory, then written with checked writes: a short write on a full
+  // disk is a WriteError, never LibTorch's file writer throwing from its destructor.
+  std::string bytes;
+  archive.save_to([&bytes](const void* data, size_t n) {
+    bytes.append(static_cast<const char*>(data), n);
+    return n;
+  });
+  return bytes;
+}
+
+void save_checkpoint(const std::string& path, PolicyNet& net, const CheckpointMeta& meta) {
+  write_file_atomically(path, checkpoint_bytes(net, meta));
 }
 
 CheckpointMeta read_checkpoint_meta(const std::string& path) {

@@ -23,6 +23,8 @@ struct CheckpointMeta {
 };
 
 void save_checkpoint(const std::string& path, PolicyNet& net, const CheckpointMeta& meta);
+// The checkpoint file's bytes, serialised in memory (written by the caller).
+std::string checkpoint_bytes(PolicyNet& net, const CheckpointMeta& meta);
 // Reads only the header.
 CheckpointMeta read_checkpoint_meta(const std::string& path);
 // Builds the network the header describes and loads its parameters.

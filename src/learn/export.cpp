@@ -3,7 +3,9 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -21,8 +23,11 @@ namespace {
 namespace fs = std::filesystem;
 
 // A failed HDF5 call: one line naming the file.
+// The cause is the errno HDF5's file driver left (set to 0 before each export).
 void check(herr_t status, const std::string& what, const std::string& path) {
-  if (status < 0) throw DatasetError(path + ": cannot write " + what);
+  if (status >= 0) return;
+  const int err = errno;
+  throw DatasetError(path + ": cannot write " + what + (err ? std::string(": ") + std::strerror(err) : ""));
 }
 
 // Creation times off, so the same export is the same bytes.
@@ -33,16 +38,18 @@ hid_t untimed(hid_t kind) {
 }
 
 hid_t make_group(hid_t parent, const std::string& name, const std::string& path) {
+  errno = 0;
   const hid_t plist = untimed(H5P_GROUP_CREATE);
   const hid_t id = H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, plist, H5P_DEFAULT);
   H5Pclose(plist);
-  if (id < 0) throw DatasetError(path + ": cannot create group " + name);
+  check(id < 0 ? -1 : 0, "group " + name, path);
   return id;
 }
 
 // A dataset of `type` and `dims`; stacks are chunked per sample and gzipped.
 void write_array(hid_t group, const std::string& name, hid_t type, const std::vector<hsize_t>& dims, const void* data,
                  const std::string& path, bool compress = false) {
+  errno = 0;
   const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
   const hid_t plist = untimed(H5P_DATASET_CREATE);
   if (compress && dims[0] > 0) {
@@ -54,7 +61,7 @@ void write_array(hid_t group, const std::string& name, hid_t type, const std::ve
   const hid_t set = H5Dcreate2(group, name.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
   H5Pclose(plist);
   H5Sclose(space);
-  if (set < 0) throw DatasetError(path + ": cannot create " + name);
+  check(set < 0 ? -1 : 0, name, path);
   const herr_t status = dims[0] > 0 ? H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0;
   H5Dclose(set);
   check(status, name, path);
@@ -62,10 +69,11 @@ void write_array(hid_t group, const std::string& name, hid_t type, const std::ve
 
 template <class T>
 void write_attr(hid_t object, const std::string& name, hid_t type, const T& value, const std::string& path) {
+  errno = 0;
   const hid_t space = H5Screate(H5S_SCALAR);
   const hid_t attr = H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
   H5Sclose(space);
-  if (attr < 0) throw DatasetError(path + ": cannot create attribute " + name);
+  check(attr < 0 ? -1 : 0, "attribute " + name, path);
   const herr_t status = H5Awrite(attr, type, &value);
   H5Aclose(attr);
   check(status, "attribute " + name, path);
@@ -249,8 +257,9 @@ RobomimicSummary export_robomimic(const std::vector<std::string>& datasets, cons
   summary.action_scale = scale;
   {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    errno = 0;
     FileCloser file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)};
-    if (file.id < 0) throw DatasetError(out + ": cannot create the file");
+    check(file.id < 0 ? -1 : 0, "the file", out);
     const hid_t data = make_group(file.id, "data", out);
     std::vector<std::string> train, valid;
     Progress progress("export robomimic", static_cast<long>(episodes.size()));
@@ -285,9 +294,13 @@ RobomimicSummary export_robomimic(const std::vector<std::string>& datasets, cons
     H5Gclose(mask);
     summary.train = static_cast<int>(train.size());
     summary.valid = static_cast<int>(valid.size());
+    errno = 0;
     check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), "the file", out);
+    const hid_t id = file.id;
+    file.id = -1;
+    check(H5Fclose(id), "the file", out);
   }
-  fs::rename(tmp, out);
+  rename_file(tmp, out);
   cleanup.done = true;
   return summary;
 }

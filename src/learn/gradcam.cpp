@@ -8,6 +8,7 @@
 #include "hns/data/dataset.hpp"
 #include "hns/learn/train.hpp"
 #include "hns/render/seeker_maps.hpp"
+#include "hns/util/files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -86,7 +87,10 @@ int gradcam(const GradcamRequest& r, const Config& cfg) {
     cam = cam / (cam.max() + 1e-8);
     char name[64];
     std::snprintf(name, sizeof name, "/step_%05d.png", t);
-    cv::imwrite(r.out + name, overlay(cam, stack.data(), meta.frames, meta.size, r.size));
+    std::vector<uint8_t> png;
+    if (!cv::imencode(".png", overlay(cam, stack.data(), meta.frames, meta.size, r.size), png))
+      throw TrainError("cannot encode an overlay as PNG");
+    write_file_atomically(r.out + name, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
     ++written;
   });
   return written;

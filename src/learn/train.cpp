@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "checkpoint.hpp"
@@ -92,7 +93,7 @@ class RunFolder {
   // jobs stay short, and the run folder's log.txt has every line.
   void log(const std::string& line, bool always = false) const {
     if (!writer_) return;
-    std::ofstream(path("log.txt"), std::ios::app) << line << "\n";
+    append_to_file(path("log.txt"), line + "\n");
     if (isatty(fileno(stderr)))
       std::cerr << "\r\033[K" << line << "\n";  // over a progress line
     else if (always)
@@ -111,12 +112,12 @@ class RunFolder {
   template <class... Values>
   void append_row(const std::string& name, const char* header, const std::string& stage, const Values&... values) const {
     if (!writer_) return;
-    const bool fresh = !fs::exists(path(name));
-    std::ofstream out(path(name), std::ios::app);
-    if (fresh) out << header << "\n";
-    out << stage;
-    ((out << "," << values), ...);
-    out << "\n";
+    std::ostringstream row;
+    if (!fs::exists(path(name))) row << header << "\n";
+    row << stage;
+    ((row << "," << values), ...);
+    row << "\n";
+    append_to_file(path(name), row.str());
   }
 
   std::string root_;
@@ -404,9 +405,9 @@ StageStart stage_start(Context& c, const StageDef& s, PolicyNet& ready) {
     if (reused.targets != c.cfg.train.targets)
       throw TrainError(source + ": trained on " + reused.targets + " targets, but the config gives train.targets=" +
                        c.cfg.train.targets);
-    fs::copy_file(source, best, fs::copy_options::overwrite_existing);
-    std::ofstream(dir + "/inputs.txt") << stage_inputs(c.request, s.name);
-    std::ofstream(dir + "/done") << "from " << source << "\n";
+    copy_file_atomically(source, best);
+    write_file_atomically(dir + "/inputs.txt", stage_inputs(c.request, s.name));
+    write_file_atomically(dir + "/done", "from " + source + "\n");
     c.run.log("stage " + s.name + ": reused from " + source);
     ready = load_checkpoint(best);
     return StageStart::Done;
@@ -605,8 +606,10 @@ void record_epoch(Context& c, const StageDef& s, PolicyNet& net, CheckpointMeta&
   }
   meta.best_val = st.best_val;
   if (c.run.writer()) {
-    save_checkpoint(dir + "/last.pt", net, meta);
-    torch::save(st.optimizer, dir + "/last_optim.pt");
+    // The pair from one epoch, or neither: a resumed run continues the same run.
+    std::ostringstream optimizer;
+    torch::save(st.optimizer, optimizer);
+    write_files_atomically({{dir + "/last_optim.pt", optimizer.str()}, {dir + "/last.pt", checkpoint_bytes(net, meta)}});
   }
   c.run.metric(s.name, epoch, train_loss, val, samples_per_s);
   std::string comm;
@@ -625,8 +628,10 @@ void record_epoch(Context& c, const StageDef& s, PolicyNet& net, CheckpointMeta&
 PolicyNet finish_stage(Context& c, const StageDef& s, PolicyNet& net, double best_val) {
   const std::string dir = c.run.stage_dir(s.name);
   if (c.run.writer()) {
-    std::ofstream(dir + "/inputs.txt") << stage_inputs(c.request, s.name);
-    std::ofstream(dir + "/done") << "best_val " << best_val << "\n";
+    std::ostringstream done;
+    done << "best_val " << best_val << "\n";
+    write_file_atomically(dir + "/inputs.txt", stage_inputs(c.request, s.name));
+    write_file_atomically(dir + "/done", done.str());
   }
   PolicyNet result = c.run.writer() ? load_checkpoint(dir + "/best.pt") : net;
   if (c.group) {
@@ -675,10 +680,6 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   }
   progress.finish();
   return finish_stage(c, s, net, st.best_val);
-}
-
-void write_text(const std::string& path, const std::string& text) {
-  if (!write_file_atomically(path, text)) throw TrainError(path + ": cannot write");
 }
 
 }  // namespace
@@ -735,10 +736,10 @@ std::string train(const TrainRequest& r) {
       if (const auto diff = first_config_difference(read_file(config_path).value_or(""), config_yaml, run_resume_free_keys()))
         throw TrainError(r.out + ": made with another config (" + *diff + "); --resume needs the same one");
     }
-    write_text(config_path, config_yaml);
+    write_file_atomically(config_path, config_yaml);
     std::string overrides;
     for (const auto& o : r.overrides) overrides += "- \"" + o + "\"\n";
-    write_text(r.out + "/overrides.yaml", overrides.empty() ? "[]\n" : overrides);
+    write_file_atomically(r.out + "/overrides.yaml", overrides.empty() ? "[]\n" : overrides);
   }
   if (group) group->barrier();
 
@@ -778,8 +779,7 @@ std::string train(const TrainRequest& r) {
   const std::string final_stage = stages.back();
   const std::string policy = r.out + "/policy.pt";
   if (writer) {
-    fs::copy_file(c.run.stage_dir(final_stage) + "/best.pt", policy + ".tmp", fs::copy_options::overwrite_existing);
-    fs::rename(policy + ".tmp", policy);
+    copy_file_atomically(c.run.stage_dir(final_stage) + "/best.pt", policy);
     c.run.log("policy: " + policy + " (stage " + final_stage + ")");
   }
   // Nobody leaves before the policy is in place.

@@ -2,7 +2,11 @@
 #include "hns/util/files.hpp"
 #include "hns/util/progress.hpp"
 
+#include <sys/statvfs.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <fstream>
 #include <filesystem>
@@ -20,6 +24,13 @@ namespace fs = std::filesystem;
 namespace hns {
 
 namespace {
+
+// A frame as PNG bytes, written by the caller with checked writes.
+std::string encode_png(const cv::Mat& frame) {
+  std::vector<uint8_t> bytes;
+  if (!cv::imencode(".png", frame, bytes)) throw RenderError("cannot encode a frame as PNG");
+  return std::string(bytes.begin(), bytes.end());
+}
 
 // RGBA or RGB buffer -> BGR image.
 cv::Mat to_bgr(const std::vector<uint8_t>& pixels, int size, int channels) {
@@ -96,7 +107,27 @@ void install_frames(const std::string& tmp, const std::string& dir) {
     if (is_frame_name(e.path().filename().string())) fs::remove(e.path());
   for (const auto& e : fs::directory_iterator(tmp)) fs::rename(e.path(), fs::path(dir) / e.path().filename());
   fs::remove(tmp);
-  std::ofstream(fs::path(dir) / kReplayFramesMarker) << "frames written by hns replay\n";
+  write_file_atomically((fs::path(dir) / kReplayFramesMarker).string(), "frames written by hns replay\n");
+}
+
+// The video encoder says nothing of why a write failed: a device with no room left
+// is named as the cause.
+std::string device_note(const std::string& path, const char* otherwise) {
+  const std::string dir = fs::path(path).parent_path().string();
+  struct statvfs info {};
+  const bool full = ::statvfs(dir.empty() ? "." : dir.c_str(), &info) == 0 && info.f_bavail == 0;
+  return full ? std::string(": ") + std::strerror(ENOSPC) : std::string(otherwise);
+}
+
+// The encoder reports no failed write: the finished file is read back, and a video
+// with fewer frames than were given (a full disk, above all) is an error.
+void check_video(const std::string& tmp, const std::string& video, int frames) {
+  sync_file(tmp);
+  cv::VideoCapture reader(tmp, cv::CAP_FFMPEG);
+  const int got = reader.isOpened() ? static_cast<int>(reader.get(cv::CAP_PROP_FRAME_COUNT)) : 0;
+  if (got >= frames) return;
+  throw RenderError(video + ": the encoder wrote " + std::to_string(got) + " of " + std::to_string(frames) +
+                    " frames" + device_note(tmp, " (a write failed)"));
 }
 
 }  // namespace
@@ -107,7 +138,7 @@ std::string open_video(cv::VideoWriter& writer, const std::string& tmp, const st
                                                 {"MPEG-4 part 2", cv::VideoWriter::fourcc('m', 'p', '4', 'v')}};
   for (const auto& [name, fourcc] : codecs)
     if (writer.open(tmp, cv::CAP_FFMPEG, fourcc, fps, size)) return name;
-  throw RenderError(video + ": cannot open the video writer (neither H.264 nor MPEG-4 part 2)");
+  throw RenderError(video + ": cannot open the video writer" + device_note(tmp, " (neither H.264 nor MPEG-4 part 2)"));
 }
 
 std::string replay_episode(const EpisodeRecord& r, const Config& cfg, const ReplayOptions& o) {
@@ -125,6 +156,7 @@ std::string replay_episode(const EpisodeRecord& r, const Config& cfg, const Repl
   const std::string tmp = o.video ? *o.video + ".partial.mp4" : frames_dir + ".partial";
   RemoveOnFailure cleanup{tmp};
   cv::VideoWriter writer;
+  int frames = 0;
   std::string codec = "PNG";
   if (o.frames_dir) fs::create_directories(tmp);
   replay_maps(r, maps, [&](int t, SeekerMaps& m) {
@@ -143,16 +175,18 @@ std::string replay_episode(const EpisodeRecord& r, const Config& cfg, const Repl
     if (o.video) {
       if (!writer.isOpened()) codec = open_video(writer, tmp, *o.video, o.fps, frame.size());
       writer.write(frame);
+      ++frames;
     } else {
       char name[32];
       std::snprintf(name, sizeof name, "/%05d.png", t);
-      if (!cv::imwrite(tmp + name, frame)) throw RenderError(*o.frames_dir + ": cannot write frames");
+      write_file_checked(tmp + name, encode_png(frame));
     }
   });
   writer.release();
-  if (o.video)
-    fs::rename(tmp, *o.video);
-  else
+  if (o.video) {
+    check_video(tmp, *o.video, frames);
+    rename_file(tmp, *o.video);
+  } else
     install_frames(tmp, frames_dir);
   cleanup.done = true;
   return codec;
@@ -182,8 +216,9 @@ void export_observations(const std::string& in, const std::string& out, const Co
       progress.tick();
     }
     progress.finish();
+    writer.close();  // a close that fails (a full disk) stops the rename
   }
-  fs::rename(tmp, out);
+  rename_file(tmp, out);
   cleanup.done = true;
 }
 

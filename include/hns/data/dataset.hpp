@@ -52,6 +52,7 @@ class DatasetWriter {
  private:
   struct Impl;
   explicit DatasetWriter(std::unique_ptr<Impl> impl);
+  std::string kept_note() const;
   std::unique_ptr<Impl> impl_;
 };
 

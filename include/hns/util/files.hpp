@@ -1,13 +1,26 @@
 #pragma once
-// Files written whole: to a temporary name, then renamed, so a kill or a full
-// disk never leaves half a file under the real name.
+// Files written whole and checked: every write, flush, fsync and rename is checked,
+// a failure is one WriteError naming the file and the cause ("No space left on
+// device"), and a file is written to a temporary name and renamed, so a kill or a
+// full disk never leaves half a file under the real name.
 #include <filesystem>
-#include <fstream>
 #include <optional>
-#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 namespace hns {
+
+// A write that failed or came up short (a full disk, above all): "path: cause".
+struct WriteError : std::runtime_error {
+  WriteError(const std::string& message, int err) : std::runtime_error(message), error(err) {}
+  int error;  // the errno that stopped it
+};
+
+// "path: <what>: <strerror(err)>", the one line of a failed write.
+std::string write_failure(const std::string& path, const std::string& what, int err);
 
 // Removes `path` (a file or a folder) when it goes out of scope unless `done` was
 // set: a temporary output of a step that failed part-way.
@@ -21,31 +34,34 @@ struct RemoveOnFailure {
 };
 
 // The whole file, or nothing when it cannot be opened.
-inline std::optional<std::string> read_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
+std::optional<std::string> read_file(const std::string& path);
 
-// Returns false (and leaves no file) when the text could not be written.
-inline bool write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  std::error_code ec;
-  {
-    std::ofstream out(tmp);
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(tmp, ec);  // a full disk leaves no half file behind
-      return false;
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) std::filesystem::remove(tmp, ec);
-  return !ec;
-}
+// Writes `bytes` to "<path>.tmp", fsyncs it and renames it over `path`; on any
+// failure removes the temporary and throws WriteError (`path` keeps what it held).
+void write_file_atomically(const std::string& path, std::string_view bytes);
+
+// Writes `bytes` to `path` directly (no temporary, no fsync), checked; a failure
+// removes the file and throws WriteError. For files inside a temporary folder.
+void write_file_checked(const std::string& path, std::string_view bytes);
+
+// Several files as one step: every temporary is written and flushed before the
+// first rename, so a full disk leaves all of them as they were (a checkpoint and
+// its optimiser never come from two epochs). Throws WriteError.
+void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
+
+// Copies a file whole (read, then written atomically); throws WriteError, or
+// std::runtime_error when `from` cannot be read.
+void copy_file_atomically(const std::string& from, const std::string& to);
+
+// Appends `bytes` with one checked write; a short write is cut back off, so the
+// file never ends in half a line. Throws WriteError.
+void append_to_file(const std::string& path, std::string_view bytes);
+
+// Renames, or throws WriteError naming both files.
+void rename_file(const std::string& from, const std::string& to);
+
+// Flushes a finished file to the device (fsync), or throws WriteError: a file
+// written by a library (HDF5, a video encoder) is checked before it is renamed.
+void sync_file(const std::string& path);
 
 }  // namespace hns

@@ -1,0 +1,1 @@
+hns_module(util SOURCES files.cpp)
