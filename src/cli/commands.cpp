@@ -686,13 +686,17 @@ int run_bench_train(const BenchTrainOptions& o) {
                 threads);
     for (long size : o.sizes) {
       const TrainBenchResult r = bench_train(cfg, data, static_cast<int>(size), static_cast<int>(o.steps),
-                                             static_cast<int>(o.episodes));
+                                             static_cast<int>(o.episodes), o.samples == "stream");
       std::printf("size %ld: %ld samples drawn at %.0f/s; train %.1f samples/s (network + batching), %.1f "
                   "(network alone, prepared batches); inference %.1f samples/s\n",
                   size, r.samples, r.render_per_s(), r.train_per_s(), r.network_per_s(), r.infer_per_s());
       std::printf("train_samples_per_s_%ld=%.2f\nnetwork_train_samples_per_s_%ld=%.2f\n"
                   "end_to_end_train_samples_per_s_%ld=%.2f\ninfer_samples_per_s_%ld=%.2f\n",
                   size, r.train_per_s(), size, r.network_per_s(), size, r.end_to_end_per_s(), size, r.infer_per_s());
+      if (o.samples == "stream")
+        std::printf("stream_train_samples_per_s_%ld=%.2f\nstream_vs_memory_train_%ld=%.3f\nstream_render_samples_per_s_%ld=%.2f\n",
+                    size, r.stream_train_per_s(), size, r.stream_train_per_s() / r.train_per_s(), size,
+                    r.stream_render_per_s());
     }
     if (!o.data) fs::remove(data);
     return 0;

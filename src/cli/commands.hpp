@@ -95,6 +95,7 @@ struct BenchTrainOptions {
   long steps = 5;
   long episodes = 4;
   std::optional<long> threads;
+  std::string samples = "memory";
 };
 
 struct BenchInferOptions {

@@ -203,6 +203,10 @@ std::vector<Command> command_table() {
             b.add_option("--steps", o.steps, "optimizer steps per size");
             b.add_option("--episodes", o.episodes, "episodes rendered per size");
             b.add_option("--threads", o.threads, "torch intra-op threads (0 = all cores)");
+            b.add_option("--samples", o.samples,
+                         "memory, or stream: also the same steps on batches from a stream of the dataset (train.samples), "
+                         "and the stream's render rate alone")
+                ->check(CLI::IsMember({"memory", "stream"}));
           },
           run_bench_train),
       command<BenchInferOptions>(

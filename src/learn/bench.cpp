@@ -2,12 +2,15 @@
 
 #include <chrono>
 #include <cstring>
+#include <functional>
+#include <numeric>
 #include <thread>
 
 #include "hns/data/dataset.hpp"
 #include "hns/learn/model.hpp"
 #include "hns/learn/policy.hpp"
 #include "hns/learn/samples.hpp"
+#include "stream.hpp"
 
 namespace hns {
 
@@ -23,7 +26,44 @@ std::vector<EpisodeRecord> first_episodes(const std::string& data, int max_episo
 
 }  // namespace
 
-TrainBenchResult bench_train(const Config& base, const std::string& data, int size, int steps, int max_episodes) {
+namespace {
+
+// The same steps with batches drawn from a stream of the dataset's first episodes
+// (rendered on its worker threads while the network trains), and a pass of the
+// stream alone: its render rate.
+void bench_stream(const Config& cfg, const std::string& data, int steps, int max_episodes,
+                  const std::function<void(const torch::Tensor&, const torch::Tensor&)>& train_step, TrainBenchResult& r) {
+  using Clock = std::chrono::steady_clock;
+  EpisodeCatalog catalog = catalog_episodes({data}, cfg, cfg.train.subset);
+  if (static_cast<int>(catalog.episodes.size()) > max_episodes) catalog.episodes.resize(max_episodes);
+  SampleStream stream(catalog, catalog.episodes, cfg, cfg.train.subset, cfg.train.buffer_samples, cfg.train.stream_workers);
+  const int batch = cfg.train.batch;
+  auto t0 = Clock::now();
+  stream.for_each_batch(1, true, batch, [&](const SampleSet& b) {
+    r.stream_rendered += static_cast<long>(b.size_n());
+    return true;
+  });
+  r.stream_render_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  t0 = Clock::now();
+  for (uint64_t pass = 2; r.stream_trained < static_cast<long>(steps) * batch; ++pass)
+    stream.for_each_batch(pass, true, batch, [&](const SampleSet& b) {
+      std::vector<size_t> idx(b.size_n());
+      std::iota(idx.begin(), idx.end(), 0);
+      torch::Tensor targets = torch::empty({static_cast<long>(b.size_n()), 2});
+      for (size_t i = 0; i < b.size_n(); ++i) std::memcpy(targets.data_ptr<float>() + 2 * i, b.targets[i].own_long, 2 * sizeof(float));
+      std::vector<const uint8_t*> stacks(b.size_n());
+      for (size_t i = 0; i < b.size_n(); ++i) stacks[i] = b.stack(i);
+      train_step(to_input(stacks, b.frames * 4, b.size, torch::kCPU, true), targets);
+      r.stream_trained += static_cast<long>(b.size_n());
+      return r.stream_trained < static_cast<long>(steps) * batch;
+    });
+  r.stream_train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+TrainBenchResult bench_train(const Config& base, const std::string& data, int size, int steps, int max_episodes,
+                             bool stream) {
   using Clock = std::chrono::steady_clock;
   Config cfg = base;
   cfg.observation.size = size;
@@ -76,6 +116,7 @@ TrainBenchResult bench_train(const Config& base, const std::string& data, int si
   t0 = Clock::now();
   for (const auto& [x, y] : batches) train_step(x, y);
   r.network_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (stream) bench_stream(cfg, data, steps, max_episodes, train_step, r);
 
   // Inference: batched forward passes in eval mode.
   torch::NoGradGuard no_grad;

@@ -97,25 +97,36 @@ bool perturbed_window(const EpisodeRecord& r, int t, int horizon) {
   return false;
 }
 
+// The last decision step of an episode that can be a sample: rollout labels exist
+// for every step; recorded futures need t + horizon_il recorded. A truncated
+// episode (guidance stopped) went on after its end: its last horizon_long steps
+// have no recorded future, so they are left out.
+int last_sample_step(const EpisodeRecord& r, const Config& cfg) {
+  return r.has_rollout()  ? r.num_steps - 1
+         : r.truncated    ? r.num_steps - cfg.train.horizon_long
+                          : r.num_steps - cfg.train.horizon_il;
+}
+
+// Whether step t is left out for every seeker (past the last sample step, or in a
+// perturbed window); then seeker s is kept where its subset draw says so.
+bool step_excluded(const EpisodeRecord& r, int t, int last_t, const Config& cfg) {
+  return t > last_t || (!r.has_rollout() && perturbed_window(r, t, cfg.train.horizon_long));
+}
+
 // Replays one episode and appends the kept samples' stacks and targets.
 void add_episode(const EpisodeRecord& r, int episode_index, const Config& cfg, double subset, SeekerMaps& maps,
                  std::vector<FrameHistory>& histories, SampleSet& out, bool with_next = false) {
-  // Rollout labels exist for every step; recorded futures need t + horizon_il recorded.
-  // A truncated episode (guidance stopped) went on after its end: its last
-  // horizon_long steps have no recorded future, so they are left out.
-  const int last_t = r.has_rollout()  ? r.num_steps - 1
-                     : r.truncated    ? r.num_steps - cfg.train.horizon_long
-                                      : r.num_steps - cfg.train.horizon_il;
+  const int last_t = last_sample_step(r, cfg);
   for (auto& h : histories) h.clear();
   // With next stacks: the sample seeker s took at t - 1 gets its stack at t.
   std::vector<long> waiting(r.seekers(), -1);
   replay_maps(r, maps, [&](int t, SeekerMaps& m) {
-    const bool perturbed = !r.has_rollout() && perturbed_window(r, t, cfg.train.horizon_long);
+    const bool excluded = step_excluded(r, t, last_t, cfg);
     for (int s = 0; s < r.seekers(); ++s) {
       histories[s].push(m.planes(s));
       if (waiting[s] >= 0) histories[s].stack(out.next_stacks.data() + waiting[s] * out.stack_bytes);
       waiting[s] = -1;
-      if (t > last_t || perturbed || !in_subset(r.seed, t, s, subset, cfg.train.seed)) continue;
+      if (excluded || !in_subset(r.seed, t, s, subset, cfg.train.seed)) continue;
       const size_t offset = out.stacks.size();
       out.stacks.resize(offset + out.stack_bytes);
       histories[s].stack(out.stacks.data() + offset);
@@ -154,6 +165,38 @@ SampleSet empty_set(const Config& cfg) {
 }
 
 }  // namespace
+
+long count_samples(const EpisodeRecord& r, const Config& cfg, double subset) {
+  const int last_t = last_sample_step(r, cfg);
+  long n = 0;
+  for (int t = 0; t <= r.num_steps; ++t) {
+    if (step_excluded(r, t, last_t, cfg)) continue;
+    for (int s = 0; s < r.seekers(); ++s) n += in_subset(r.seed, t, s, subset, cfg.train.seed) ? 1 : 0;
+  }
+  return n;
+}
+
+struct EpisodeSampler::Impl {
+  Config cfg;
+  SceneRenderer renderer;
+  SeekerMaps maps;
+  std::vector<FrameHistory> histories;
+  explicit Impl(const Config& c)
+      : cfg(c),
+        renderer(c.sim, c.observation.size),
+        maps(c.sim, c.observation, renderer),
+        histories(kMaxAgentsPerTeam, FrameHistory(c.observation.frames, c.observation.frame_spacing, c.observation.size)) {}
+};
+
+EpisodeSampler::EpisodeSampler(const Config& cfg) : impl_(std::make_unique<Impl>(cfg)) {}
+EpisodeSampler::~EpisodeSampler() = default;
+
+SampleSet EpisodeSampler::render(const EpisodeRecord& r, int episode_index, double subset) {
+  SampleSet set = empty_set(impl_->cfg);
+  set.stacks.reserve(static_cast<size_t>(count_samples(r, impl_->cfg, subset)) * set.stack_bytes);
+  add_episode(r, episode_index, impl_->cfg, subset, impl_->maps, impl_->histories, set);
+  return set;
+}
 
 SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const Config& cfg, double subset,
                                bool with_next) {
@@ -225,9 +268,8 @@ SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg,
   return set;
 }
 
-Split split_by_episode(const std::vector<int>& episode, double val_fraction, int seed) {
+std::vector<uint8_t> validation_mask(int episodes, double val_fraction, int seed) {
   // A seeded shuffle of the episodes; the first val_fraction of them validate.
-  const int episodes = episode.empty() ? 0 : *std::max_element(episode.begin(), episode.end()) + 1;
   std::vector<int> order(episodes);
   std::iota(order.begin(), order.end(), 0);
   Rng rng(derive_seed(static_cast<uint64_t>(seed), 0x5117));
@@ -235,6 +277,12 @@ Split split_by_episode(const std::vector<int>& episode, double val_fraction, int
   const int n_val = std::min(episodes, static_cast<int>(episodes * val_fraction + 0.5));
   std::vector<uint8_t> is_val(episodes, 0);
   for (int k = 0; k < n_val; ++k) is_val[order[k]] = 1;
+  return is_val;
+}
+
+Split split_by_episode(const std::vector<int>& episode, double val_fraction, int seed) {
+  const int episodes = episode.empty() ? 0 : *std::max_element(episode.begin(), episode.end()) + 1;
+  const std::vector<uint8_t> is_val = validation_mask(episodes, val_fraction, seed);
   Split split;
   for (size_t i = 0; i < episode.size(); ++i) (is_val[episode[i]] ? split.val : split.train).push_back(i);
   return split;

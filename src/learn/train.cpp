@@ -1,12 +1,16 @@
 #include "hns/learn/train.hpp"
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -15,6 +19,7 @@
 #include "distributed.hpp"
 #include "hns/config/compare.hpp"
 #include "loss.hpp"
+#include "stream.hpp"
 #include "hns/learn/model.hpp"
 #include "hns/learn/samples.hpp"
 #include "hns/sim/rng.hpp"
@@ -134,6 +139,9 @@ struct Context {
   std::map<std::string, PolicyNet> finished;  // stage name -> its best network
   std::string last_stage;                     // the stage finished most recently
   ProcessGroup* group = nullptr;              // distributed runs only
+  // train.samples = stream: D_heuristic's training and validation episodes, streamed
+  // (c.heuristic stays empty).
+  std::unique_ptr<SampleStream> stream_train, stream_val;
   // Channels-last weights and inputs on the CPU (see to_channels_last), in one
   // process and on every rank alike (the collectives copy through contiguous
   // buffers, by logical index).
@@ -280,9 +288,9 @@ void set_training(PolicyNet& net, Mode mode) {
 // the weights as they are now: the running averages (momentum 0.1) lag behind the
 // weights, which made validation, best-checkpoint choice and acting disagree with
 // training. Only the encoder a stage trains is re-estimated.
-void recalibrate_batchnorm(PolicyNet& net, Forward& forward, const std::vector<size_t>& pool, int batches, int batch,
-                           uint64_t seed, ProcessGroup* group) {
-  if (batches <= 0 || pool.empty()) return;
+// `run_batches(n)` makes the forward passes of n training batches.
+void recalibrate_batchnorm(PolicyNet& net, int batches, const std::function<void(int)>& run_batches) {
+  if (batches <= 0) return;
   std::vector<SyncBatchNorm2dImpl*> norms;
   for (auto* e : trained_encoders(net))
     for (auto& m : e->modules(false))
@@ -295,9 +303,7 @@ void recalibrate_batchnorm(PolicyNet& net, Forward& forward, const std::vector<s
     torch::NoGradGuard no_grad;
     net->eval();
     for (auto* e : trained_encoders(net)) e->train();
-    const auto order = epoch_batches(pool, batch, seed);
-    for (size_t k = 0; k < order.size() && static_cast<int>(k) < batches; ++k)
-      if (const auto mine = local_batch(order[k], group)) forward(*mine);
+    run_batches(batches);
   }
   for (auto* bn : norms) bn->momentum = 0.1;
   net->eval();
@@ -539,6 +545,32 @@ struct EpochSteps {
   long steps = 0;
 };
 
+// One optimiser step on this rank's part of a batch (and, fine-tuning, its other
+// half); returns the batch's loss, summed over ranks.
+double optimiser_step(Context& c, const StageDef& s, Forward& forward, const SampleSet& set, StageProgress& st,
+                      const std::vector<size_t>& mine, const std::vector<size_t>* other, int epoch) {
+  torch::Tensor loss = step_loss(c, forward, set, s, mine, other);
+  st.optimizer.zero_grad();
+  loss.backward();
+  const double value = c.group ? allreduce_gradients(*c.group, st.params, loss) : loss.item<double>();
+  st.optimizer.step();
+  if (!std::isfinite(value))
+    throw TrainError("stage " + s.name + " epoch " + std::to_string(epoch) + ": the loss is not finite (" +
+                     std::to_string(value) + ")");
+  return value;
+}
+
+// The epoch's tally after a step over `n` samples (fine-tuning: n per half).
+void count_step(EpochSteps& done, double value, size_t n, bool finetune, int epoch, Progress& progress) {
+  done.loss_sum += value * n;
+  done.seen += static_cast<long>(n * (finetune ? 2 : 1));
+  ++done.steps;
+  char note[64];
+  std::snprintf(note, sizeof note, "epoch %d loss %.4g", epoch, done.loss_sum / std::max<long>(1, done.seen / (finetune ? 2 : 1)));
+  progress.note(note);
+  progress.tick(static_cast<long>(n * (finetune ? 2 : 1)));
+}
+
 // One epoch of optimiser steps over the epoch's shuffled batches.
 EpochSteps train_epoch(Context& c, const StageDef& s, Forward& forward, const SampleSet& set, const StagePools& pools,
                        StageProgress& st, int epoch, int epochs, uint64_t stage_seed, Progress& progress) {
@@ -563,23 +595,51 @@ EpochSteps train_epoch(Context& c, const StageDef& s, Forward& forward, const Sa
     if (!mine) continue;
     std::optional<std::vector<size_t>> mine_other;
     if (finetune) mine_other = c.group ? rank_slice(other[k], c.rank(), c.world()) : other[k];
-    torch::Tensor loss = step_loss(c, forward, set, s, *mine, mine_other ? &*mine_other : nullptr);
-    st.optimizer.zero_grad();
-    loss.backward();
-    const double value = c.group ? allreduce_gradients(*c.group, st.params, loss) : loss.item<double>();
-    st.optimizer.step();
-    if (!std::isfinite(value))
-      throw TrainError("stage " + s.name + " epoch " + std::to_string(epoch) + ": the loss is not finite (" +
-                       std::to_string(value) + ")");
-    done.loss_sum += value * batches[k].size();
-    done.seen += static_cast<long>(batches[k].size() * (finetune ? 2 : 1));
-    ++done.steps;
-    char note[64];
-    std::snprintf(note, sizeof note, "epoch %d loss %.4g", epoch, done.loss_sum / std::max<long>(1, done.seen / (finetune ? 2 : 1)));
-    progress.note(note);
-    progress.tick(static_cast<long>(batches[k].size() * (finetune ? 2 : 1)));
+    const double value = optimiser_step(c, s, forward, set, st, *mine, mine_other ? &*mine_other : nullptr, epoch);
+    count_step(done, value, batches[k].size(), finetune, epoch, progress);
   }
   return done;
+}
+
+// Sample indices 0..n-1: every sample of a streamed batch.
+std::vector<size_t> all_of(const SampleSet& batch) {
+  std::vector<size_t> idx(batch.size_n());
+  std::iota(idx.begin(), idx.end(), 0);
+  return idx;
+}
+
+// One epoch of optimiser steps over batches drawn from the training stream.
+EpochSteps train_streamed_epoch(Context& c, const StageDef& s, Forward& forward, StageProgress& st, int epoch,
+                                int epochs, uint64_t stage_seed, Progress& progress) {
+  const int batch = c.cfg.train.batch;
+  set_training(forward.net, s.mode);
+  const long steps = c.stream_train->batches(batch);
+  EpochSteps done;
+  c.stream_train->for_each_batch(derive_seed(stage_seed, epoch), true, batch, [&](const SampleSet& b) {
+    set_learning_rate(st.optimizer, scheduled_lr(c.cfg.train, epoch * steps + done.steps, epochs * steps));
+    forward.set = &b;
+    const double value = optimiser_step(c, s, forward, b, st, all_of(b), nullptr, epoch);
+    count_step(done, value, b.size_n(), false, epoch, progress);
+    return true;
+  });
+  return done;
+}
+
+// The mean loss over the validation stream, in order.
+double streamed_mean_loss(Forward& f, SampleStream& stream, Target t, int batch, bool mask_padding) {
+  if (stream.samples() == 0) return std::nan("");
+  torch::NoGradGuard no_grad;
+  f.net->eval();
+  double sum = 0, count = 0;
+  stream.for_each_batch(0, false, batch, [&](const SampleSet& b) {
+    f.set = &b;
+    const std::vector<size_t> idx = all_of(b);
+    const SquaredError e = squared_error(f(idx), b, idx, t, mask_padding);
+    sum += e.sum.item<double>();
+    count += e.count;
+    return true;
+  });
+  return sum / std::max(1.0, count);
 }
 
 // The validation loss (fine-tuning: the mean of its two halves); the training
@@ -641,6 +701,99 @@ PolicyNet finish_stage(Context& c, const StageDef& s, PolicyNet& net, double bes
   return result;
 }
 
+// The forward passes of BatchNorm's re-estimate: the first batches of a shuffled
+// pass over the training pool, or of the training stream.
+std::function<void(int)> recalibration_batches(Context& c, Forward& forward, const std::vector<size_t>& pool,
+                                               uint64_t seed) {
+  const int batch = c.cfg.train.batch;
+  if (c.stream_train)
+    return [&c, &forward, seed, batch](int batches) {
+      int k = 0;
+      c.stream_train->for_each_batch(seed, true, batch, [&](const SampleSet& b) {
+        forward.set = &b;
+        forward(all_of(b));
+        return ++k < batches;
+      });
+    };
+  return [&c, &forward, &pool, seed, batch](int batches) {
+    const auto order = epoch_batches(pool, batch, seed);
+    for (size_t k = 0; k < order.size() && static_cast<int>(k) < batches; ++k)
+      if (const auto mine = local_batch(order[k], c.group)) forward(*mine);
+  };
+}
+
+// The validation loss over the validation stream; the training loss where no
+// episode was held out.
+double streamed_validation_loss(Context& c, const StageDef& s, Forward& forward, double train_loss) {
+  const double val = streamed_mean_loss(forward, *c.stream_val, s.target, c.cfg.train.batch, c.cfg.train.mask_padding);
+  return std::isnan(val) ? train_loss : val;
+}
+
+// The process's peak resident memory so far (the kernel's high-water mark).
+long peak_rss_mib() {
+  struct rusage usage {};
+  ::getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024;
+}
+
+// Bytes of memory this process may still take (MemAvailable), or 0 if unknown.
+double available_memory() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string line;
+  double kib = 0;
+  while (std::getline(meminfo, line))
+    if (std::sscanf(line.c_str(), "MemAvailable: %lf kB", &kib) == 1) return kib * 1024.0;
+  return 0;
+}
+
+std::string memory_text(double bytes) {
+  char text[32];
+  if (bytes < 1024.0 * 1024.0 * 1024.0)
+    std::snprintf(text, sizeof text, "%.1f MiB", bytes / (1024.0 * 1024.0));
+  else
+    std::snprintf(text, sizeof text, "%.2f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+  return text;
+}
+
+// How D_heuristic's stacks are held (train.samples), chosen once per run folder:
+// auto takes memory where the stacks fit in 60% of the available memory, and the
+// choice is kept in samples.txt so a resumed run streams or not as it began.
+std::string samples_mode(Context& c, const EpisodeCatalog& catalog) {
+  const std::string kept_path = c.run.path("samples.txt");
+  const double need = catalog.stack_memory(), have = available_memory();
+  std::string mode = c.cfg.train.samples;
+  if (const auto kept = read_file(kept_path); kept && c.request.resume && mode == "auto") mode = kept->substr(0, kept->find('\n'));
+  if (mode == "auto") mode = have > 0 && need > 0.6 * have ? "stream" : "memory";
+  c.run.log("D_heuristic: " + std::to_string(catalog.samples()) + " samples in " + std::to_string(catalog.episodes.size()) +
+                " episodes, " + memory_text(need) + " of stacks in memory (" + memory_text(have) + " available): " + mode,
+            true);
+  if (mode == "memory" && have > 0 && need > 0.9 * have)
+    throw TrainError("train.samples=memory: D_heuristic's stacks take " + memory_text(need) + ", more than this machine has (" +
+                     memory_text(have) + " available); use train.samples=stream");
+  if (c.run.writer()) write_file_atomically(kept_path, mode + "\n");
+  return mode;
+}
+
+// Opens D_heuristic: returns true for the in-memory path (the caller loads it);
+// streams its training and validation episodes otherwise.
+bool open_heuristic_samples(Context& c) {
+  const TrainConfig& t = c.cfg.train;
+  const EpisodeCatalog catalog = catalog_episodes(c.request.heuristic, c.cfg, t.subset);
+  if (samples_mode(c, catalog) == "memory") return true;
+  if (c.group) throw TrainError("train.samples=stream: a distributed run holds its samples in memory (train.samples=memory)");
+  // Validation by episode, as the in-memory split.
+  const std::vector<uint8_t> is_val = validation_mask(static_cast<int>(catalog.episodes.size()), t.val_fraction, t.seed);
+  std::vector<StreamEpisode> train, val;
+  for (const auto& e : catalog.episodes) (is_val[e.index] ? val : train).push_back(e);
+  c.stream_train = std::make_unique<SampleStream>(catalog, train, c.cfg, t.subset, t.buffer_samples, t.stream_workers);
+  c.stream_val = std::make_unique<SampleStream>(catalog, val, c.cfg, t.subset, t.buffer_samples, t.stream_workers);
+  c.run.log("D_heuristic streamed: " + std::to_string(c.stream_train->samples()) + " train, " +
+            std::to_string(c.stream_val->samples()) + " val samples; a shuffle buffer of " +
+            std::to_string(t.buffer_samples) + " (" + memory_text(static_cast<double>(t.buffer_samples) * catalog.stack_bytes) +
+            "), " + std::to_string(t.stream_workers) + " render threads");
+  return false;
+}
+
 // Trains one stage, resuming from its last checkpoint; returns its best network.
 // Phases: reuse a finished stage, build the network, pools, resume, then per epoch
 // steps, BatchNorm re-estimate, validation and checkpoints; finish.
@@ -651,34 +804,42 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   PolicyNet net = initial_net(c, s);
   prepare_for_training(net, c.device, c.cfg.observation.size, c.cfg.train.small_convs == "dense");
   const bool finetune = s.mode == Mode::FineTune;
+  // Streamed stages compute frozen features and network A's predictions on every
+  // pass instead of caching them for the whole set.
+  const bool streamed = !finetune && c.stream_train;
   const SampleSet& set = finetune ? c.human : c.heuristic;
-  if (set.size_n() == 0) throw TrainError("stage " + s.name + ": no samples");
+  if (streamed ? c.stream_train->samples() == 0 : set.size_n() == 0) throw TrainError("stage " + s.name + ": no samples");
   Forward forward{net, &set, {}, c.device, c.channels_last()};
-  const StagePools pools = stage_pools(c, s, set);
+  const StagePools pools = streamed ? StagePools{} : stage_pools(c, s, set);
   StageProgress st = resume_stage(c, s, net);
   CheckpointMeta meta = meta_for(c, s);
-  if (s.mode != Mode::Full) forward.features = cache_features(net, set, c.device, c.cfg.train.batch, c.channels_last());
-  if (s.mode == Mode::Full && net->kind == NetKind::PeN)
+  if (!streamed && s.mode != Mode::Full)
+    forward.features = cache_features(net, set, c.device, c.cfg.train.batch, c.channels_last());
+  if (!streamed && s.mode == Mode::Full && net->kind == NetKind::PeN)
     forward.mate_predictions = cache_mate_predictions(net, set, c.device, c.cfg.train.batch, c.channels_last());
 
   const int epochs = finetune ? c.cfg.train.finetune_epochs : c.cfg.train.epochs;
   const uint64_t stage_seed = derive_seed(static_cast<uint64_t>(c.cfg.train.seed), std::hash<std::string>{}(s.name));
   // Per batch on a terminal: samples/s, ETA and the epoch's running loss.
-  const long per_epoch = static_cast<long>(finetune ? 2 * pools.train_a.size() : pools.train_a.size());
+  const long train_samples = streamed ? c.stream_train->samples() : static_cast<long>(pools.train_a.size());
+  const long per_epoch = finetune ? 2 * train_samples : train_samples;
   Progress progress("train " + s.name, static_cast<long>(epochs - st.start_epoch) * per_epoch, "samples", c.run.writer());
   for (int epoch = st.start_epoch; epoch < epochs; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
     const double comm0 = c.group ? c.group->comm_seconds() : 0.0;
-    const EpochSteps steps = train_epoch(c, s, forward, set, pools, st, epoch, epochs, stage_seed, progress);
+    const EpochSteps steps = streamed ? train_streamed_epoch(c, s, forward, st, epoch, epochs, stage_seed, progress)
+                                      : train_epoch(c, s, forward, set, pools, st, epoch, epochs, stage_seed, progress);
     if (s.mode == Mode::Full)
-      recalibrate_batchnorm(net, forward, pools.train_a, c.cfg.train.bn_recalibrate, c.cfg.train.batch,
-                            derive_seed(stage_seed, 0xB4 + epoch), c.group);
-    const double train_loss = steps.loss_sum / std::max<size_t>(1, pools.train_a.size());
-    const double val = validation_loss(c, s, forward, pools, train_loss);
+      recalibrate_batchnorm(net, streamed || !pools.train_a.empty() ? c.cfg.train.bn_recalibrate : 0,
+                            recalibration_batches(c, forward, pools.train_a, derive_seed(stage_seed, 0xB4 + epoch)));
+    const double train_loss = steps.loss_sum / std::max<long>(1, train_samples);
+    const double val = streamed ? streamed_validation_loss(c, s, forward, train_loss)
+                                : validation_loss(c, s, forward, pools, train_loss);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     record_epoch(c, s, net, meta, st, epoch, epochs, train_loss, val, steps.seen / seconds, comm0, steps.steps);
   }
   progress.finish();
+  c.run.log("stage " + s.name + ": peak RSS " + std::to_string(peak_rss_mib()) + " MiB");
   return finish_stage(c, s, net, st.best_val);
 }
 
@@ -753,7 +914,7 @@ std::string train(const TrainRequest& r) {
   bool needs_heuristic = false;
   for (const auto& s : stages) needs_heuristic |= s != "ft" && !fs::exists(c.run.stage_dir(s) + "/done") &&
                                                  !finished_elsewhere(r, s);
-  if (needs_heuristic) {
+  if (needs_heuristic && open_heuristic_samples(c)) {
     c.heuristic = load_samples(r.heuristic, cfg, {cfg.train.subset, false});
     c.heuristic_split = split_by_episode(c.heuristic.episode, cfg.train.val_fraction, cfg.train.seed);
     c.run.log("D_heuristic: " + std::to_string(c.heuristic.size_n()) + " samples (" +

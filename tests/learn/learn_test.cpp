@@ -3,7 +3,9 @@
 #include <ATen/autocast_mode.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <cstring>
 #include <numeric>
@@ -12,6 +14,7 @@
 
 #include "../../src/learn/checkpoint.hpp"
 #include "../../src/learn/loss.hpp"
+#include "../../src/learn/stream.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
 #include "hns/eval/runner.hpp"
@@ -21,6 +24,7 @@
 #include "hns/learn/samples.hpp"
 #include "hns/learn/analyze.hpp"
 #include "hns/learn/train.hpp"
+#include "hns/util/files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -742,6 +746,112 @@ TEST(Samples, GuidanceMinutesTakeWholeEpisodesInTurn) {
   EXPECT_THROW(select_episodes(paths, {1.0, 2.5}), std::runtime_error);
   // Without minutes the fraction decides: the first half of each dataset.
   EXPECT_EQ(select_episodes(paths, {0.5, 0.0}).size(), 3u);
+}
+
+// A collected D_heuristic at 32 x 32 for the stream tests (made once).
+const std::string& stream_dataset(Config& cfg) {
+  cfg.sim.time.episode_seconds = 12;
+  cfg.observation.size = 32;
+  cfg.collect.settings = "3v3";
+  cfg.collect.episodes = 5;
+  cfg.train.subset = 0.3;
+  static const std::string path = [&] {
+    const std::string p = scratch("stream.h5");
+    collect(cfg, p, false);
+    return p;
+  }();
+  return path;
+}
+
+// Every (episode, seeker, step) of a pass with its stack's bytes.
+using SampleKey = std::tuple<int, int, int>;
+std::map<SampleKey, std::vector<uint8_t>> pass_samples(SampleStream& stream, uint64_t seed, bool shuffle, int batch,
+                                                       std::vector<SampleKey>* order = nullptr) {
+  std::map<SampleKey, std::vector<uint8_t>> seen;
+  stream.for_each_batch(seed, shuffle, batch, [&](const SampleSet& b) {
+    EXPECT_LE(b.size_n(), static_cast<size_t>(batch));
+    for (size_t i = 0; i < b.size_n(); ++i) {
+      const SampleKey key{b.episode[i], b.seeker[i], b.step[i]};
+      EXPECT_FALSE(seen.count(key)) << "a sample came twice";
+      seen[key].assign(b.stack(i), b.stack(i) + b.stack_bytes);
+      if (order) order->push_back(key);
+    }
+    return true;
+  });
+  return seen;
+}
+
+TEST(Stream, APassHandsEverySampleOnceWithTheStacksOfTheInMemorySet) {
+  Config cfg;
+  const std::string& data = stream_dataset(cfg);
+  const SampleSet memory = load_samples({data}, cfg, {cfg.train.subset, false});
+  const EpisodeCatalog catalog = catalog_episodes({data}, cfg, cfg.train.subset);
+  EXPECT_EQ(catalog.samples(), static_cast<long>(memory.size_n()));
+  SampleStream stream(catalog, catalog.episodes, cfg, cfg.train.subset, 16, 2);
+  const auto seen = pass_samples(stream, 7, true, 10);
+  ASSERT_EQ(seen.size(), memory.size_n());
+  for (size_t i = 0; i < memory.size_n(); ++i) {
+    const auto it = seen.find({memory.episode[i], memory.seeker[i], memory.step[i]});
+    ASSERT_NE(it, seen.end());
+    EXPECT_EQ(0, std::memcmp(it->second.data(), memory.stack(i), memory.stack_bytes));
+  }
+}
+
+TEST(Stream, TheOrderIsTheSeedsWhateverTheWorkerCount) {
+  Config cfg;
+  const std::string& data = stream_dataset(cfg);
+  const EpisodeCatalog catalog = catalog_episodes({data}, cfg, cfg.train.subset);
+  std::vector<SampleKey> one, three, other_seed, in_order;
+  SampleStream a(catalog, catalog.episodes, cfg, cfg.train.subset, 32, 1), b(catalog, catalog.episodes, cfg, cfg.train.subset, 32, 3);
+  pass_samples(a, 11, true, 8, &one);
+  pass_samples(b, 11, true, 8, &three);
+  pass_samples(a, 12, true, 8, &other_seed);
+  pass_samples(a, 0, false, 8, &in_order);
+  EXPECT_EQ(one, three);
+  EXPECT_NE(one, other_seed);
+  // Without shuffling the samples keep the episodes' order, as validation reads them.
+  EXPECT_TRUE(std::is_sorted(in_order.begin(), in_order.end(), [](const SampleKey& x, const SampleKey& y) {
+    return std::get<0>(x) < std::get<0>(y);
+  }));
+  EXPECT_NE(one, in_order);
+}
+
+TEST(Stream, StoppingEarlyEndsThePass) {
+  Config cfg;
+  const std::string& data = stream_dataset(cfg);
+  const EpisodeCatalog catalog = catalog_episodes({data}, cfg, cfg.train.subset);
+  SampleStream stream(catalog, catalog.episodes, cfg, cfg.train.subset, 8, 2);
+  int batches = 0;
+  stream.for_each_batch(3, true, 4, [&](const SampleSet&) { return ++batches < 2; });
+  EXPECT_EQ(batches, 2);
+}
+
+TEST(Stream, AStreamedRunIsTheSameWhateverTheRenderThreads) {
+  Config cfg;
+  const std::string& data = stream_dataset(cfg);
+  TrainRequest req;
+  req.cfg = cfg;
+  req.cfg.train.method = "il-long";
+  req.cfg.train.epochs = 1;
+  req.cfg.train.batch = 16;
+  req.cfg.train.threads = 1;
+  req.cfg.train.samples = "stream";
+  req.cfg.train.buffer_samples = 40;
+  req.heuristic = {data};
+  std::vector<std::string> policies;
+  for (int workers : {1, 2}) {
+    req.cfg.train.stream_workers = workers;
+    req.out = scratch("run_stream_" + std::to_string(workers));
+    policies.push_back(read_file(train(req)).value());
+  }
+  EXPECT_EQ(policies[0], policies[1]);
+  const std::string log = read_file(req.out + "/log.txt").value();
+  EXPECT_NE(log.find("D_heuristic streamed"), std::string::npos) << log;
+  EXPECT_NE(log.find("peak RSS"), std::string::npos);
+  // The in-memory run of the same config learns from the same samples, in another order.
+  req.cfg.train.samples = "memory";
+  req.out = scratch("run_memory");
+  EXPECT_NE(read_file(train(req)).value(), policies[0]);
 }
 
 // hns analyze guidance reads the human-controlled steps only, and one policy on

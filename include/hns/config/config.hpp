@@ -372,6 +372,11 @@ struct TrainConfig {
   // faster steps at 40 x 40, ~2x at 32 x 32 here) or oneDNN's kernels (builds
   // before the option). CUDA training always runs the kernels.
   std::string small_convs = "dense";
+  // D_heuristic's frame stacks held in memory, or streamed from the datasets through
+  // a shuffle buffer (memory bounded by the buffer); auto: memory when it fits.
+  std::string samples = "auto";
+  int buffer_samples = 4096;
+  int stream_workers = 1;
   template <class V>
   void visit(V& v) {
     v.choice("method", method, {"il", "il-long", "il-ft", "il-long-ft", "pe-n", "pe-h", "pe-t"}, "the method");
@@ -407,6 +412,13 @@ struct TrainConfig {
     v.choice("small_convs", small_convs, {"dense", "kernels"},
              "training's convolutions on inputs of 2 x 2 pixels or less, on the CPU: dense (matrix products, faster; the "
              "same sums in another order) or kernels (oneDNN's, as builds before the option trained)");
+    v.choice("samples", samples, {"auto", "memory", "stream"},
+             "D_heuristic's frame stacks: memory (rendered once and held; fastest where they fit), stream (rendered each "
+             "epoch by worker threads into a shuffle buffer; memory set by buffer_samples), auto (memory when the "
+             "estimate fits in 60% of the available memory)");
+    v.number("buffer_samples", buffer_samples, 1, 100000000,
+             "samples=stream: shuffle buffer size in samples (its memory: this x the stack's bytes)");
+    v.number("stream_workers", stream_workers, 1, 256, "samples=stream: threads that read and render episodes");
   }
 };
 

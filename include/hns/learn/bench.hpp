@@ -21,11 +21,18 @@ struct TrainBenchResult {
   double train_per_s() const { return trained / train_seconds; }
   double network_per_s() const { return trained / network_seconds; }
   double infer_per_s() const { return inferred / infer_seconds; }
+  // --samples stream: the same steps on batches from a stream of the dataset
+  // (rendered by its worker threads meanwhile), and one pass of the stream alone.
+  long stream_trained = 0, stream_rendered = 0;
+  double stream_train_seconds = 0, stream_render_seconds = 0;
+  double stream_train_per_s() const { return stream_trained / stream_train_seconds; }
+  double stream_render_per_s() const { return stream_rendered / stream_render_seconds; }
   // Every trained sample also had to be drawn once.
   double end_to_end_per_s() const { return trained / (train_seconds + trained / render_per_s()); }
 };
 
-TrainBenchResult bench_train(const Config& cfg, const std::string& data, int size, int steps, int max_episodes);
+TrainBenchResult bench_train(const Config& cfg, const std::string& data, int size, int steps, int max_episodes,
+                             bool stream = false);
 
 // `hns bench infer`: a trained policy acting on a dataset's frame stacks, in fp32
 // and in bf16 (eval.precision), and how far apart the two put their targets.

@@ -5,6 +5,7 @@
 // No torch here: the cache is plain memory, so it is shared by every method.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,25 @@ std::vector<std::pair<size_t, std::string>> select_episodes(const std::vector<st
 SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg, const SampleFilter& filter,
                        const EpisodeSelection& selection = {});
 
+// How many samples an episode gives (its kept steps times seekers), without
+// rendering: what add_episode keeps, counted.
+long count_samples(const EpisodeRecord& r, const Config& cfg, double subset);
+
+// Renders the kept samples of one episode at a time, reusing one renderer (it owns
+// a GL context: one sampler per thread).
+class EpisodeSampler {
+ public:
+  explicit EpisodeSampler(const Config& cfg);
+  ~EpisodeSampler();
+  EpisodeSampler(const EpisodeSampler&) = delete;
+  EpisodeSampler& operator=(const EpisodeSampler&) = delete;
+  SampleSet render(const EpisodeRecord& r, int episode_index, double subset);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 // Builds a sample set from in-memory records (tests, the robomimic export);
 // with_next also keeps each sample's stack one decision step later.
 SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const Config& cfg, double subset,
@@ -84,6 +104,8 @@ struct Split {
   std::vector<size_t> train, val;
 };
 Split split_by_episode(const std::vector<int>& episode, double val_fraction, int seed);
+// Which of `episodes` episodes validate (1) under that split.
+std::vector<uint8_t> validation_mask(int episodes, double val_fraction, int seed);
 
 // One epoch's shuffled batches of a pool: a pure function of the seed.
 std::vector<std::vector<size_t>> epoch_batches(std::vector<size_t> pool, int batch, uint64_t seed);
