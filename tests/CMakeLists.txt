@@ -67,6 +67,9 @@ if(HNS_WITH_TORCH)
   set_tests_properties(full_disk PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
+# Every hns command the README and docs/ show parses as written.
+add_test(NAME doc_commands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/doc_commands_test.sh $<TARGET_FILE:hns> ${PROJECT_SOURCE_DIR})
+
 # cmake --install into a scratch prefix: the binary and the Python package work from there.
 if(HNS_WITH_PYTHON)
   set(HNS_INSTALL_TEST_PYTHON ${Python3_EXECUTABLE})

@@ -324,6 +324,10 @@ int main(int argc, char** argv) {
   CLI::App app{"hns: multi-robot hide-and-seek from single-human guidance"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hns " HNS_VERSION);
+  // Hidden: parse the command line in full (flags, values, required options) and stop,
+  // so the commands the documentation shows are checked without running them.
+  bool parse_only = false;
+  app.add_flag("--parse-only", parse_only, "parse the command line and exit")->group("");
   // Help shows each flag's default where the flag holds one itself; config-backed
   // flags name their key and default in the text.
   app.option_defaults()->always_capture_default();
@@ -346,6 +350,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hns: error: %s (see hns --help)\n", e.what());
     return 2;
   }
+  if (parse_only) return 0;
   int status = 2;
   for (auto& [cmd, run] : handlers)
     if (cmd->parsed()) {

@@ -765,8 +765,7 @@ std::string samples_mode(Context& c, const EpisodeCatalog& catalog) {
   if (const auto kept = read_file(kept_path); kept && c.request.resume && mode == "auto") mode = kept->substr(0, kept->find('\n'));
   if (mode == "auto") mode = have > 0 && need > 0.6 * have ? "stream" : "memory";
   c.run.log("D_heuristic: " + std::to_string(catalog.samples()) + " samples in " + std::to_string(catalog.episodes.size()) +
-                " episodes, " + memory_text(need) + " of stacks in memory (" + memory_text(have) + " available): " + mode,
-            true);
+                " episodes, " + memory_text(need) + " of stacks in memory (" + memory_text(have) + " available): " + mode);
   if (mode == "memory" && have > 0 && need > 0.9 * have)
     throw TrainError("train.samples=memory: D_heuristic's stacks take " + memory_text(need) + ", more than this machine has (" +
                      memory_text(have) + " available); use train.samples=stream");
