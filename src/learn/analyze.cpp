@@ -1,5 +1,7 @@
 #include "hns/learn/analyze.hpp"
 
+#include "methods.hpp"
+
 #include <cmath>
 #include <numeric>
 #include <set>
@@ -51,7 +53,7 @@ TargetReport analyze_targets(const std::string& policy_path, const std::string& 
     pool.resize(set.size_n());
     std::iota(pool.begin(), pool.end(), 0);
   }
-  const bool il = policy->method() == "il" || policy->method() == "il-ft";
+  const bool il = method_def(policy->method()).own_target == Target::OwnIl;
   TargetReport r;
   std::set<int> episodes;
   const std::vector<Vec2> predicted = predict_pool(*policy, set, pool);

@@ -1,6 +1,10 @@
 #include "stream.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
+#include <cstdio>
+#include <fstream>
 #include <condition_variable>
 #include <cstring>
 #include <exception>
@@ -14,6 +18,32 @@
 #include "hns/util/progress.hpp"
 
 namespace hns {
+
+// The process's peak resident memory so far (the kernel's high-water mark).
+long peak_rss_mib() {
+  struct rusage usage {};
+  ::getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024;
+}
+
+// Bytes of memory this process may still take (MemAvailable), or 0 if unknown.
+double available_memory() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string line;
+  double kib = 0;
+  while (std::getline(meminfo, line))
+    if (std::sscanf(line.c_str(), "MemAvailable: %lf kB", &kib) == 1) return kib * 1024.0;
+  return 0;
+}
+
+std::string memory_text(double bytes) {
+  char text[32];
+  if (bytes < 1024.0 * 1024.0 * 1024.0)
+    std::snprintf(text, sizeof text, "%.1f MiB", bytes / (1024.0 * 1024.0));
+  else
+    std::snprintf(text, sizeof text, "%.2f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+  return text;
+}
 
 long EpisodeCatalog::samples() const {
   long n = 0;

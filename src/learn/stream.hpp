@@ -75,6 +75,12 @@ class SampleStream {
   long samples_ = 0;
 };
 
+// The process's peak resident memory so far (MiB), the memory it may still take
+// (bytes, MemAvailable; 0 if unknown), and an amount of bytes as text.
+long peak_rss_mib();
+double available_memory();
+std::string memory_text(double bytes);
+
 // Appends sample i of `from` to `to` (stacks, targets and the sample's labels).
 void append_sample(const SampleSet& from, size_t i, SampleSet& to);
 

@@ -19,6 +19,10 @@
 #include "distributed.hpp"
 #include "hns/config/compare.hpp"
 #include "loss.hpp"
+#include "forward.hpp"
+#include "methods.hpp"
+#include "run_folder.hpp"
+#include "stage_reuse.hpp"
 #include "stream.hpp"
 #include "hns/learn/model.hpp"
 #include "hns/learn/samples.hpp"
@@ -32,112 +36,16 @@ namespace hns {
 
 namespace {
 
-enum class Mode { Full, Head, FineTune };
-
-struct StageDef {
-  std::string name;
-  NetKind kind = NetKind::Single;
-  int outputs = 2;
-  Target target = Target::OwnLong;
-  Mode mode = Mode::Full;
-};
-
-// The seven methods, each described once: the stages it trains on D_heuristic
-// (in order), how it uses D_human, its final network and its fine-tuning target.
-// FineTune::Required: il-ft, il-long-ft; Expected: the PE methods, which skip it only on --no-finetune.
-enum class FineTune { None, Required, Expected };
-struct MethodDef {
-  std::string name;
-  std::vector<std::string> stages;
-  FineTune fine_tune = FineTune::Expected;
-  NetKind kind = NetKind::Single;
-  Target finetune_target = Target::OwnLong;
-};
-
-const MethodDef& method_def(const std::string& name) {
-  static const std::vector<MethodDef> methods{
-      {"il", {"il"}, FineTune::None},
-      {"il-long", {"il-long"}, FineTune::None},
-      {"il-ft", {"il"}, FineTune::Required, NetKind::Single, Target::OwnIl},
-      {"il-long-ft", {"il-long"}, FineTune::Required},
-      {"pe-t", {"team", "pe-t-head"}, FineTune::Expected},
-      {"pe-n", {"mates", "pe-n"}, FineTune::Expected, NetKind::PeN},
-      {"pe-h", {"il-long", "mates", "pe-h-head"}, FineTune::Expected, NetKind::PeH},
-  };
-  for (const auto& m : methods)
-    if (m.name == name) return m;
-  throw TrainError("unknown method '" + name + "'");
-}
-
-StageDef stage_def(const std::string& name, const std::string& method, const TrainConfig& t) {
-  // A head stage that trains its encoders too (train.head_encoders) is a full stage.
-  const Mode head_mode = t.head_encoders == "trained" ? Mode::Full : Mode::Head;
-  if (name == "il") return {name, NetKind::Single, 2, Target::OwnIl, Mode::Full};
-  if (name == "il-long") return {name, NetKind::Single, 2, Target::OwnLong, Mode::Full};
-  if (name == "team") return {name, NetKind::Single, 8, Target::Team, Mode::Full};
-  if (name == "mates") return {name, NetKind::Single, 6, Target::Mates, Mode::Full};
-  if (name == "pe-t-head") return {name, NetKind::Single, 2, Target::OwnLong, head_mode};
-  if (name == "pe-n") return {name, NetKind::PeN, 2, Target::OwnLong, Mode::Full};
-  if (name == "pe-h-head") return {name, NetKind::PeH, 2, Target::OwnLong, head_mode};
-  if (name == "ft") {
-    const MethodDef& m = method_def(method);
-    return {name, m.kind, 2, m.finetune_target, Mode::FineTune};
-  }
-  throw TrainError("unknown stage '" + name + "'");
-}
-
-// Run folder: config, overrides, metrics.csv, log, stages/<name>/{best,last}.pt.
-// Only the writer (rank 0 of a distributed run) writes it.
-class RunFolder {
- public:
-  RunFolder(std::string root, bool writer) : root_(std::move(root)), writer_(writer) {}
-  bool writer() const { return writer_; }
-  std::string stage_dir(const std::string& stage) const { return root_ + "/stages/" + stage; }
-  std::string path(const std::string& name) const { return root_ + "/" + name; }
-  // Off a terminal only `always` lines (one per epoch) reach stderr: logs of batch
-  // jobs stay short, and the run folder's log.txt has every line.
-  void log(const std::string& line, bool always = false) const {
-    if (!writer_) return;
-    append_to_file(path("log.txt"), line + "\n");
-    if (isatty(fileno(stderr)))
-      std::cerr << "\r\033[K" << line << "\n";  // over a progress line
-    else if (always)
-      std::cerr << line << "\n";
-  }
-  void metric(const std::string& stage, int epoch, double train, double val, double rate) const {
-    append_row("metrics.csv", "stage,epoch,train_loss,val_loss,samples_per_s", stage, epoch, train, val, rate);
-  }
-  void distributed_metric(const std::string& stage, int epoch, int world, double rate, double comm_per_step) const {
-    append_row("distributed.csv", "stage,epoch,world_size,samples_per_s,comm_s_per_step", stage, epoch, world, rate,
-               comm_per_step);
-  }
-
- private:
-  // One CSV row, the header first when the file is new.
-  template <class... Values>
-  void append_row(const std::string& name, const char* header, const std::string& stage, const Values&... values) const {
-    if (!writer_) return;
-    std::ostringstream row;
-    if (!fs::exists(path(name))) row << header << "\n";
-    row << stage;
-    ((row << "," << values), ...);
-    row << "\n";
-    append_to_file(path(name), row.str());
-  }
-
-  std::string root_;
-  bool writer_ = true;
-};
-
 struct Context {
   const TrainRequest& request;
   const Config& cfg;
+  const MethodDef& method;
   torch::Device device;
   RunFolder run;
   SampleSet heuristic, human;
   Split heuristic_split;
-  std::map<std::string, PolicyNet> finished;  // stage name -> its best network
-  std::string last_stage;                     // the stage finished most recently
+  std::map<StageId, PolicyNet> finished;  // each finished stage's best network
+  StageId last_stage = StageId::IlLong;   // the stage finished most recently
   ProcessGroup* group = nullptr;              // distributed runs only
   // train.samples = stream: D_heuristic's training and validation episodes, streamed
   // (c.heuristic stays empty).
@@ -164,95 +72,6 @@ CheckpointMeta meta_for(const Context& c, const StageDef& s) {
   m.targets = c.cfg.train.targets;
   m.direction_step = c.cfg.train.direction_step;
   return m;
-}
-
-torch::Tensor gather_input(const SampleSet& set, const std::vector<size_t>& idx, const torch::Device& device,
-                           bool channels_last) {
-  std::vector<const uint8_t*> stacks(idx.size());
-  for (size_t i = 0; i < idx.size(); ++i) stacks[i] = set.stack(idx[i]);
-  return to_input(stacks, set.frames * 4, set.size, device, channels_last);
-}
-
-// `compute` (a frozen part of the network) for every sample of a set, once, in
-// eval mode and in batches.
-template <class Compute>
-torch::Tensor cache_per_sample(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
-                               bool channels_last, const char* what, Compute compute) {
-  torch::NoGradGuard no_grad;
-  net->eval();
-  std::vector<torch::Tensor> parts;
-  Progress progress(what, static_cast<long>(set.size_n()), "samples");
-  for (size_t start = 0; start < set.size_n(); start += batch) {
-    std::vector<size_t> idx;
-    for (size_t i = start; i < std::min(set.size_n(), start + batch); ++i) idx.push_back(i);
-    parts.push_back(compute(gather_input(set, idx, device, channels_last)));
-    progress.tick(static_cast<long>(idx.size()));
-  }
-  return torch::cat(parts, 0);
-}
-
-// The head's inputs for every sample of a set, computed once with the frozen encoders.
-torch::Tensor cache_features(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
-                             bool channels_last) {
-  return cache_per_sample(net, set, device, batch, channels_last, "encode features",
-                          [&](const torch::Tensor& x) { return net->features(x); });
-}
-
-// PE-N's frozen network A on every sample, once: it is in eval mode and frozen, so
-// its predictions are the same on every pass (a quarter of each step's work).
-torch::Tensor cache_mate_predictions(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
-                                     bool channels_last) {
-  return cache_per_sample(net, set, device, batch, channels_last, "network A",
-                          [&](const torch::Tensor& x) { return net->mate_predictions(x); });
-}
-
-torch::Tensor rows_of(const torch::Tensor& cache, const std::vector<size_t>& idx, const torch::Device& device) {
-  const torch::Tensor rows = torch::tensor(std::vector<int64_t>(idx.begin(), idx.end()), torch::kInt64);
-  return cache.index_select(0, rows.to(device));
-}
-
-// A forward pass over some samples of one set: full network, cached features, or
-// (PE-N) the trained encoder beside network A's cached predictions.
-struct Forward {
-  PolicyNet net;
-  const SampleSet* set = nullptr;
-  torch::Tensor features;  // defined in head-only modes
-  torch::Device device;
-  bool channels_last = false;
-  torch::Tensor mate_predictions;  // defined in PE-N's full stage
-  torch::Tensor operator()(const std::vector<size_t>& idx) {
-    if (features.defined()) return net->head_forward(rows_of(features, idx, device));
-    const torch::Tensor x = gather_input(*set, idx, device, channels_last);
-    if (mate_predictions.defined()) return net->head_forward(net->features_given(x, rows_of(mate_predictions, idx, device)));
-    return net->forward(x);
-  }
-};
-
-// The mean loss over a pool. In a distributed run each rank takes every W-th
-// sample and the sums are all-reduced.
-double mean_loss(Forward& f, const std::vector<size_t>& all, Target t, int batch, bool mask_padding,
-                 ProcessGroup* group) {
-  if (all.empty()) return std::nan("");
-  std::vector<size_t> mine;
-  if (group)
-    for (size_t i = group->rank(); i < all.size(); i += group->size()) mine.push_back(all[i]);
-  const std::vector<size_t>& pool = group ? mine : all;
-  torch::NoGradGuard no_grad;
-  f.net->eval();
-  double sum = 0, count = 0;
-  for (size_t s = 0; s < pool.size(); s += batch) {
-    std::vector<size_t> idx(pool.begin() + s, pool.begin() + std::min(pool.size(), s + batch));
-    const SquaredError e = squared_error(f(idx), *f.set, idx, t, mask_padding);
-    sum += e.sum.item<double>();
-    count += e.count;
-  }
-  if (group) {
-    torch::Tensor sums = torch::tensor({sum, count}, torch::kFloat64);
-    group->allreduce_sum(sums);
-    sum = sums[0].item<double>();
-    count = sums[1].item<double>();
-  }
-  return sum / std::max(1.0, count);
 }
 
 // This rank's part of a global batch; a distributed run skips (on every rank
@@ -317,78 +136,30 @@ void set_learning_rate(torch::optim::Adam& optimizer, double lr) {
 PolicyNet initial_net(Context& c, const StageDef& s) {
   torch::manual_seed(static_cast<uint64_t>(c.cfg.train.seed) + std::hash<std::string>{}(s.name) % 1000);
   PolicyNet net(s.kind, c.channels(), s.outputs);
-  auto need = [&](const std::string& name) -> PolicyNet& {
-    auto it = c.finished.find(name);
-    if (it == c.finished.end()) throw TrainError("stage '" + s.name + "' needs stage '" + name + "' first");
+  auto need = [&](StageId id) -> PolicyNet& {
+    auto it = c.finished.find(id);
+    if (it == c.finished.end()) throw TrainError("stage '" + s.name + "' needs stage '" + stage_name(id) + "' first");
     return it->second;
   };
-  if (s.name == "pe-t-head") {
-    copy_parameters(*net->encoder, *need("team")->encoder);
+  if (s.id == StageId::PeTHead) {
+    copy_parameters(*net->encoder, *need(StageId::Team)->encoder);
     if (s.mode == Mode::Head) net->freeze_encoders();
-  } else if (s.name == "pe-n") {
-    copy_parameters(*net->mates_encoder, *need("mates")->encoder);
-    copy_parameters(*net->mates_head, *need("mates")->head);
+  } else if (s.id == StageId::PeN) {
+    copy_parameters(*net->mates_encoder, *need(StageId::Mates)->encoder);
+    copy_parameters(*net->mates_head, *need(StageId::Mates)->head);
     for (auto& p : net->mates_encoder->parameters()) p.set_requires_grad(false);
     for (auto& p : net->mates_head->parameters()) p.set_requires_grad(false);
-  } else if (s.name == "pe-h-head") {
-    copy_parameters(*net->encoder, *need("il-long")->encoder);
-    copy_parameters(*net->mates_encoder, *need("mates")->encoder);
+  } else if (s.id == StageId::PeHHead) {
+    copy_parameters(*net->encoder, *need(StageId::IlLong)->encoder);
+    copy_parameters(*net->mates_encoder, *need(StageId::Mates)->encoder);
     if (s.mode == Mode::Head) net->freeze_encoders();
-  } else if (s.name == "ft") {
+  } else if (s.id == StageId::FineTune) {
     // The stage before it in the method's order, its encoders frozen.
     copy_parameters(*net, *need(c.last_stage));
     net->freeze_encoders();
   }
   net->to(c.device);
   return net;
-}
-
-// The keys a finished D_heuristic stage does not depend on: the method that ran
-// it, the fine-tuning settings, the other commands' sections, and what a resume may
-// change. Every other key (epochs, subset, head_encoders, observation, ...) must match.
-std::vector<std::string> stage_free_keys() {
-  std::vector<std::string> keys = resume_free_keys();
-  keys.insert(keys.end(), {"train.method", "train.finetune_epochs", "train.guidance_fraction", "train.guidance_minutes", "collect.", "eval.",
-                           "guide."});
-  return keys;
-}
-
-// The datasets a stage learned from, one "kind path bytes" line each (stages/NAME/
-// inputs.txt): a stage is reused only from a run that trained it on the same files.
-std::string stage_inputs(const TrainRequest& r, const std::string& stage) {
-  std::string note;
-  auto add = [&](const char* kind, const std::vector<std::string>& paths) {
-    for (const auto& p : paths) {
-      std::error_code ec;
-      const auto bytes = fs::file_size(p, ec);
-      note += std::string(kind) + " " + fs::weakly_canonical(p).string() + " " + std::to_string(ec ? 0 : bytes) + "\n";
-    }
-  };
-  // Fine-tuning batches draw from D_human only; the other stages from D_heuristic.
-  if (stage == "ft")
-    add("human", r.human);
-  else
-    add("heuristic", r.heuristic);
-  return note;
-}
-
-// The stage folder of the first --from run that finished this stage with settings
-// that shape it like this run's, on the same datasets. Every method has its own
-// fine-tuning stage, which depends on everything: "ft" is only taken from a run made
-// with the same config and D_human files (a run without inputs.txt, from before
-// it was written, gives its D_heuristic stages but not its fine-tuning).
-std::optional<std::string> finished_elsewhere(const TrainRequest& r, const std::string& stage) {
-  const std::string config = to_yaml(r.cfg);
-  for (const auto& run : r.from) {
-    const std::string dir = run + "/stages/" + stage;
-    if (!fs::exists(dir + "/done")) continue;
-    const std::string stored = read_file(run + "/config.yaml").value_or("");
-    if (first_config_difference(stored, config, stage == "ft" ? resume_free_keys() : stage_free_keys())) continue;
-    const std::optional<std::string> inputs = read_file(dir + "/inputs.txt");
-    if (inputs ? *inputs != stage_inputs(r, stage) : stage == "ft") continue;
-    return dir;
-  }
-  return std::nullopt;
 }
 
 // How a stage starts, as the writer found its folder (broadcast to every rank).
@@ -404,7 +175,7 @@ StageStart stage_start(Context& c, const StageDef& s, PolicyNet& ready) {
     ready = load_checkpoint(best);
     return StageStart::Done;
   }
-  if (const auto reusable = finished_elsewhere(c.request, s.name)) {
+  if (const auto reusable = finished_elsewhere(c.request, s.id)) {
     const std::string source = *reusable + "/best.pt";
     const CheckpointMeta reused = read_checkpoint_meta(source);
     check_input_spec(reused, c.cfg.observation, source);
@@ -412,7 +183,7 @@ StageStart stage_start(Context& c, const StageDef& s, PolicyNet& ready) {
       throw TrainError(source + ": trained on " + reused.targets + " targets, but the config gives train.targets=" +
                        c.cfg.train.targets);
     copy_file_atomically(source, best);
-    write_file_atomically(dir + "/inputs.txt", stage_inputs(c.request, s.name));
+    write_file_atomically(dir + "/inputs.txt", stage_inputs(c.request, s.id));
     write_file_atomically(dir + "/done", "from " + source + "\n");
     c.run.log("stage " + s.name + ": reused from " + source);
     ready = load_checkpoint(best);
@@ -601,13 +372,6 @@ EpochSteps train_epoch(Context& c, const StageDef& s, Forward& forward, const Sa
   return done;
 }
 
-// Sample indices 0..n-1: every sample of a streamed batch.
-std::vector<size_t> all_of(const SampleSet& batch) {
-  std::vector<size_t> idx(batch.size_n());
-  std::iota(idx.begin(), idx.end(), 0);
-  return idx;
-}
-
 // One epoch of optimiser steps over batches drawn from the training stream.
 EpochSteps train_streamed_epoch(Context& c, const StageDef& s, Forward& forward, StageProgress& st, int epoch,
                                 int epochs, uint64_t stage_seed, Progress& progress) {
@@ -623,23 +387,6 @@ EpochSteps train_streamed_epoch(Context& c, const StageDef& s, Forward& forward,
     return true;
   });
   return done;
-}
-
-// The mean loss over the validation stream, in order.
-double streamed_mean_loss(Forward& f, SampleStream& stream, Target t, int batch, bool mask_padding) {
-  if (stream.samples() == 0) return std::nan("");
-  torch::NoGradGuard no_grad;
-  f.net->eval();
-  double sum = 0, count = 0;
-  stream.for_each_batch(0, false, batch, [&](const SampleSet& b) {
-    f.set = &b;
-    const std::vector<size_t> idx = all_of(b);
-    const SquaredError e = squared_error(f(idx), b, idx, t, mask_padding);
-    sum += e.sum.item<double>();
-    count += e.count;
-    return true;
-  });
-  return sum / std::max(1.0, count);
 }
 
 // The validation loss (fine-tuning: the mean of its two halves); the training
@@ -690,7 +437,7 @@ PolicyNet finish_stage(Context& c, const StageDef& s, PolicyNet& net, double bes
   if (c.run.writer()) {
     std::ostringstream done;
     done << "best_val " << best_val << "\n";
-    write_file_atomically(dir + "/inputs.txt", stage_inputs(c.request, s.name));
+    write_file_atomically(dir + "/inputs.txt", stage_inputs(c.request, s.id));
     write_file_atomically(dir + "/done", done.str());
   }
   PolicyNet result = c.run.writer() ? load_checkpoint(dir + "/best.pt") : net;
@@ -727,32 +474,6 @@ std::function<void(int)> recalibration_batches(Context& c, Forward& forward, con
 double streamed_validation_loss(Context& c, const StageDef& s, Forward& forward, double train_loss) {
   const double val = streamed_mean_loss(forward, *c.stream_val, s.target, c.cfg.train.batch, c.cfg.train.mask_padding);
   return std::isnan(val) ? train_loss : val;
-}
-
-// The process's peak resident memory so far (the kernel's high-water mark).
-long peak_rss_mib() {
-  struct rusage usage {};
-  ::getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_maxrss / 1024;
-}
-
-// Bytes of memory this process may still take (MemAvailable), or 0 if unknown.
-double available_memory() {
-  std::ifstream meminfo("/proc/meminfo");
-  std::string line;
-  double kib = 0;
-  while (std::getline(meminfo, line))
-    if (std::sscanf(line.c_str(), "MemAvailable: %lf kB", &kib) == 1) return kib * 1024.0;
-  return 0;
-}
-
-std::string memory_text(double bytes) {
-  char text[32];
-  if (bytes < 1024.0 * 1024.0 * 1024.0)
-    std::snprintf(text, sizeof text, "%.1f MiB", bytes / (1024.0 * 1024.0));
-  else
-    std::snprintf(text, sizeof text, "%.2f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
-  return text;
 }
 
 // How D_heuristic's stacks are held (train.samples), chosen once per run folder:
@@ -849,13 +570,6 @@ double scheduled_lr(const TrainConfig& t, long step, long total) {
   return 0.5 * t.lr * (1.0 + std::cos(M_PI * static_cast<double>(step) / static_cast<double>(total)));
 }
 
-std::vector<std::string> method_stages(const std::string& method, bool with_human) {
-  const MethodDef& m = method_def(method);
-  std::vector<std::string> stages = m.stages;
-  if (m.fine_tune != FineTune::None && with_human) stages.push_back("ft");
-  return stages;
-}
-
 void check_device(const std::string& device) {
   if (device == "cuda" && !torch::cuda::is_available())
     throw TrainError("--device cuda: this LibTorch has no CUDA (build with -DTorch_DIR=<a CUDA LibTorch>)");
@@ -903,16 +617,17 @@ std::string train(const TrainRequest& r) {
   }
   if (group) group->barrier();
 
-  Context c{r, cfg, torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU), RunFolder(r.out, writer), {}, {}, {}, {}, {},
-            group.get()};
+  Context c{r,  cfg, method_def(cfg.train.method), torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU),
+            RunFolder(r.out, writer), {}, {}, {}, {}, StageId::IlLong, group.get()};
   if (group) c.run.log("distributed: " + std::to_string(group->size()) + " ranks over c10d/Gloo, master " +
                        r.dist.master_addr + ":" + std::to_string(r.dist.master_port));
-  const auto stages = method_stages(cfg.train.method, !r.human.empty());
+  const std::vector<StageId> stages = stages_of(c.method, !r.human.empty());
   // What is still to train, as this rank sees the folders (ranks that do not share
   // the writer's filesystem load the data in any case).
   bool needs_heuristic = false;
-  for (const auto& s : stages) needs_heuristic |= s != "ft" && !fs::exists(c.run.stage_dir(s) + "/done") &&
-                                                 !finished_elsewhere(r, s);
+  for (StageId s : stages)
+    needs_heuristic |= s != StageId::FineTune && !fs::exists(c.run.stage_dir(stage_name(s)) + "/done") &&
+                       !finished_elsewhere(r, s);
   if (needs_heuristic && open_heuristic_samples(c)) {
     c.heuristic = load_samples(r.heuristic, cfg, {cfg.train.subset, false});
     c.heuristic_split = split_by_episode(c.heuristic.episode, cfg.train.val_fraction, cfg.train.seed);
@@ -921,8 +636,9 @@ std::string train(const TrainRequest& r) {
               " val)");
   }
   // D_human only when a fine-tuning stage is still to train.
-  const bool needs_human = std::find(stages.begin(), stages.end(), "ft") != stages.end() &&
-                           !fs::exists(c.run.stage_dir("ft") + "/done") && !finished_elsewhere(r, "ft");
+  const bool needs_human = stages.back() == StageId::FineTune &&
+                           !fs::exists(c.run.stage_dir(stage_name(StageId::FineTune)) + "/done") &&
+                           !finished_elsewhere(r, StageId::FineTune);
   if (!r.human.empty() && needs_human) {
     const EpisodeSelection selection{cfg.train.guidance_fraction, cfg.train.guidance_minutes};
     c.human = load_samples(r.human, cfg, {1.0, false}, selection);
@@ -931,12 +647,12 @@ std::string train(const TrainRequest& r) {
     c.run.log("D_human: " + std::to_string(select_episodes(r.human, selection).size()) + " episodes, " +
               std::to_string(c.human.size_n()) + " samples, " + std::to_string(human) + " human-controlled");
   }
-  for (const auto& name : stages) {
-    c.run.log("stage " + name);
-    c.finished.insert_or_assign(name, run_stage(c, stage_def(name, cfg.train.method, cfg.train)));
-    c.last_stage = name;
+  for (StageId id : stages) {
+    c.run.log("stage " + stage_name(id));
+    c.finished.insert_or_assign(id, run_stage(c, stage_def(id, c.method, cfg.train)));
+    c.last_stage = id;
   }
-  const std::string final_stage = stages.back();
+  const std::string final_stage = stage_name(stages.back());
   const std::string policy = r.out + "/policy.pt";
   if (writer) {
     copy_file_atomically(c.run.stage_dir(final_stage) + "/best.pt", policy);

@@ -1,0 +1,67 @@
+#include "methods.hpp"
+
+#include "hns/learn/train.hpp"
+
+namespace hns {
+
+namespace {
+
+// Each stage once: its id, folder name, network, outputs, target and mode.
+const std::vector<StageDef>& stage_table() {
+  static const std::vector<StageDef> stages{
+      {StageId::Il, "il", NetKind::Single, 2, Target::OwnIl, Mode::Full},
+      {StageId::IlLong, "il-long", NetKind::Single, 2, Target::OwnLong, Mode::Full},
+      {StageId::Team, "team", NetKind::Single, 8, Target::Team, Mode::Full},
+      {StageId::Mates, "mates", NetKind::Single, 6, Target::Mates, Mode::Full},
+      {StageId::PeTHead, "pe-t-head", NetKind::Single, 2, Target::OwnLong, Mode::Head},
+      {StageId::PeN, "pe-n", NetKind::PeN, 2, Target::OwnLong, Mode::Full},
+      {StageId::PeHHead, "pe-h-head", NetKind::PeH, 2, Target::OwnLong, Mode::Head},
+      {StageId::FineTune, "ft", NetKind::Single, 2, Target::OwnLong, Mode::FineTune},
+  };
+  return stages;
+}
+
+const StageDef& stage_entry(StageId id) { return stage_table()[static_cast<size_t>(id)]; }
+
+}  // namespace
+
+const MethodDef& method_def(const std::string& name) {
+  static const std::vector<MethodDef> methods{
+      {"il", {StageId::Il}, FineTune::None, NetKind::Single, Target::OwnIl},
+      {"il-long", {StageId::IlLong}, FineTune::None},
+      {"il-ft", {StageId::Il}, FineTune::Required, NetKind::Single, Target::OwnIl},
+      {"il-long-ft", {StageId::IlLong}, FineTune::Required},
+      {"pe-t", {StageId::Team, StageId::PeTHead}, FineTune::Expected},
+      {"pe-n", {StageId::Mates, StageId::PeN}, FineTune::Expected, NetKind::PeN},
+      {"pe-h", {StageId::IlLong, StageId::Mates, StageId::PeHHead}, FineTune::Expected, NetKind::PeH},
+  };
+  for (const auto& m : methods)
+    if (m.name == name) return m;
+  throw TrainError("unknown method '" + name + "'");
+}
+
+const std::string& stage_name(StageId id) { return stage_entry(id).name; }
+
+StageDef stage_def(StageId id, const MethodDef& method, const TrainConfig& t) {
+  StageDef s = stage_entry(id);
+  if (s.mode == Mode::Head && t.head_encoders == "trained") s.mode = Mode::Full;
+  if (id == StageId::FineTune) {
+    s.kind = method.kind;
+    s.target = method.own_target;
+  }
+  return s;
+}
+
+std::vector<StageId> stages_of(const MethodDef& method, bool with_human) {
+  std::vector<StageId> stages = method.stages;
+  if (method.fine_tune != FineTune::None && with_human) stages.push_back(StageId::FineTune);
+  return stages;
+}
+
+std::vector<std::string> method_stages(const std::string& method, bool with_human) {
+  std::vector<std::string> names;
+  for (StageId id : stages_of(method_def(method), with_human)) names.push_back(stage_name(id));
+  return names;
+}
+
+}  // namespace hns
