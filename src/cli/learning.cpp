@@ -1,0 +1,249 @@
+// The commands and helpers that need LibTorch (built with HNS_WITH_TORCH; without
+// it, no_learning.cpp stands in): train, bench train and infer, the analyses, the
+// robomimic export, and what the other commands ask of the learning module.
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "hns/eval/collect.hpp"
+#include "hns/learn/analyze.hpp"
+#include "hns/learn/bench.hpp"
+#include "hns/learn/export.hpp"
+#include "hns/learn/gradcam.hpp"
+#include "hns/learn/policy.hpp"
+#include "hns/learn/train.hpp"
+#include "hns/util/parallel.hpp"
+#include "hns/util/text.hpp"
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hns::cli {
+
+bool has_learning() { return true; }
+
+PolicyLoader policy_loader(const Config& cfg) { return learned_policy_loader(cfg); }
+
+std::optional<std::string> learning_error(const std::exception& e) {
+  if (const auto* train_error = dynamic_cast<const TrainError*>(&e)) return std::string(train_error->what());
+  return std::nullopt;
+}
+
+std::vector<std::string> method_stage_order(const std::string& method) { return method_stages(method, true); }
+
+std::optional<std::string> checkpoint_header(const std::string& path) { return checkpoint_summary(path); }
+
+// hns train's samples of one dataset in robomimic's layout (needs the learning module).
+int export_robomimic_file(const std::string& data, const std::string& out, const Config& cfg, const ExportOptions& o) {
+  const RobomimicSummary r = export_robomimic({data}, out, cfg, {o.target, o.actions == "metres"});
+  std::cout << "export: " << r.demos << " demos (" << r.train << " train, " << r.valid << " valid), " << r.samples
+            << " samples of " << cfg.observation.frames << " frames of " << cfg.observation.size << " x "
+            << cfg.observation.size << ", actions = metres / " << r.action_scale << " (" << r.clipped
+            << " values clipped) -> " << out << "\n";
+  return 0;
+}
+
+namespace {
+
+// A whole number from a flag or, failing that, an environment variable.
+std::optional<long> flag_or_env(const std::optional<long>& flag, const char* variable) {
+  if (flag) return flag;
+  const char* value = std::getenv(variable);
+  if (!value || !*value) return std::nullopt;
+  char* end = nullptr;
+  const long number = std::strtol(value, &end, 10);
+  if (*end != '\0') throw std::invalid_argument(std::string("$") + variable + "='" + value + "' is not a whole number");
+  return number;
+}
+
+// --world-size/--rank/--master, else torchrun's variables.
+DistSpec distributed_spec(const TrainOptions& o) {
+  DistSpec d;
+  d.world_size = static_cast<int>(flag_or_env(o.world_size, "WORLD_SIZE").value_or(1));
+  d.rank = static_cast<int>(flag_or_env(o.rank, "RANK").value_or(0));
+  d.timeout_s = o.dist_timeout;
+  // torchrun's static rendezvous keeps the store in its agent: every rank is a client.
+  if (const char* agent = std::getenv("TORCHELASTIC_USE_AGENT_STORE")) d.external_store = std::string(agent) == "True";
+  if (const char* addr = std::getenv("MASTER_ADDR"); addr && *addr) d.master_addr = addr;
+  if (const auto port = flag_or_env(std::nullopt, "MASTER_PORT")) d.master_port = static_cast<int>(*port);
+  if (o.master) {
+    const auto colon = o.master->rfind(':');
+    if (colon == std::string::npos || colon == 0) throw std::invalid_argument("--master '" + *o.master + "': give HOST:PORT");
+    d.master_addr = o.master->substr(0, colon);
+    d.master_port = std::atoi(o.master->c_str() + colon + 1);
+  }
+  if (d.world_size < 1) throw std::invalid_argument("--world-size must be at least 1");
+  if (d.rank < 0 || d.rank >= d.world_size)
+    throw std::invalid_argument("--rank " + std::to_string(d.rank) + ": give 0.." + std::to_string(d.world_size - 1));
+  if (d.master_port < 1 || d.master_port > 65535) throw std::invalid_argument("--master: the port must be 1..65535");
+  if (d.timeout_s <= 0) throw std::invalid_argument("--dist-timeout must be positive");
+  return d;
+}
+
+}  // namespace
+
+int run_train(const TrainOptions& o) {
+  return guarded([&]() -> int {
+    std::vector<std::string> flags;
+    if (o.method) flags.push_back("train.method=" + *o.method);
+    if (o.device) flags.push_back("train.device=" + *o.device);
+    if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
+    if (o.epochs) flags.push_back("train.epochs=" + std::to_string(*o.epochs));
+    if (o.finetune_epochs) flags.push_back("train.finetune_epochs=" + std::to_string(*o.finetune_epochs));
+    if (o.batch) flags.push_back("train.batch=" + std::to_string(*o.batch));
+    if (o.lr) {
+      std::ostringstream lr;
+      lr.precision(17);
+      lr << *o.lr;
+      flags.push_back("train.lr=" + lr.str());
+    }
+    TrainRequest request;
+    request.cfg = resolve(o.common, flags);
+    request.overrides = flags;
+    request.overrides.insert(request.overrides.end(), o.common.overrides.begin(), o.common.overrides.end());
+    request.heuristic = o.data;
+    request.human = o.human;
+    request.out = o.out;
+    if (o.from) request.from = split_list(*o.from);
+    request.resume = o.resume;
+    request.no_finetune = o.no_finetune;
+    try {
+      request.dist = distributed_spec(o);
+    } catch (const std::invalid_argument& e) {
+      return fail(e.what());
+    }
+    check_device(request.cfg.train.device);
+    check_train_request(request);
+    // Inputs distinct, and none of them in or under the run folder.
+    std::vector<std::string> inputs = o.data;
+    inputs.insert(inputs.end(), o.human.begin(), o.human.end());
+    check_distinct_inputs(inputs, "--data/--human", "given twice, its episodes would be both trained on and validated on");
+    for (const auto& extra : spec_inputs(o.common)) inputs.push_back(extra);
+    // Only rank 0 writes the run folder: the others neither check nor lock it.
+    const bool writer = request.dist.writer();
+    if (writer) check_folder_output(o.out, "config.yaml", inputs);
+    // Every input is checked before any work.
+    const bool needs_heuristic = !(o.from || o.resume);
+    if (needs_heuristic && o.data.empty()) return fail("--data: give the D_heuristic dataset(s)");
+    for (const auto& path : o.data) DatasetReader check(path);
+    for (const auto& path : o.human) DatasetReader check(path);
+    for (const auto& run : request.from)
+      if (!fs::is_directory(run)) return fail("--from " + run + ": no such run folder");
+    std::optional<OutputLock> lock;
+    if (writer) {
+      check_writable(o.out + "/config.yaml");
+      lock.emplace(o.out);
+    }
+    const std::string policy = train(request);
+    if (writer) std::cout << "train: " << request.cfg.train.method << " -> " << policy << "\n";
+    return 0;
+  });
+}
+
+int run_bench_train(const BenchTrainOptions& o) {
+  return guarded([&]() -> int {
+    std::vector<std::string> flags;
+    if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
+    const Config cfg = resolve(o.common, flags);
+    std::string data = o.data.value_or("");
+    if (data.empty()) {
+      // A small fresh dataset: 3v3 heuristic episodes.
+      data = (fs::temp_directory_path() / ("hns_bench_train_" + std::to_string(::getpid()) + ".h5")).string();
+      Config c = cfg;
+      c.collect.settings = "3v3";
+      c.collect.episodes = static_cast<int>(o.episodes);
+      collect(c, data, false);
+    }
+    const int threads = resolve_jobs(cfg.train.threads);
+    std::printf("bench train: ResNet-18 (20-channel input), batch %d, %d threads, IL-Long target\n", cfg.train.batch,
+                threads);
+    for (long size : o.sizes) {
+      const TrainBenchResult r = bench_train(cfg, data, static_cast<int>(size), static_cast<int>(o.steps),
+                                             static_cast<int>(o.episodes), o.samples == "stream");
+      std::printf("size %ld: %ld samples drawn at %.0f/s; train %.1f samples/s (network + batching), %.1f "
+                  "(network alone, prepared batches); inference %.1f samples/s\n",
+                  size, r.samples, r.render_per_s(), r.train_per_s(), r.network_per_s(), r.infer_per_s());
+      std::printf("train_samples_per_s_%ld=%.2f\nnetwork_train_samples_per_s_%ld=%.2f\n"
+                  "end_to_end_train_samples_per_s_%ld=%.2f\ninfer_samples_per_s_%ld=%.2f\n",
+                  size, r.train_per_s(), size, r.network_per_s(), size, r.end_to_end_per_s(), size, r.infer_per_s());
+      if (o.samples == "stream")
+        std::printf("stream_train_samples_per_s_%ld=%.2f\nstream_vs_memory_train_%ld=%.3f\nstream_render_samples_per_s_%ld=%.2f\n",
+                    size, r.stream_train_per_s(), size, r.stream_train_per_s() / r.train_per_s(), size,
+                    r.stream_render_per_s());
+    }
+    if (!o.data) fs::remove(data);
+    return 0;
+  });
+}
+
+int run_bench_infer(const BenchInferOptions& o) {
+  return guarded([&]() -> int {
+    std::vector<std::string> flags;
+    if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
+    const Config cfg = resolve(o.common, flags);
+    if (o.batch < 1) return fail("--batch must be at least 1");
+    const InferBenchResult r =
+        bench_infer(cfg, o.policy, o.data, static_cast<int>(o.batch), static_cast<int>(o.episodes));
+    if (r.samples == 0) return fail(o.data + ": no samples in the first " + std::to_string(o.episodes) + " episodes");
+    std::printf("bench infer: %s on %ld stacks of %s, batch %d, %d threads\n", o.policy.c_str(), r.samples,
+                o.data.c_str(), static_cast<int>(o.batch), resolve_jobs(cfg.train.threads));
+    std::printf("fp32_per_s=%.1f\nbf16_per_s=%.1f\nbf16_speedup=%.2f\n", r.fp32_per_s, r.bf16_per_s,
+                r.bf16_per_s / r.fp32_per_s);
+    std::printf("target_gap_mean_m=%.4f\ntarget_gap_max_m=%.4f\n", r.mean_gap_m, r.max_gap_m);
+    std::printf("fp32_direct_per_s=%.1f\ndense_small_convs_speedup=%.2f\ndense_target_gap_max_m=%.6f\n",
+                r.fp32_direct_per_s, r.fp32_per_s / r.fp32_direct_per_s, r.direct_max_gap_m);
+    return 0;
+  });
+}
+
+int run_gradcam(const GradcamOptions& o) {
+  return guarded([&]() -> int {
+    DatasetReader reader(o.data);
+    const Config cfg = dataset_config(reader, o.common);
+    if (o.every <= 0) return fail("--every must be positive");
+    std::vector<std::string> inputs = spec_inputs(o.common, o.policy);
+    inputs.push_back(o.data);
+    check_folder_output(o.out, kGradcamMarker, inputs);
+    // A folder this run makes goes again if the run fails (a full disk): no empty or
+    // partial output is left.
+    RemoveOnFailure fresh_folder{fs::exists(o.out) ? "" : o.out};
+    check_writable(o.out + "/x.png");
+    OutputLock lock(o.out);
+    GradcamRequest r{o.policy, o.data, static_cast<int>(o.episode), static_cast<int>(o.seeker), o.out,
+                     static_cast<int>(o.every)};
+    // Marked first: a run stopped part-way (a full disk) leaves a folder a rerun may write into.
+    write_file_atomically(o.out + "/" + kGradcamMarker, "overlays written by hns analyze gradcam\n");
+    const int n = gradcam(r, cfg);
+    fresh_folder.done = true;
+    std::cout << "gradcam: " << n << " overlays -> " << o.out << "\n";
+    return 0;
+  });
+}
+
+int run_analyze_targets(const AnalyzeTargetsOptions& o) {
+  return guarded([&]() -> int {
+    const Config cfg = resolve(o.common, {});
+    const TargetReport r = analyze_targets(o.policy, o.data, cfg, o.all_episodes);
+    std::printf("targets: %ld samples of %d %s episodes\n", r.samples, r.episodes, o.all_episodes ? "" : "held-out");
+    std::printf("error_m=%.3f mse_per_coordinate=%.3f cos_true=%.3f within_90deg=%.3f cos_past=%.3f "
+                "label_cos_past=%.3f\n",
+                r.error_m, r.mse_per_coordinate, r.cos_true, r.within_90deg, r.cos_past, r.cos_true_past);
+    return 0;
+  });
+}
+
+int run_analyze_guidance(const AnalyzeGuidanceOptions& o) {
+  return guarded([&]() -> int {
+    const Config cfg = resolve(o.common, {});
+    const GuidanceReport r = analyze_guidance(o.before, o.after, o.data, cfg);
+    std::printf("guidance: %ld human-controlled seeker-steps (of %ld) in %d episodes\n", r.human_samples, r.steps,
+                r.episodes);
+    std::printf("labels: within_45deg_of_operator=%.3f\n", r.label_within_45deg);
+    for (const auto& [name, side] : {std::pair{"before", r.before}, std::pair{"after", r.after}})
+      std::printf("%s: error_m=%.3f within_45deg_of_operator=%.3f cos_operator=%.3f\n", name, side.error_m,
+                  side.within_45deg, side.cos_operator);
+    return 0;
+  });
+}
+
+}  // namespace hns::cli
