@@ -80,4 +80,20 @@ Config dataset_config(const DatasetReader& reader, const CommonOptions& common) 
   return load_configs(base, common.configs, common.overrides);
 }
 
+Shard parse_shard(const std::string& text) {
+  // K/N with whole numbers only: strtol on each side, nothing left over.
+  const auto number = [&](const std::string& part, long& value) {
+    char* end = nullptr;
+    value = std::strtol(part.c_str(), &end, 10);
+    return !part.empty() && *end == '\0' && part.size() < 10;
+  };
+  const auto slash = text.find('/');
+  long index = 0, count = 0;
+  if (slash == std::string::npos || !number(text.substr(0, slash), index) || !number(text.substr(slash + 1), count))
+    throw std::invalid_argument("--shard '" + text + "': give K/N, e.g. 0/4");
+  if (count < 1 || index < 0 || index >= count)
+    throw std::invalid_argument("--shard " + text + ": K must be in 0..N-1 and N at least 1");
+  return {static_cast<int>(index), static_cast<int>(count)};
+}
+
 }  // namespace hns::cli

@@ -12,6 +12,7 @@
 #include "hns/config/config.hpp"
 #include "hns/config/setting.hpp"
 #include "hns/data/dataset.hpp"
+#include "hns/eval/collect.hpp"
 #include "hns/eval/merge.hpp"
 #include "hns/render/gl_context.hpp"
 #include "hns/util/files.hpp"
@@ -40,6 +41,9 @@ std::string first_line(const char* what);
 // The files a command reads besides its data: the config file and every run folder
 // named by a policy spec ("run", "name=run,...").
 std::vector<std::string> spec_inputs(const CommonOptions& common, const std::string& policy_spec = "");
+
+// --shard K/N; throws std::invalid_argument naming the problem.
+Shard parse_shard(const std::string& text);
 
 // A dataset's own config, then the command's --config and overrides on top.
 Config dataset_config(const DatasetReader& reader, const CommonOptions& common);

@@ -131,12 +131,6 @@ void validate(const Config& cfg, const std::string& source) {
     if (s.obstacles.scatter_extent + s.agents.radius > s.arena.half_size)
       fail("sim.obstacles.scatter_extent", "obstacle centres would reach outside the arena");
   }
-  // The settings list is read where it is used (collect, merge); its names are checked here.
-  try {
-    parse_settings(cfg.collect.settings);
-  } catch (const std::invalid_argument& e) {
-    fail("collect.settings", e.what());
-  }
 }
 
 std::optional<std::vector<int>> obstacle_kinds(const std::string& list) {

@@ -72,6 +72,17 @@ void YamlReader::setting(const char* key, Setting& value, const char*) {
   }
 }
 
+void YamlReader::settings(const char* key, SettingList& value, const char*) {
+  YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsScalar()) fail(key, "expected 'all' or a comma list of settings such as 2v1,3v3");
+  try {
+    value = SettingList(n.Scalar());
+  } catch (const std::invalid_argument& e) {
+    fail(key, e.what());
+  }
+}
+
 void YamlReader::reject_unknown() const {
   if (!node_ || !node_.IsMap()) return;
   for (const auto& item : node_) {

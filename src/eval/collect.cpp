@@ -31,27 +31,11 @@ EpisodeRecord collect_episode(const Config& cfg, const Setting& setting, uint64_
   return out;
 }
 
-Shard parse_shard(const std::string& text) {
-  // K/N with whole numbers only: strtol on each side, nothing left over.
-  const auto number = [&](const std::string& part, long& value) {
-    char* end = nullptr;
-    value = std::strtol(part.c_str(), &end, 10);
-    return !part.empty() && *end == '\0' && part.size() < 10;
-  };
-  const auto slash = text.find('/');
-  long index = 0, count = 0;
-  if (slash == std::string::npos || !number(text.substr(0, slash), index) || !number(text.substr(slash + 1), count))
-    throw std::invalid_argument("--shard '" + text + "': give K/N, e.g. 0/4");
-  if (count < 1 || index < 0 || index >= count)
-    throw std::invalid_argument("--shard " + text + ": K must be in 0..N-1 and N at least 1");
-  return {static_cast<int>(index), static_cast<int>(count)};
-}
-
 CollectSummary collect(const Config& cfg, const std::string& out, bool resume, const Shard& shard,
                        const TeamForSetting& team_of) {
   if (cfg.collect.policy != "heuristic" && !team_of)
     throw std::invalid_argument("collect.policy: give the team of " + cfg.collect.policy + " (a build with LibTorch loads it)");
-  const std::vector<Setting> settings = parse_settings(cfg.collect.settings);
+  const std::vector<Setting>& settings = cfg.collect.settings.settings();
   const std::string config_yaml = to_yaml(cfg);
   DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
   CollectSummary summary;

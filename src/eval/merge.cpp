@@ -49,7 +49,7 @@ DatasetMergeSummary merge_datasets(const std::vector<std::string>& inputs, const
   WriteOrder order;
   DatasetMergeSummary summary;
   try {
-    const auto settings = parse_settings(cfg.collect.settings);
+    const auto& settings = cfg.collect.settings.settings();
     for (size_t k = 0; k < settings.size(); ++k) order.setting_rank.emplace(settings[k].name(), static_cast<int>(k));
     summary.expected = static_cast<long>(settings.size()) * cfg.collect.episodes;
   } catch (const std::invalid_argument&) {

@@ -7,7 +7,7 @@
 #include "checkpoint.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/learn/train.hpp"
-#include "hns/render/seeker_maps.hpp"
+#include "hns/render/observer.hpp"
 #include "hns/util/files.hpp"
 
 namespace fs = std::filesystem;
@@ -66,15 +66,13 @@ int gradcam(const GradcamRequest& r, const Config& cfg) {
   if (r.seeker < 0 || r.seeker >= record.seekers()) throw DatasetError(r.data + ": --seeker out of range");
   fs::create_directories(r.out);
 
-  SceneRenderer renderer(cfg.sim, cfg.observation.size);
-  SeekerMaps maps(cfg.sim, cfg.observation, renderer);
-  FrameHistory history(cfg.observation.frames, cfg.observation.frame_spacing, cfg.observation.size);
-  std::vector<uint8_t> stack(history.stack_bytes());
+  TeamObserver observer(cfg.sim, cfg.observation);
+  std::vector<uint8_t> stack;
   int written = 0;
-  replay_maps(record, maps, [&](int t, SeekerMaps& m) {
-    history.push(m.planes(r.seeker));
+  replay_observed(record, observer, [&](int t, TeamObserver& o) {
     if (t % r.every != 0 || t >= record.num_steps) return;
-    history.stack(stack.data());
+    stack.resize(o.stack_bytes());
+    o.stack(r.seeker, stack.data());
     const torch::Tensor x = to_input(stack.data(), 1, meta.channels, meta.size, torch::kCPU);
     auto [activations, out] = forward_keeping_layer4(net, x);
     // The predicted move, projected on its own direction: "where am I going, and why".

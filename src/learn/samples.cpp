@@ -6,7 +6,7 @@
 
 #include "hns/data/dataset.hpp"
 #include "hns/policy/team.hpp"
-#include "hns/render/seeker_maps.hpp"
+#include "hns/render/observer.hpp"
 #include "hns/sim/rng.hpp"
 #include "hns/util/progress.hpp"
 
@@ -114,22 +114,20 @@ bool step_excluded(const EpisodeRecord& r, int t, int last_t, const Config& cfg)
 }
 
 // Replays one episode and appends the kept samples' stacks and targets.
-void add_episode(const EpisodeRecord& r, int episode_index, const Config& cfg, double subset, SeekerMaps& maps,
-                 std::vector<FrameHistory>& histories, SampleSet& out, bool with_next = false) {
+void add_episode(const EpisodeRecord& r, int episode_index, const Config& cfg, double subset, TeamObserver& observer,
+                 SampleSet& out, bool with_next = false) {
   const int last_t = last_sample_step(r, cfg);
-  for (auto& h : histories) h.clear();
   // With next stacks: the sample seeker s took at t - 1 gets its stack at t.
   std::vector<long> waiting(r.seekers(), -1);
-  replay_maps(r, maps, [&](int t, SeekerMaps& m) {
+  replay_observed(r, observer, [&](int t, TeamObserver& o) {
     const bool excluded = step_excluded(r, t, last_t, cfg);
     for (int s = 0; s < r.seekers(); ++s) {
-      histories[s].push(m.planes(s));
-      if (waiting[s] >= 0) histories[s].stack(out.next_stacks.data() + waiting[s] * out.stack_bytes);
+      if (waiting[s] >= 0) o.stack(s, out.next_stacks.data() + waiting[s] * out.stack_bytes);
       waiting[s] = -1;
       if (excluded || !in_subset(r.seed, t, s, subset, cfg.train.seed)) continue;
       const size_t offset = out.stacks.size();
       out.stacks.resize(offset + out.stack_bytes);
-      histories[s].stack(out.stacks.data() + offset);
+      o.stack(s, out.stacks.data() + offset);
       if (with_next) {
         out.next_stacks.resize(out.stacks.size());
         waiting[s] = static_cast<long>(offset / out.stack_bytes);
@@ -178,14 +176,8 @@ long count_samples(const EpisodeRecord& r, const Config& cfg, double subset) {
 
 struct EpisodeSampler::Impl {
   Config cfg;
-  SceneRenderer renderer;
-  SeekerMaps maps;
-  std::vector<FrameHistory> histories;
-  explicit Impl(const Config& c)
-      : cfg(c),
-        renderer(c.sim, c.observation.size),
-        maps(c.sim, c.observation, renderer),
-        histories(kMaxAgentsPerTeam, FrameHistory(c.observation.frames, c.observation.frame_spacing, c.observation.size)) {}
+  TeamObserver observer;
+  explicit Impl(const Config& c) : cfg(c), observer(c.sim, c.observation) {}
 };
 
 EpisodeSampler::EpisodeSampler(const Config& cfg) : impl_(std::make_unique<Impl>(cfg)) {}
@@ -194,18 +186,16 @@ EpisodeSampler::~EpisodeSampler() = default;
 SampleSet EpisodeSampler::render(const EpisodeRecord& r, int episode_index, double subset) {
   SampleSet set = empty_set(impl_->cfg);
   set.stacks.reserve(static_cast<size_t>(count_samples(r, impl_->cfg, subset)) * set.stack_bytes);
-  add_episode(r, episode_index, impl_->cfg, subset, impl_->maps, impl_->histories, set);
+  add_episode(r, episode_index, impl_->cfg, subset, impl_->observer, set);
   return set;
 }
 
 SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const Config& cfg, double subset,
                                bool with_next) {
   SampleSet set = empty_set(cfg);
-  SceneRenderer renderer(cfg.sim, cfg.observation.size);
-  SeekerMaps maps(cfg.sim, cfg.observation, renderer);
-  std::vector<FrameHistory> histories(kMaxAgentsPerTeam, FrameHistory(set.frames, cfg.observation.frame_spacing, set.size));
+  TeamObserver observer(cfg.sim, cfg.observation);
   reserve_stacks(records, subset, with_next, set);
-  for (size_t i = 0; i < records.size(); ++i) add_episode(records[i], static_cast<int>(i), cfg, subset, maps, histories, set, with_next);
+  for (size_t i = 0; i < records.size(); ++i) add_episode(records[i], static_cast<int>(i), cfg, subset, observer, set, with_next);
   return set;
 }
 
@@ -249,9 +239,7 @@ std::vector<std::pair<size_t, std::string>> select_episodes(const std::vector<st
 SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg, const SampleFilter& filter,
                        const EpisodeSelection& selection) {
   SampleSet set = empty_set(cfg);
-  SceneRenderer renderer(cfg.sim, cfg.observation.size);
-  SeekerMaps maps(cfg.sim, cfg.observation, renderer);
-  std::vector<FrameHistory> histories(kMaxAgentsPerTeam, FrameHistory(set.frames, cfg.observation.frame_spacing, set.size));
+  TeamObserver observer(cfg.sim, cfg.observation);
   const std::vector<std::pair<size_t, std::string>> episodes = select_episodes(paths, selection);
   std::vector<DatasetReader> readers;
   for (const auto& path : paths) readers.emplace_back(path);
@@ -261,7 +249,7 @@ SampleSet load_samples(const std::vector<std::string>& paths, const Config& cfg,
   reserve_stacks(records, filter.subset, false, set);
   Progress progress("render samples", static_cast<long>(episodes.size()));
   for (size_t i = 0; i < records.size(); ++i) {
-    add_episode(records[i], static_cast<int>(i), cfg, filter.subset, maps, histories, set);
+    add_episode(records[i], static_cast<int>(i), cfg, filter.subset, observer, set);
     progress.tick();
   }
   progress.finish();

@@ -17,6 +17,7 @@
 #include "hns/config/config.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/env/env.hpp"
+#include "hns/render/observer.hpp"
 #include "hns/render/seeker_maps.hpp"
 #ifdef HNS_WITH_TORCH
 #include "hns/learn/policy.hpp"
@@ -116,16 +117,9 @@ Bytes render_stacks(const EpisodeRecord& r, const Config& cfg) {
   uint8_t* p = out.mutable_data();
   {
     py::gil_scoped_release release;
-    SceneRenderer renderer(cfg.sim, cfg.observation.size);
-    SeekerMaps maps(cfg.sim, cfg.observation, renderer);
-    std::vector<FrameHistory> histories(r.seekers(), FrameHistory(cfg.observation.frames, cfg.observation.frame_spacing,
-                                                                  cfg.observation.size));
-    const size_t bytes = histories.front().stack_bytes();
-    replay_maps(r, maps, [&](int t, SeekerMaps& m) {
-      for (int s = 0; s < r.seekers(); ++s) {
-        histories[s].push(m.planes(s));
-        histories[s].stack(p + (static_cast<size_t>(t) * r.seekers() + s) * bytes);
-      }
+    TeamObserver observer(cfg.sim, cfg.observation);
+    replay_observed(r, observer, [&](int t, TeamObserver& o) {
+      for (int s = 0; s < r.seekers(); ++s) o.stack(s, p + (static_cast<size_t>(t) * r.seekers() + s) * o.stack_bytes());
     });
   }
   return out;

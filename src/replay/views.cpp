@@ -146,8 +146,7 @@ std::string replay_episode(const EpisodeRecord& r, const Config& cfg, const Repl
   if (o.video.has_value() == o.frames_dir.has_value()) throw RenderError("give one of --video or --frames");
   SceneRenderer god(cfg.sim, o.size);
   god.set_obstacles(r.obstacles);
-  SceneRenderer map_renderer(cfg.sim, cfg.observation.size);
-  SeekerMaps maps(cfg.sim, cfg.observation, map_renderer);
+  TeamObserver observer(cfg.sim, cfg.observation);
 
   // Write into a temporary name, moved into place when complete; a failure removes it.
   // (A frames folder given as "dir/" gets its partial beside it, not inside.)
@@ -159,7 +158,8 @@ std::string replay_episode(const EpisodeRecord& r, const Config& cfg, const Repl
   int frames = 0;
   std::string codec = "PNG";
   if (o.frames_dir) fs::create_directories(tmp);
-  replay_maps(r, maps, [&](int t, SeekerMaps& m) {
+  replay_observed(r, observer, [&](int t, TeamObserver& seen) {
+    const SeekerMaps& m = seen.maps();
     cv::Mat frame;
     if (view.kind == View::God) {
       frame = to_bgr(god.draw_all(state_at(r, t)), o.size, 4);
@@ -196,8 +196,7 @@ void export_observations(const std::string& in, const std::string& out, const Co
   DatasetReader reader(in);
   ObservationConfig obs = cfg.observation;
   obs.size = size;
-  SceneRenderer renderer(cfg.sim, size);
-  SeekerMaps maps(cfg.sim, obs, renderer);
+  TeamObserver observer(cfg.sim, obs);
   const std::string tmp = out + ".partial";
   RemoveOnFailure cleanup{tmp};
   {
@@ -207,7 +206,8 @@ void export_observations(const std::string& in, const std::string& out, const Co
       const EpisodeRecord r = reader.read(name);
       const size_t frame = static_cast<size_t>(size) * size * 4;
       std::vector<uint8_t> all(static_cast<size_t>(r.num_steps + 1) * r.seekers() * frame);
-      replay_maps(r, maps, [&](int t, SeekerMaps& m) {
+      replay_observed(r, observer, [&](int t, TeamObserver& seen) {
+        const SeekerMaps& m = seen.maps();
         for (int s = 0; s < r.seekers(); ++s)
           std::copy(m.observation(s).begin(), m.observation(s).end(),
                     all.begin() + (static_cast<size_t>(t) * r.seekers() + s) * frame);

@@ -97,7 +97,8 @@ TEST(Config, MalformedYamlNamesLine) {
 TEST(Config, OverridesApplyAfterFileAndAreChecked) {
   const Config cfg = load_config(std::nullopt, {"sim.agents.hider_speed=6", "collect.settings=2v1"});
   EXPECT_EQ(cfg.sim.agents.hider_speed, 6.0);
-  EXPECT_EQ(cfg.collect.settings, "2v1");
+  EXPECT_EQ(cfg.collect.settings.text(), "2v1");
+  EXPECT_EQ(cfg.collect.settings.settings(), std::vector<Setting>{parse_setting("2v1")});
   try {
     load_config(std::nullopt, {"sim.agent.radius=1"});
     FAIL();

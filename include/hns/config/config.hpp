@@ -267,7 +267,7 @@ struct ObservationConfig {
 };
 
 struct CollectConfig {
-  std::string settings = "all";  // "all" = the spec's 10 settings, or "2v1,3v3"
+  SettingList settings;  // "all" = the spec's 10 settings, or "2v1,3v3"
   int episodes = 800;            // per setting
   int seed = 0;
   // Beyond the paper (off by default): random heading perturbations, so that the
@@ -290,7 +290,7 @@ struct CollectConfig {
   int driver_epochs = 0;
   template <class V>
   void visit(V& v) {
-    v.text("settings", settings, "'all' (the 10 settings) or a comma list such as 2v1,3v3");
+    v.settings("settings", settings, "'all' (the 10 settings) or a comma list such as 2v1,3v3");
     v.number("episodes", episodes, 1, 100000000, "episodes per setting");
     v.number("seed", seed, 0, 2000000000, "run seed; episode seeds derive from it");
     v.number("perturb_prob", perturb_prob, 0.0, 1.0, "chance per seeker and decision step of a random heading (0: off)");

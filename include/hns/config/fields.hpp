@@ -41,6 +41,7 @@ class FieldCollector {
   }
   void text(const char* key, std::string&, const char* doc) { add(key, "text", doc); }
   void setting(const char* key, Setting&, const char* doc) { add(key, "setting", doc); }
+  void settings(const char* key, SettingList&, const char* doc) { add(key, "settings", doc); }
   template <class S>
   void section(const char* key, S& sub, const char*) {
     FieldCollector child(path(key));

@@ -26,6 +26,7 @@ class YamlReader {
   void text(const char* key, std::string& value, const char* doc);
   // "NvM", parsed here once: every command gets a valid Setting.
   void setting(const char* key, Setting& value, const char* doc);
+  void settings(const char* key, SettingList& value, const char* doc);
   template <class S>
   void section(const char* key, S& sub, const char* doc);
 
@@ -64,6 +65,9 @@ class YamlWriter {
   }
   void setting(const char* key, Setting& value, const char* doc) {
     out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << value.name() << YAML::Comment(doc);
+  }
+  void settings(const char* key, SettingList& value, const char* doc) {
+    out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << value.text() << YAML::Comment(doc);
   }
   template <class S>
   void section(const char* key, S& sub, const char* doc) {

@@ -28,8 +28,6 @@ struct Shard {
   bool whole() const { return count == 1; }
   std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
 };
-// Throws std::invalid_argument naming the problem.
-Shard parse_shard(const std::string& text);
 
 struct CollectSummary {
   int written = 0;   // episodes simulated and written by this call

@@ -36,4 +36,16 @@ class TeamObserver {
   std::vector<FrameHistory> histories_;
 };
 
+// Replays a recorded episode through a team observer, the one way recorded episodes
+// are observed (training samples, Grad-CAM, replays, exports, Python): calls
+// visit(t, observer) for every decision step t in [0, T] after the step was observed.
+template <class Visit>
+void replay_observed(const EpisodeRecord& record, TeamObserver& observer, Visit&& visit) {
+  observer.begin_episode(record.obstacles, record.seekers());
+  for (int t = 0; t <= record.num_steps; ++t) {
+    observer.observe(state_at(record, t));
+    visit(t, observer);
+  }
+}
+
 }  // namespace hns
