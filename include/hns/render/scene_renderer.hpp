@@ -15,6 +15,7 @@
 #include "hns/config/config.hpp"
 #include "hns/render/gl_context.hpp"
 #include "hns/sim/map.hpp"
+#include "hns/sim/step_state.hpp"
 #include "hns/sim/trajectory.hpp"
 #include "hns/sim/world.hpp"
 
@@ -27,15 +28,6 @@ struct Rgb {
 constexpr Rgb kUnseenColour{0, 0, 0}, kFloorColour{190, 153, 108}, kObstacleColour{58, 58, 58},
     kWallColour{250, 166, 41}, kSeekerColour{255, 0, 0}, kHiderColour{0, 255, 0};
 
-// Poses at one decision step, in the float precision datasets store, so live
-// runs and replays draw exactly the same frames.
-struct StepState {
-  std::vector<Pose> seekers;
-  std::vector<Pose> hiders;
-  std::vector<uint8_t> hider_alive;
-};
-StepState state_at(const EpisodeRecord& record, int t);
-StepState state_of(const World& world);
 
 // World metres <-> pixels of a square image of the arena and its walls.
 struct PixelMap {
