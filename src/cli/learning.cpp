@@ -68,7 +68,8 @@ DistSpec distributed_spec(const TrainOptions& o) {
   if (const auto port = flag_or_env(std::nullopt, "MASTER_PORT")) d.master_port = static_cast<int>(*port);
   if (o.master) {
     const auto colon = o.master->rfind(':');
-    if (colon == std::string::npos || colon == 0) throw std::invalid_argument("--master '" + *o.master + "': give HOST:PORT");
+    if (colon == std::string::npos || colon == 0)
+      throw std::invalid_argument("--master '" + *o.master + "': give HOST:PORT");
     d.master_addr = o.master->substr(0, colon);
     d.master_port = std::atoi(o.master->c_str() + colon + 1);
   }
@@ -117,7 +118,8 @@ int run_train(const TrainOptions& o) {
     // Inputs distinct, and none of them in or under the run folder.
     std::vector<std::string> inputs = o.data;
     inputs.insert(inputs.end(), o.human.begin(), o.human.end());
-    check_distinct_inputs(inputs, "--data/--human", "given twice, its episodes would be both trained on and validated on");
+    check_distinct_inputs(inputs, "--data/--human",
+                          "given twice, its episodes would be both trained on and validated on");
     for (const auto& extra : spec_inputs(o.common)) inputs.push_back(extra);
     // Only rank 0 writes the run folder: the others neither check nor lock it.
     const bool writer = request.dist.writer();
@@ -160,16 +162,20 @@ int run_bench_train(const BenchTrainOptions& o) {
     for (long size : o.sizes) {
       const TrainBenchResult r = bench_train(cfg, data, static_cast<int>(size), static_cast<int>(o.steps),
                                              static_cast<int>(o.episodes), o.samples == "stream");
-      std::printf("size %ld: %ld samples drawn at %.0f/s; train %.1f samples/s (network + batching), %.1f "
-                  "(network alone, prepared batches); inference %.1f samples/s\n",
-                  size, r.samples, r.render_per_s(), r.train_per_s(), r.network_per_s(), r.infer_per_s());
-      std::printf("train_samples_per_s_%ld=%.2f\nnetwork_train_samples_per_s_%ld=%.2f\n"
-                  "end_to_end_train_samples_per_s_%ld=%.2f\ninfer_samples_per_s_%ld=%.2f\n",
-                  size, r.train_per_s(), size, r.network_per_s(), size, r.end_to_end_per_s(), size, r.infer_per_s());
+      std::printf(
+          "size %ld: %ld samples drawn at %.0f/s; train %.1f samples/s (network + batching), %.1f "
+          "(network alone, prepared batches); inference %.1f samples/s\n",
+          size, r.samples, r.render_per_s(), r.train_per_s(), r.network_per_s(), r.infer_per_s());
+      std::printf(
+          "train_samples_per_s_%ld=%.2f\nnetwork_train_samples_per_s_%ld=%.2f\n"
+          "end_to_end_train_samples_per_s_%ld=%.2f\ninfer_samples_per_s_%ld=%.2f\n",
+          size, r.train_per_s(), size, r.network_per_s(), size, r.end_to_end_per_s(), size, r.infer_per_s());
       if (o.samples == "stream")
-        std::printf("stream_train_samples_per_s_%ld=%.2f\nstream_vs_memory_train_%ld=%.3f\nstream_render_samples_per_s_%ld=%.2f\n",
-                    size, r.stream_train_per_s(), size, r.stream_train_per_s() / r.train_per_s(), size,
-                    r.stream_render_per_s());
+        std::printf(
+            "stream_train_samples_per_s_%ld=%.2f\nstream_vs_memory_train_%ld=%.3f\nstream_render_samples_per_s_%ld=%."
+            "2f\n",
+            size, r.stream_train_per_s(), size, r.stream_train_per_s() / r.train_per_s(), size,
+            r.stream_render_per_s());
     }
     if (!o.data) fs::remove(data);
     return 0;
@@ -209,8 +215,8 @@ int run_gradcam(const GradcamOptions& o) {
     RemoveOnFailure fresh_folder{fs::exists(o.out) ? "" : o.out};
     check_writable(o.out + "/x.png");
     OutputLock lock(o.out);
-    GradcamRequest r{o.policy, o.data, static_cast<int>(o.episode), static_cast<int>(o.seeker), o.out,
-                     static_cast<int>(o.every)};
+    GradcamRequest r{
+        o.policy, o.data, static_cast<int>(o.episode), static_cast<int>(o.seeker), o.out, static_cast<int>(o.every)};
     // Marked first: a run stopped part-way (a full disk) leaves a folder a rerun may write into.
     write_file_atomically(o.out + "/" + kGradcamMarker, "overlays written by hns analyze gradcam\n");
     const int n = gradcam(r, cfg);
@@ -225,9 +231,10 @@ int run_analyze_targets(const AnalyzeTargetsOptions& o) {
     const Config cfg = resolve(o.common, {});
     const TargetReport r = analyze_targets(o.policy, o.data, cfg, o.all_episodes);
     std::printf("targets: %ld samples of %d %s episodes\n", r.samples, r.episodes, o.all_episodes ? "" : "held-out");
-    std::printf("error_m=%.3f mse_per_coordinate=%.3f cos_true=%.3f within_90deg=%.3f cos_past=%.3f "
-                "label_cos_past=%.3f\n",
-                r.error_m, r.mse_per_coordinate, r.cos_true, r.within_90deg, r.cos_past, r.cos_true_past);
+    std::printf(
+        "error_m=%.3f mse_per_coordinate=%.3f cos_true=%.3f within_90deg=%.3f cos_past=%.3f "
+        "label_cos_past=%.3f\n",
+        r.error_m, r.mse_per_coordinate, r.cos_true, r.within_90deg, r.cos_past, r.cos_true_past);
     return 0;
   });
 }

@@ -72,7 +72,6 @@ std::vector<std::string> spec_inputs(const CommonOptions& common, const std::str
   return inputs;
 }
 
-
 // A dataset's own config, then the command's --config and overrides on top.
 Config dataset_config(const DatasetReader& reader, const CommonOptions& common) {
   Config base;

@@ -60,7 +60,8 @@ torch::Tensor rows_of(const torch::Tensor& cache, const std::vector<size_t>& idx
 torch::Tensor Forward::operator()(const std::vector<size_t>& idx) {
   if (features.defined()) return net->head_forward(rows_of(features, idx, device));
   const torch::Tensor x = gather_input(*set, idx, device, channels_last);
-  if (mate_predictions.defined()) return net->head_forward(net->features_given(x, rows_of(mate_predictions, idx, device)));
+  if (mate_predictions.defined())
+    return net->head_forward(net->features_given(x, rows_of(mate_predictions, idx, device)));
   return net->forward(x);
 }
 

@@ -39,7 +39,6 @@ struct Forward {
   torch::Tensor operator()(const std::vector<size_t>& idx);
 };
 
-
 // The mean loss over a pool. In a distributed run each rank takes every W-th
 // sample and the sums are all-reduced.
 double mean_loss(Forward& f, const std::vector<size_t>& all, Target t, int batch, bool mask_padding,

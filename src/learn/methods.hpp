@@ -34,7 +34,7 @@ struct MethodDef {
   std::string name;
   std::vector<StageId> stages;  // trained on D_heuristic, in order
   FineTune fine_tune = FineTune::Expected;
-  NetKind kind = NetKind::Single;  // the final network
+  NetKind kind = NetKind::Single;       // the final network
   Target own_target = Target::OwnLong;  // its own-position target (IL: horizon_il), fine-tuning's too
 };
 

@@ -41,7 +41,8 @@ class RunFolder {
  private:
   // One CSV row, the header first when the file is new.
   template <class... Values>
-  void append_row(const std::string& name, const char* header, const std::string& stage, const Values&... values) const {
+  void append_row(const std::string& name, const char* header, const std::string& stage,
+                  const Values&... values) const {
     if (!writer_) return;
     std::ostringstream row;
     if (!std::filesystem::exists(path(name))) row << header << "\n";

@@ -16,8 +16,8 @@ namespace {
 
 std::vector<std::string> stage_free_keys() {
   std::vector<std::string> keys = resume_free_keys();
-  keys.insert(keys.end(), {"train.method", "train.finetune_epochs", "train.guidance_fraction", "train.guidance_minutes", "collect.", "eval.",
-                           "guide."});
+  keys.insert(keys.end(), {"train.method", "train.finetune_epochs", "train.guidance_fraction", "train.guidance_minutes",
+                           "collect.", "eval.", "guide."});
   return keys;
 }
 

@@ -3,11 +3,11 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <fstream>
 #include <condition_variable>
+#include <cstdio>
 #include <cstring>
 #include <exception>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <numeric>
@@ -130,7 +130,10 @@ SampleSet shaped_like(const Config& cfg, size_t capacity) {
 
 SampleStream::SampleStream(const EpisodeCatalog& catalog, std::vector<StreamEpisode> episodes, const Config& cfg,
                            double subset, int buffer_samples, int workers)
-    : episodes_(std::move(episodes)), cfg_(cfg), subset_(subset), buffer_samples_(std::max(1, buffer_samples)),
+    : episodes_(std::move(episodes)),
+      cfg_(cfg),
+      subset_(subset),
+      buffer_samples_(std::max(1, buffer_samples)),
       workers_(std::max(1, workers)) {
   for (const auto& path : catalog.paths) readers_.push_back(std::make_unique<DatasetReader>(path));
   for (const auto& e : episodes_) samples_ += e.samples;
@@ -155,7 +158,9 @@ void SampleStream::for_each_episode(const std::vector<size_t>& order, const std:
         size_t slot;
         {
           std::unique_lock lock(mutex);
-          changed.wait(lock, [&] { return stop || error || next_to_start >= order.size() || next_to_start < next_to_consume + ahead; });
+          changed.wait(lock, [&] {
+            return stop || error || next_to_start >= order.size() || next_to_start < next_to_consume + ahead;
+          });
           if (stop || error || next_to_start >= order.size()) return;
           slot = next_to_start++;
         }

@@ -14,9 +14,7 @@ StepState state_at(const EpisodeRecord& r, int t) {
 
 StepState state_of(const World& world) {
   // Round through float exactly as the dataset does.
-  auto as_stored = [](const Pose& p) {
-    return Pose{Vec2(float(p.position.x()), float(p.position.y())), float(p.yaw)};
-  };
+  auto as_stored = [](const Pose& p) { return Pose{Vec2(float(p.position.x()), float(p.position.y())), float(p.yaw)}; };
   // World's agents are as the motion capture saw them (sim.noise).
   StepState s;
   for (const Agent& a : world.seekers()) s.seekers.push_back(as_stored(a.pose));

@@ -1,6 +1,8 @@
 // Training samples: the subset, the episode split, fine-tuning's balanced batches,
 // guidance minutes, perturbed futures, and the sample stream (every sample once, the
 // seed's order whatever the worker count, a streamed run the same on any thread count).
+#include "hns/learn/samples.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,7 +15,6 @@
 #include "../../src/learn/stream.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
-#include "hns/learn/samples.hpp"
 #include "hns/learn/train.hpp"
 #include "hns/util/files.hpp"
 #include "learn_helpers.hpp"
@@ -160,7 +161,8 @@ TEST(Stream, TheOrderIsTheSeedsWhateverTheWorkerCount) {
   const std::string& data = stream_dataset(cfg);
   const EpisodeCatalog catalog = catalog_episodes({data}, cfg, cfg.train.subset);
   std::vector<SampleKey> one, three, other_seed, in_order;
-  SampleStream a(catalog, catalog.episodes, cfg, cfg.train.subset, 32, 1), b(catalog, catalog.episodes, cfg, cfg.train.subset, 32, 3);
+  SampleStream a(catalog, catalog.episodes, cfg, cfg.train.subset, 32, 1),
+      b(catalog, catalog.episodes, cfg, cfg.train.subset, 32, 3);
   pass_samples(a, 11, true, 8, &one);
   pass_samples(b, 11, true, 8, &three);
   pass_samples(a, 12, true, 8, &other_seed);
@@ -168,9 +170,8 @@ TEST(Stream, TheOrderIsTheSeedsWhateverTheWorkerCount) {
   EXPECT_EQ(one, three);
   EXPECT_NE(one, other_seed);
   // Without shuffling the samples keep the episodes' order, as validation reads them.
-  EXPECT_TRUE(std::is_sorted(in_order.begin(), in_order.end(), [](const SampleKey& x, const SampleKey& y) {
-    return std::get<0>(x) < std::get<0>(y);
-  }));
+  EXPECT_TRUE(std::is_sorted(in_order.begin(), in_order.end(),
+                             [](const SampleKey& x, const SampleKey& y) { return std::get<0>(x) < std::get<0>(y); }));
   EXPECT_NE(one, in_order);
 }
 TEST(Stream, StoppingEarlyEndsThePass) {

@@ -1,11 +1,11 @@
 // Checked writes: a failed or short write is one WriteError naming the file and the
 // cause, and leaves the file as it was (no temporary, no half line).
+#include "hns/util/files.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cerrno>
 #include <filesystem>
-
-#include "hns/util/files.hpp"
 
 namespace fs = std::filesystem;
 
