@@ -61,26 +61,26 @@ void YamlReader::text(const char* key, std::string& value, const char*) {
   value = n.Scalar();
 }
 
-void YamlReader::setting(const char* key, Setting& value, const char*) {
+// A scalar parsed into a type (a Setting, a SettingList): its parser's reason is the error.
+template <class T, class Parse>
+void YamlReader::parsed(const char* key, T& value, const char* expected, Parse parse) {
   YAML::Node n = take(key);
   if (!n) return;
-  if (!n.IsScalar()) fail(key, "expected a setting such as 3v3");
+  if (!n.IsScalar()) fail(key, expected);
   try {
-    value = parse_setting(n.Scalar());
+    value = parse(n.Scalar());
   } catch (const std::invalid_argument& e) {
     fail(key, e.what());
   }
 }
 
+void YamlReader::setting(const char* key, Setting& value, const char*) {
+  parsed(key, value, "expected a setting such as 3v3", parse_setting);
+}
+
 void YamlReader::settings(const char* key, SettingList& value, const char*) {
-  YAML::Node n = take(key);
-  if (!n) return;
-  if (!n.IsScalar()) fail(key, "expected 'all' or a comma list of settings such as 2v1,3v3");
-  try {
-    value = SettingList(n.Scalar());
-  } catch (const std::invalid_argument& e) {
-    fail(key, e.what());
-  }
+  parsed(key, value, "expected 'all' or a comma list of settings such as 2v1,3v3",
+         [](const std::string& text) { return SettingList(text); });
 }
 
 void YamlReader::reject_unknown() const {

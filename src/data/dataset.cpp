@@ -22,6 +22,7 @@
 #include <iostream>
 
 #include "hns/config/compare.hpp"
+#include "hns/util/files.hpp"
 
 namespace hns {
 
@@ -264,15 +265,6 @@ struct DatasetWriter::Impl {
   bool created = false;  // made by this writer, not resumed
   bool failed = false;   // a write failed (a full disk)
 };
-
-namespace {
-
-// The cause of a failed HDF5 call, from the errno its file driver left.
-std::string io_cause(int err, const char* otherwise) {
-  return err != 0 ? std::string(": ") + std::strerror(err) : std::string(otherwise);
-}
-
-}  // namespace
 
 DatasetWriter::DatasetWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DatasetWriter::DatasetWriter(DatasetWriter&&) noexcept = default;

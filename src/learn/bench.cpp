@@ -3,13 +3,13 @@
 #include <chrono>
 #include <cstring>
 #include <functional>
-#include <numeric>
 #include <thread>
 
 #include "hns/data/dataset.hpp"
 #include "hns/learn/model.hpp"
 #include "hns/learn/policy.hpp"
 #include "hns/learn/samples.hpp"
+#include "forward.hpp"
 #include "stream.hpp"
 
 namespace hns {
@@ -47,13 +47,9 @@ void bench_stream(const Config& cfg, const std::string& data, int steps, int max
   t0 = Clock::now();
   for (uint64_t pass = 2; r.stream_trained < static_cast<long>(steps) * batch; ++pass)
     stream.for_each_batch(pass, true, batch, [&](const SampleSet& b) {
-      std::vector<size_t> idx(b.size_n());
-      std::iota(idx.begin(), idx.end(), 0);
       torch::Tensor targets = torch::empty({static_cast<long>(b.size_n()), 2});
       for (size_t i = 0; i < b.size_n(); ++i) std::memcpy(targets.data_ptr<float>() + 2 * i, b.targets[i].own_long, 2 * sizeof(float));
-      std::vector<const uint8_t*> stacks(b.size_n());
-      for (size_t i = 0; i < b.size_n(); ++i) stacks[i] = b.stack(i);
-      train_step(to_input(stacks, b.frames * 4, b.size, torch::kCPU, true), targets);
+      train_step(gather_input(b, all_of(b), torch::kCPU, true), targets);
       r.stream_trained += static_cast<long>(b.size_n());
       return r.stream_trained < static_cast<long>(steps) * batch;
     });

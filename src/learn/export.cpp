@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 void check(herr_t status, const std::string& what, const std::string& path) {
   if (status >= 0) return;
   const int err = errno;
-  throw DatasetError(path + ": cannot write " + what + (err ? std::string(": ") + std::strerror(err) : ""));
+  throw DatasetError(path + ": cannot write " + what + io_cause(err));
 }
 
 // Creation times off, so the same export is the same bytes.

@@ -21,7 +21,11 @@ const std::vector<StageDef>& stage_table() {
   return stages;
 }
 
-const StageDef& stage_entry(StageId id) { return stage_table()[static_cast<size_t>(id)]; }
+const StageDef& stage_entry(StageId id) {
+  for (const auto& s : stage_table())
+    if (s.id == id) return s;
+  throw TrainError("a stage without a table entry");
+}
 
 }  // namespace
 

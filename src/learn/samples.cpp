@@ -183,9 +183,9 @@ struct EpisodeSampler::Impl {
 EpisodeSampler::EpisodeSampler(const Config& cfg) : impl_(std::make_unique<Impl>(cfg)) {}
 EpisodeSampler::~EpisodeSampler() = default;
 
-SampleSet EpisodeSampler::render(const EpisodeRecord& r, int episode_index, double subset) {
+SampleSet EpisodeSampler::render(const EpisodeRecord& r, int episode_index, double subset, long samples) {
   SampleSet set = empty_set(impl_->cfg);
-  set.stacks.reserve(static_cast<size_t>(count_samples(r, impl_->cfg, subset)) * set.stack_bytes);
+  set.stacks.reserve(static_cast<size_t>(samples) * set.stack_bytes);
   add_episode(r, episode_index, impl_->cfg, subset, impl_->observer, set);
   return set;
 }

@@ -3,18 +3,16 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <condition_variable>
 #include <cstdio>
 #include <cstring>
-#include <exception>
 #include <fstream>
-#include <map>
 #include <mutex>
 #include <numeric>
-#include <thread>
+#include <tuple>
 
 #include "hns/data/dataset.hpp"
 #include "hns/sim/rng.hpp"
+#include "hns/util/parallel.hpp"
 #include "hns/util/progress.hpp"
 
 namespace hns {
@@ -72,47 +70,47 @@ EpisodeCatalog catalog_episodes(const std::vector<std::string>& paths, const Con
 
 // ---- sample sets as a buffer ------------------------------------------------
 
-void append_sample(const SampleSet& from, size_t i, SampleSet& to) {
-  to.stacks.insert(to.stacks.end(), from.stack(i), from.stack(i) + from.stack_bytes);
-  to.targets.push_back(from.targets[i]);
-  to.human.push_back(from.human[i]);
-  to.episode.push_back(from.episode[i]);
-  to.seeker.push_back(from.seeker[i]);
-  to.step.push_back(from.step[i]);
-  to.motion.push_back(from.motion[i]);
+namespace {
+
+// A sample set's per-sample columns besides the stacks, listed once: every buffer
+// operation below treats them alike.
+template <class Set>
+auto columns(Set& s) {
+  return std::tie(s.targets, s.human, s.episode, s.seeker, s.step, s.motion);
 }
 
-namespace {
+// f(column of `to`, the same column of `from`) for every column.
+template <class F>
+void zip_columns(SampleSet& to, const SampleSet& from, F f) {
+  std::apply([&](auto&... dst) { std::apply([&](const auto&... src) { (f(dst, src), ...); }, columns(from)); },
+             columns(to));
+}
+
+template <class F>
+void each_column(SampleSet& s, F f) {
+  std::apply([&](auto&... column) { (f(column), ...); }, columns(s));
+}
+
+// Appends sample i of `from` to `to`.
+void append_sample(const SampleSet& from, size_t i, SampleSet& to) {
+  to.stacks.insert(to.stacks.end(), from.stack(i), from.stack(i) + from.stack_bytes);
+  zip_columns(to, from, [i](auto& dst, const auto& src) { dst.push_back(src[i]); });
+}
 
 // Sample j of `to` becomes sample i of `from` (the same shapes).
 void overwrite_sample(SampleSet& to, size_t j, const SampleSet& from, size_t i) {
   std::memcpy(to.stacks.data() + j * to.stack_bytes, from.stack(i), from.stack_bytes);
-  to.targets[j] = from.targets[i];
-  to.human[j] = from.human[i];
-  to.episode[j] = from.episode[i];
-  to.seeker[j] = from.seeker[i];
-  to.step[j] = from.step[i];
-  to.motion[j] = from.motion[i];
+  zip_columns(to, from, [i, j](auto& dst, const auto& src) { dst[j] = src[i]; });
 }
 
 void pop_sample(SampleSet& s) {
   s.stacks.resize(s.stacks.size() - s.stack_bytes);
-  s.targets.pop_back();
-  s.human.pop_back();
-  s.episode.pop_back();
-  s.seeker.pop_back();
-  s.step.pop_back();
-  s.motion.pop_back();
+  each_column(s, [](auto& column) { column.pop_back(); });
 }
 
 void clear_samples(SampleSet& s) {
   s.stacks.clear();
-  s.targets.clear();
-  s.human.clear();
-  s.episode.clear();
-  s.seeker.clear();
-  s.step.clear();
-  s.motion.clear();
+  each_column(s, [](auto& column) { column.clear(); });
 }
 
 SampleSet shaped_like(const Config& cfg, size_t capacity) {
@@ -142,75 +140,24 @@ SampleStream::SampleStream(const EpisodeCatalog& catalog, std::vector<StreamEpis
 SampleStream::~SampleStream() = default;
 
 void SampleStream::for_each_episode(const std::vector<size_t>& order, const std::function<bool(SampleSet&)>& consume) {
-  std::mutex mutex, io;  // io: HDF5 reads one at a time (the library is not thread-safe)
-  std::condition_variable changed;
-  std::map<size_t, SampleSet> finished;
-  size_t next_to_start = 0, next_to_consume = 0;
-  bool stop = false;
-  std::exception_ptr error;
-  // A few episodes rendered ahead of the consumer: enough to keep it fed, bounded in memory.
-  const size_t ahead = static_cast<size_t>(2 * workers_);
-
-  auto worker = [&] {
-    try {
-      EpisodeSampler sampler(cfg_);  // its own GL context, on this thread
-      for (;;) {
-        size_t slot;
-        {
-          std::unique_lock lock(mutex);
-          changed.wait(lock, [&] {
-            return stop || error || next_to_start >= order.size() || next_to_start < next_to_consume + ahead;
-          });
-          if (stop || error || next_to_start >= order.size()) return;
-          slot = next_to_start++;
-        }
+  std::mutex io;  // HDF5 reads one at a time (the library is not thread-safe)
+  std::vector<int> slots(order.size());
+  std::iota(slots.begin(), slots.end(), 0);
+  // On worker threads even for one (training overlaps the rendering), a few episodes
+  // ahead of the consumer: enough to keep it fed, bounded in memory.
+  parallel_ordered_with<EpisodeSampler, SampleSet>(
+      slots, workers_, {true, static_cast<size_t>(2 * workers_)},
+      [this] { return std::make_unique<EpisodeSampler>(cfg_); },  // its own GL context, on its thread
+      [&](EpisodeSampler& sampler, int slot) {
         const StreamEpisode& e = episodes_[order[slot]];
         EpisodeRecord record;
         {
           std::lock_guard read_lock(io);
           record = readers_[e.dataset]->read(e.name);
         }
-        SampleSet samples = sampler.render(record, e.index, subset_);
-        std::lock_guard lock(mutex);
-        finished.emplace(slot, std::move(samples));
-        changed.notify_all();
-      }
-    } catch (...) {
-      std::lock_guard lock(mutex);
-      if (!error) error = std::current_exception();
-      changed.notify_all();
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int w = 0; w < std::min<int>(workers_, static_cast<int>(order.size())); ++w) threads.emplace_back(worker);
-  auto finish = [&] {
-    {
-      std::lock_guard lock(mutex);
-      stop = true;
-    }
-    changed.notify_all();
-    for (auto& t : threads) t.join();
-  };
-  try {
-    for (; next_to_consume < order.size();) {
-      SampleSet samples;
-      {
-        std::unique_lock lock(mutex);
-        changed.wait(lock, [&] { return error || finished.count(next_to_consume); });
-        if (error) break;
-        samples = std::move(finished.at(next_to_consume));
-        finished.erase(next_to_consume);
-        ++next_to_consume;
-      }
-      changed.notify_all();
-      if (!consume(samples)) break;
-    }
-  } catch (...) {
-    finish();
-    throw;
-  }
-  finish();
-  if (error) std::rethrow_exception(error);
+        return sampler.render(record, e.index, subset_, e.samples);
+      },
+      [&](int, SampleSet& samples) { return consume(samples); });
 }
 
 void SampleStream::for_each_batch(uint64_t seed, bool shuffle, int batch,

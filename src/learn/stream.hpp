@@ -81,7 +81,4 @@ long peak_rss_mib();
 double available_memory();
 std::string memory_text(double bytes);
 
-// Appends sample i of `from` to `to` (stacks, targets and the sample's labels).
-void append_sample(const SampleSet& from, size_t i, SampleSet& to);
-
 }  // namespace hns

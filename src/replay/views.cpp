@@ -116,7 +116,7 @@ std::string device_note(const std::string& path, const char* otherwise) {
   const std::string dir = fs::path(path).parent_path().string();
   struct statvfs info {};
   const bool full = ::statvfs(dir.empty() ? "." : dir.c_str(), &info) == 0 && info.f_bavail == 0;
-  return full ? std::string(": ") + std::strerror(ENOSPC) : std::string(otherwise);
+  return io_cause(full ? ENOSPC : 0, otherwise);
 }
 
 // The encoder reports no failed write: the finished file is read back, and a video

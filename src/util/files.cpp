@@ -52,6 +52,10 @@ std::string write_failure(const std::string& path, const std::string& what, int 
   return path + ": " + what + ": " + std::strerror(err);
 }
 
+std::string io_cause(int err, const char* otherwise) {
+  return err != 0 ? std::string(": ") + std::strerror(err) : std::string(otherwise);
+}
+
 std::optional<std::string> read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;

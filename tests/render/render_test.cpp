@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hns/policy/episode.hpp"
+#include "hns/render/observer.hpp"
 #include "hns/render/seeker_maps.hpp"
 
 namespace hns {
@@ -230,9 +231,15 @@ TEST(FrameStack, LiveRunAndItsRecordingGiveBitwiseEqualStacks) {
   maps.update(state_of(episode.world()));
   take(live, live_stacks);
   const EpisodeRecord record = episode.finish();
+  // The recording through the observer every recorded-episode reader uses.
   std::vector<std::vector<uint8_t>> replay_stacks;
-  auto replayed = histories();
-  replay_maps(record, maps, [&](int, SeekerMaps&) { take(replayed, replay_stacks); });
+  TeamObserver observer(cfg.sim, cfg.observation);
+  replay_observed(record, observer, [&](int, TeamObserver& o) {
+    for (int s = 0; s < 3; ++s) {
+      replay_stacks.emplace_back(o.stack_bytes());
+      o.stack(s, replay_stacks.back().data());
+    }
+  });
   ASSERT_EQ(live_stacks.size(), replay_stacks.size());
   for (size_t i = 0; i < live_stacks.size(); ++i) ASSERT_EQ(live_stacks[i], replay_stacks[i]) << "stack " << i;
 }

@@ -37,6 +37,8 @@ class YamlReader {
   std::string path(const char* key) const;
   [[noreturn]] void fail(const char* key, const std::string& what) const;
   YAML::Node take(const char* key);  // null node when absent
+  template <class T, class Parse>
+  void parsed(const char* key, T& value, const char* expected, Parse parse);
   std::string scalar_text(const YAML::Node& n) const;
 
   YAML::Node node_;

@@ -86,7 +86,8 @@ class EpisodeSampler {
   ~EpisodeSampler();
   EpisodeSampler(const EpisodeSampler&) = delete;
   EpisodeSampler& operator=(const EpisodeSampler&) = delete;
-  SampleSet render(const EpisodeRecord& r, int episode_index, double subset);
+  // `samples`: the episode's count_samples, known beforehand (one reservation).
+  SampleSet render(const EpisodeRecord& r, int episode_index, double subset, long samples);
 
  private:
   struct Impl;

@@ -74,15 +74,4 @@ class FrameHistory {
   std::vector<std::vector<uint8_t>> ring_;
 };
 
-// Replays a recorded episode through SeekerMaps: calls visit(t, maps) for every
-// decision step t in [0, T] after the maps were updated with state t.
-template <class Visit>
-void replay_maps(const EpisodeRecord& record, SeekerMaps& maps, Visit&& visit) {
-  maps.begin_episode(record.obstacles, record.seekers());
-  for (int t = 0; t <= record.num_steps; ++t) {
-    maps.update(state_at(record, t));
-    visit(t, maps);
-  }
-}
-
 }  // namespace hns

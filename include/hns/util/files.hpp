@@ -22,6 +22,10 @@ struct WriteError : std::runtime_error {
 // "path: <what>: <strerror(err)>", the one line of a failed write.
 std::string write_failure(const std::string& path, const std::string& what, int err);
 
+// ": <strerror(err)>", or `otherwise` where err is 0: the cause a library's failed
+// call left in errno (HDF5, a video encoder), appended to its one line.
+std::string io_cause(int err, const char* otherwise = "");
+
 // Removes `path` (a file or a folder) when it goes out of scope unless `done` was
 // set: a temporary output of a step that failed part-way.
 struct RemoveOnFailure {
