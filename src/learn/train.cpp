@@ -342,6 +342,25 @@ void count_step(EpochSteps& done, double value, size_t n, bool finetune, int epo
   progress.tick(static_cast<long>(n * (finetune ? 2 : 1)));
 }
 
+// Whether a stage's batches are moved by the arena's symmetries (train.augment): full-
+// network stages whose inputs are the stacks themselves (not cached features or
+// PE-N's cached network-A predictions, which belong to the unmoved stacks).
+bool augments(const Context& c, const StageDef& s, const Forward& f) {
+  return c.cfg.train.augment == "dihedral" && s.mode == Mode::Full && !f.features.defined() &&
+         !f.mate_predictions.defined();
+}
+
+// One optimiser step on a batch moved by the symmetries (seeded by the stage, the
+// epoch, the step and the rank): the forward pass reads the moved copy.
+double augmented_step(Context& c, const StageDef& s, Forward& forward, const SampleSet& set, StageProgress& st,
+                      const std::vector<size_t>& mine, uint64_t seed, int epoch) {
+  const SampleSet moved = dihedral_batch(set, mine, derive_seed(seed, static_cast<uint64_t>(c.rank())));
+  forward.set = &moved;
+  const double value = optimiser_step(c, s, forward, moved, st, all_of(moved), nullptr, epoch);
+  forward.set = &set;
+  return value;
+}
+
 // One epoch of optimiser steps over the epoch's shuffled batches.
 EpochSteps train_epoch(Context& c, const StageDef& s, Forward& forward, const SampleSet& set, const StagePools& pools,
                        StageProgress& st, int epoch, int epochs, uint64_t stage_seed, Progress& progress) {
@@ -366,7 +385,11 @@ EpochSteps train_epoch(Context& c, const StageDef& s, Forward& forward, const Sa
     if (!mine) continue;
     std::optional<std::vector<size_t>> mine_other;
     if (finetune) mine_other = c.group ? rank_slice(other[k], c.rank(), c.world()) : other[k];
-    const double value = optimiser_step(c, s, forward, set, st, *mine, mine_other ? &*mine_other : nullptr, epoch);
+    const uint64_t step_seed = derive_seed(derive_seed(stage_seed, epoch), 0xA06u + k);
+    const double value =
+        augments(c, s, forward)
+            ? augmented_step(c, s, forward, set, st, *mine, step_seed, epoch)
+            : optimiser_step(c, s, forward, set, st, *mine, mine_other ? &*mine_other : nullptr, epoch);
     count_step(done, value, batches[k].size(), finetune, epoch, progress);
   }
   return done;
@@ -382,7 +405,9 @@ EpochSteps train_streamed_epoch(Context& c, const StageDef& s, Forward& forward,
   c.stream_train->for_each_batch(derive_seed(stage_seed, epoch), true, batch, [&](const SampleSet& b) {
     set_learning_rate(st.optimizer, scheduled_lr(c.cfg.train, epoch * steps + done.steps, epochs * steps));
     forward.set = &b;
-    const double value = optimiser_step(c, s, forward, b, st, all_of(b), nullptr, epoch);
+    const uint64_t step_seed = derive_seed(derive_seed(stage_seed, epoch), 0xA06u + done.steps);
+    const double value = augments(c, s, forward) ? augmented_step(c, s, forward, b, st, all_of(b), step_seed, epoch)
+                                                 : optimiser_step(c, s, forward, b, st, all_of(b), nullptr, epoch);
     count_step(done, value, b.size_n(), false, epoch, progress);
     return true;
   });

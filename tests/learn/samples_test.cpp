@@ -211,5 +211,30 @@ TEST(Stream, AStreamedRunIsTheSameWhateverTheRenderThreads) {
   EXPECT_NE(read_file(train(req)).value(), policies[0]);
 }
 
+TEST(Augment, AnAugmentedRunIsTheSameTwiceAndNotThePlainRun) {
+  Config cfg;
+  const std::string& data = stream_dataset(cfg);
+  TrainRequest req;
+  req.cfg = cfg;
+  req.cfg.train.method = "il-long";
+  req.cfg.train.epochs = 1;
+  req.cfg.train.batch = 16;
+  req.cfg.train.threads = 1;
+  req.heuristic = {data};
+  std::vector<std::string> policies;
+  for (const char* run : {"dihedral_a", "dihedral_b", "none"}) {
+    req.cfg.train.augment = std::string(run) == "none" ? "none" : "dihedral";
+    for (const char* samples : {"memory", "stream"}) {
+      req.cfg.train.samples = samples;
+      req.out = scratch(std::string("run_augment_") + run + "_" + samples);
+      policies.push_back(read_file(train(req)).value());
+    }
+  }
+  EXPECT_EQ(policies[0], policies[2]);  // memory, twice
+  EXPECT_EQ(policies[1], policies[3]);  // stream, twice
+  EXPECT_NE(policies[0], policies[4]);
+  EXPECT_NE(policies[1], policies[5]);
+}
+
 }  // namespace
 }  // namespace hns

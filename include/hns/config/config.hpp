@@ -364,6 +364,9 @@ struct TrainConfig {
   std::string head_encoders = "frozen";
   int bn_recalibrate = 50;     // batches; after each epoch BatchNorm statistics are re-estimated (0: off)
   std::string lr_schedule = "constant";
+  // Beyond the paper: each training batch of a full-network stage moved by one of the
+  // arena's 8 symmetries per sample (none: the paper's samples as recorded).
+  std::string augment = "none";
   double guidance_fraction = 1.0;  // share of D_human episodes used for fine-tuning
   double guidance_minutes = 0.0;   // or: whole guided episodes up to this many minutes (0: use the fraction)
   std::string device = "cpu";
@@ -403,6 +406,9 @@ struct TrainConfig {
     v.number("bn_recalibrate", bn_recalibrate, 0, 100000,
              "training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)");
     v.choice("lr_schedule", lr_schedule, {"constant", "cosine"}, "learning rate over a stage: constant (paper) or cosine to 0");
+    v.choice("augment", augment, {"none", "dihedral"},
+             "full-network stages on D_heuristic: none (paper) or dihedral (each sample of a batch rotated or "
+             "reflected by one of the square arena's 8 symmetries, its targets alike)");
     v.number("guidance_fraction", guidance_fraction, 0.01, 1.0, "share of D_human episodes for fine-tuning");
     v.number("guidance_minutes", guidance_minutes, 0.0, 100000.0,
              "min of guidance for fine-tuning: whole D_human episodes, in turn from each dataset, up to this session "

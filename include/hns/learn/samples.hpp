@@ -99,6 +99,16 @@ class EpisodeSampler {
 SampleSet samples_from_records(const std::vector<EpisodeRecord>& records, const Config& cfg, double subset,
                                bool with_next = false);
 
+// Symmetry augmentation (train.augment = dihedral, beyond the paper): the square
+// arena's 8 rotations and reflections, k in 0..7 (bit 2 transposes the image, bit 0
+// mirrors its columns, bit 1 its rows, in that order). A stack [channels, size,
+// size] moved by k, and the same move of a sample's target vectors (padded pairs
+// keep their sentinel).
+void dihedral_stack(const uint8_t* in, uint8_t* out, int channels, int size, int k);
+SampleTargets dihedral_targets(const SampleTargets& in, int k);
+// The samples `idx` of a set as a new set, each moved by its own k drawn from `seed`.
+SampleSet dihedral_batch(const SampleSet& set, const std::vector<size_t>& idx, uint64_t seed);
+
 // A seeded 90/10 split by episode (neighbouring frames of one episode are nearly
 // the same, so validation holds out whole episodes): sample indices of each side.
 struct Split {
