@@ -120,8 +120,8 @@ struct AnalyzeTargetsOptions {
 
 struct AnalyzeGuidanceOptions {
   CommonOptions common;
-  std::string before, after;
-  std::vector<std::string> data;
+  std::string before, after, course;
+  std::vector<std::string> data, fit;
 };
 
 struct MergeOptions {

@@ -242,13 +242,26 @@ int run_analyze_targets(const AnalyzeTargetsOptions& o) {
 int run_analyze_guidance(const AnalyzeGuidanceOptions& o) {
   return guarded([&]() -> int {
     const Config cfg = resolve(o.common, {});
-    const GuidanceReport r = analyze_guidance(o.before, o.after, o.data, cfg);
+    const GuidanceReport r = analyze_guidance({o.before, o.after, o.data, o.fit, o.course}, cfg);
     std::printf("guidance: %ld human-controlled seeker-steps (of %ld) in %d episodes\n", r.human_samples, r.steps,
                 r.episodes);
     std::printf("labels: within_45deg_of_operator=%.3f\n", r.label_within_45deg);
-    for (const auto& [name, side] : {std::pair{"before", r.before}, std::pair{"after", r.after}})
-      std::printf("%s: error_m=%.3f within_45deg_of_operator=%.3f cos_operator=%.3f\n", name, side.error_m,
+    auto side_line = [](const std::string& name, const GuidanceSide& side) {
+      std::printf("%s: error_m=%.3f within_45deg_of_operator=%.3f cos_operator=%.3f\n", name.c_str(), side.error_m,
                   side.within_45deg, side.cos_operator);
+    };
+    side_line("before", r.before);
+    side_line("after", r.after);
+    if (r.fit_samples == 0) return 0;
+    // The fine-tuning set itself: does the head fit what it was trained on?
+    std::printf("fit: %ld human-controlled seeker-steps of the fine-tuning episodes\n", r.fit_samples);
+    side_line("fit_before", r.fit_before);
+    side_line("fit_after", r.fit_after);
+    std::printf("probe: features=%d fit_within_45deg=%.3f held_out_within_45deg=%.3f\n", r.probe.features,
+                r.probe.fit_within_45deg, r.probe.held_out_within_45deg);
+    for (const GuidanceEpoch& e : r.course)
+      std::printf("epoch %d: fit_error_m=%.3f fit_within_45deg=%.3f held_out_error_m=%.3f held_out_within_45deg=%.3f\n",
+                  e.epoch, e.fit.error_m, e.fit.within_45deg, e.held_out.error_m, e.held_out.within_45deg);
     return 0;
   });
 }

@@ -278,9 +278,15 @@ std::vector<Command> command_table() {
             a.add_option("--data", o.data, "guided episodes held out from fine-tuning (hns guide --seed S); a,b,... for several")
                 ->required()
                 ->delimiter(',');
+            a.add_option("--fit", o.fit,
+                         "the D_human it was fine-tuned on (a,b,...): the same measures on its training episodes, and a "
+                         "linear probe from --before's frozen features to the operator's move")
+                ->delimiter(',');
+            a.add_option("--course", o.course, "the fine-tuned run (train.keep_epochs=true): the measures after each epoch");
           },
           [](AnalyzeGuidanceOptions& o) {
             reclaim_overrides(o.data, o.common.overrides);
+            reclaim_overrides(o.fit, o.common.overrides);
             return run_analyze_guidance(o);
           }),
       command<MergeOptions>(

@@ -35,7 +35,7 @@ std::map<std::string, std::string> leaves(const std::string& yaml) {
 }  // namespace
 
 const std::vector<std::string>& resume_free_keys() {
-  static const std::vector<std::string> keys{"run.jobs", "train.threads", "train.device", "train.small_convs", "train.stream_workers", "collect.episodes",
+  static const std::vector<std::string> keys{"run.jobs", "train.threads", "train.device", "train.small_convs", "train.stream_workers", "train.keep_epochs", "collect.episodes",
                                              "guide.episodes"};
   return keys;
 }

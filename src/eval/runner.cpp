@@ -29,7 +29,7 @@ void run_on_threads(const Config& cfg, const Setting& setting, const std::vector
       [&](int j) {
         const std::unique_ptr<Episode> episode = start_episode(cfg, setting, jobs[j], extras);
         const std::unique_ptr<Decider> decider = extras.decider ? extras.decider(*episode) : nullptr;
-        return play(*episode, decider.get());
+        return play(*episode, decider.get(), extras.stop);
       },
       done);
 }
@@ -110,21 +110,39 @@ long run_in_lockstep(const Config& cfg, const TeamSpec& team, const Setting& set
   // Finished episodes wait here until every earlier job has been handed on.
   std::map<int, EpisodeRecord> finished;
   int next_done = 0;
+  auto hand_on_finished = [&] {
+    for (auto it = finished.find(next_done); it != finished.end(); it = finished.find(next_done)) {
+      done(next_done, it->second);
+      finished.erase(it);
+      ++next_done;
+    }
+  };
   long decisions = 0;
   std::vector<uint8_t> batch;
   for (;;) {
     bool any = false;
+    // A stop ends the episodes in flight (truncated) and starts no more.
+    const bool stopping = extras.stop && extras.stop();
+    if (stopping) next = total;
     // Observe: every active episode's maps, then one forward pass per policy.
     std::vector<std::vector<Request>> requests(groups.policies.size());
     for (auto& lane : pool) {
       if (lane.job < 0) continue;
+      if (stopping) {
+        finished.emplace(lane.job, lane.episode->finish()).first->second.truncated = true;
+        lane.job = -1;
+        continue;
+      }
       any = true;
       lane.episode->begin_decision_step();
       lane.observer->observe(state_of(lane.episode->world()));
       for (int s = 0; s < S; ++s)
         if (groups.group[s] >= 0) requests[groups.group[s]].push_back({lane.episode.get(), lane.observer.get(), s});
     }
-    if (!any) break;
+    if (!any) {
+      hand_on_finished();
+      break;
+    }
     for (size_t g = 0; g < groups.policies.size(); ++g) {
       if (requests[g].empty()) continue;
       decide_batch(*groups.policies[g], requests[g], batch);
@@ -137,11 +155,7 @@ long run_in_lockstep(const Config& cfg, const TeamSpec& team, const Setting& set
       lane.episode->run_decision_step();
       if (!lane.episode->done()) continue;
       finished.emplace(lane.job, lane.episode->finish());
-      for (auto it = finished.find(next_done); it != finished.end(); it = finished.find(next_done)) {
-        done(next_done, it->second);
-        finished.erase(it);
-        ++next_done;
-      }
+      hand_on_finished();
       start(lane);
     }
   }

@@ -6,6 +6,7 @@
 
 #include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
+#include "hns/eval/runner.hpp"
 #include "hns/guide/operator.hpp"
 #include "hns/guide/window.hpp"
 #include "hns/util/progress.hpp"
@@ -61,6 +62,85 @@ void add_guidance(EpisodeRecord& r, int interventions, double time_scale, double
 void request_guide_stop() { stop_flag.store(true); }
 bool guide_stop_requested() { return stop_flag.load(); }
 
+namespace {
+
+// A headless operator (and the guided team's learned teammates, if any) at each
+// decision step; it keeps its session's intervention count in `interventions`.
+class GuidedDecider : public Decider {
+ public:
+  GuidedDecider(Episode& episode, const GuideConfig& cfg, std::unique_ptr<Decider> mates, int& interventions)
+      : op_(make_operator(episode, cfg)), mates_(std::move(mates)), interventions_(interventions) {}
+  void decide(Episode& episode) override {
+    op_->decide(episode);
+    if (mates_) mates_->decide(episode);
+    interventions_ = op_->session().interventions();
+  }
+
+ private:
+  std::unique_ptr<Operator> op_;
+  std::unique_ptr<Decider> mates_;
+  int& interventions_;
+};
+
+// The session's bookkeeping: a finished (or, once, a stopped) episode is written; after
+// a stop nothing more is (a stop keeps the episode in progress, truncated, and nothing
+// if not one step of it ran).
+struct SessionWriter {
+  DatasetWriter& writer;
+  GuideSummary& summary;
+  Progress& progress;
+  double time_scale, dt_decision;
+  bool add(EpisodeRecord& record, int interventions) {
+    if (summary.stopped) return false;
+    summary.stopped = record.truncated;
+    if (record.truncated && record.num_steps == 0) return false;
+    add_guidance(record, interventions, time_scale, dt_decision);
+    writer.write(record);
+    ++summary.written;
+    summary.successes += record.success;
+    summary.interventions += record.interventions;
+    summary.human_seconds += record.human_seconds;
+    progress.tick();
+    return !summary.stopped;
+  }
+};
+
+// The headless operators' sessions through the one episode runner. One episode at a
+// time (run.jobs = 1): a session is a sequence, and a stop must cut the one episode in
+// progress, whatever the thread count.
+void record_headless(const Config& cfg, const std::vector<EpisodeJob>& jobs, const DeciderFactory& teammates,
+                     SessionWriter& session) {
+  Config one_at_a_time = cfg;
+  one_at_a_time.run.jobs = 1;
+  std::vector<int> interventions(jobs.size(), 0);
+  size_t started = 0;  // one at a time: episodes start in job order
+  EpisodeExtras extras;
+  extras.decider = [&](Episode& episode) -> std::unique_ptr<Decider> {
+    return std::make_unique<GuidedDecider>(episode, cfg.guide, teammates ? teammates(episode) : nullptr,
+                                           interventions.at(started++));
+  };
+  extras.stop = guide_stop_requested;
+  run_episodes(one_at_a_time, heuristic_team(cfg.guide.setting), cfg.guide.setting, jobs, extras,
+               [&](int job, EpisodeRecord& record) { session.add(record, interventions[job]); });
+}
+
+// The person's sessions in the window, one episode after another.
+void record_in_window(const Config& cfg, const std::vector<EpisodeJob>& jobs, const DeciderFactory& teammates,
+                      SessionWriter& session) {
+  GuideWindow window(cfg, "hns guide " + cfg.guide.setting.name());
+  for (const EpisodeJob& job : jobs) {
+    Episode episode(cfg.sim, cfg.guide.setting, job.seed, job.index);
+    std::unique_ptr<Decider> mates = teammates ? teammates(episode) : nullptr;
+    GuideSession guide(episode);
+    const bool stopped = !window.run_episode(episode, guide, mates.get());
+    EpisodeRecord record = episode.finish();
+    record.truncated = stopped;
+    if (!session.add(record, guide.interventions())) break;
+  }
+}
+
+}  // namespace
+
 GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume,
                              const DeciderFactory& teammates) {
   const Setting setting = cfg.guide.setting;
@@ -68,49 +148,25 @@ GuideSummary record_guidance(const Config& cfg, const std::string& out, bool res
   const std::string config_yaml = to_yaml(cfg);
   DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
   const double dt_decision = cfg.sim.time.decision_every / static_cast<double>(cfg.sim.time.physics_hz);
-  std::unique_ptr<GuideWindow> window;
-  if (!headless) window = std::make_unique<GuideWindow>(cfg, "hns guide " + setting.name());
   GuideSummary summary;
   const StopSignals signals;
   Progress progress("guide " + setting.name(), cfg.guide.episodes);
+  // The episodes still to record (a resumed file keeps those it has).
   const uint64_t run_seed = setting_run_seed(cfg.guide.seed, setting);
+  std::vector<EpisodeJob> jobs;
   for (int i = 0; i < cfg.guide.episodes; ++i) {
     if (writer.has(episode_name(setting, i))) {
       ++summary.skipped;
       progress.tick();
-      continue;
-    }
-    Episode episode(cfg.sim, setting, episode_seed(SeedPurpose::Human, run_seed, i), i);
-    int interventions = 0;
-    std::unique_ptr<Decider> mates = teammates ? teammates(episode) : nullptr;
-    if (headless) {
-      const std::unique_ptr<Operator> op = make_operator(episode, cfg.guide);
-      while (!episode.done()) {
-        if ((summary.stopped = guide_stop_requested())) break;
-        episode.begin_decision_step();
-        op->decide(episode);
-        if (mates) mates->decide(episode);
-        episode.run_decision_step();
-      }
-      interventions = op->session().interventions();
     } else {
-      GuideSession session(episode);
-      summary.stopped = !window->run_episode(episode, session, mates.get());
-      interventions = session.interventions();
+      jobs.push_back({episode_seed(SeedPurpose::Human, run_seed, i), i});
     }
-    // A stop keeps the episode in progress, truncated (nothing if not one step ran).
-    if (summary.stopped && episode.decision_step() == 0) break;
-    EpisodeRecord record = episode.finish();
-    record.truncated = summary.stopped;
-    add_guidance(record, interventions, headless ? 1.0 : cfg.guide.time_scale, dt_decision);
-    writer.write(record);
-    ++summary.written;
-    summary.successes += record.success;
-    summary.interventions += record.interventions;
-    summary.human_seconds += record.human_seconds;
-    progress.tick();
-    if (summary.stopped) break;
   }
+  SessionWriter session{writer, summary, progress, headless ? 1.0 : cfg.guide.time_scale, dt_decision};
+  if (headless)
+    record_headless(cfg, jobs, teammates, session);
+  else if (!jobs.empty())
+    record_in_window(cfg, jobs, teammates, session);
   progress.finish();
   writer.close();
   return summary;

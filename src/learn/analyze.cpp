@@ -1,10 +1,14 @@
 #include "hns/learn/analyze.hpp"
 
-#include "methods.hpp"
-
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numeric>
 #include <set>
+
+#include "checkpoint.hpp"
+#include "methods.hpp"
+#include "hns/learn/errors.hpp"
 
 #include "hns/data/dataset.hpp"
 #include "hns/learn/policy.hpp"
@@ -126,26 +130,127 @@ GuidanceSide measure(const std::string& policy_path, const SampleSet& set, const
   return side;
 }
 
+// Guided episodes as samples (every step, as fine-tuning loads them), with their
+// human-controlled steps; `training_only` keeps the steps of the episodes hns train's
+// split trains on.
+struct GuidedSet {
+  std::vector<EpisodeRecord> records;
+  SampleSet set;
+  std::vector<HumanStep> steps;
+};
+GuidedSet load_guided(const std::vector<std::string>& paths, const EpisodeSelection& selection, bool training_only,
+                      const Config& cfg) {
+  GuidedSet g;
+  std::vector<DatasetReader> readers;
+  for (const auto& path : paths) readers.emplace_back(path);
+  for (const auto& [d, name] : select_episodes(paths, selection)) g.records.push_back(readers[d].read(name));
+  g.set = samples_from_records(g.records, cfg, 1.0);
+  g.steps = human_steps(g.set, g.records, cfg);
+  if (training_only) {
+    const std::vector<uint8_t> val = validation_mask(static_cast<int>(g.records.size()), cfg.train.val_fraction,
+                                                     cfg.train.seed);
+    std::erase_if(g.steps, [&](const HumanStep& h) { return val[g.set.episode[h.sample]] != 0; });
+  }
+  if (g.steps.empty()) throw TrainError(paths.front() + ": no human-controlled steps (record them with hns guide)");
+  return g;
+}
+
+// The frozen encoder's features of the steps' samples, [n, features].
+torch::Tensor encoder_features(PolicyNet& net, const GuidedSet& g) {
+  torch::NoGradGuard no_grad;
+  net->eval();
+  std::vector<torch::Tensor> parts;
+  for (size_t start = 0; start < g.steps.size(); start += 128) {
+    std::vector<const uint8_t*> stacks;
+    for (size_t k = start; k < std::min(g.steps.size(), start + 128); ++k) stacks.push_back(g.set.stack(g.steps[k].sample));
+    parts.push_back(net->features(to_input(stacks, g.set.frames * 4, g.set.size, torch::kCPU, false)));
+  }
+  return torch::cat(parts, 0).to(torch::kFloat64);
+}
+
+// Unit directions of the operator's moves, [n, 2].
+torch::Tensor operator_directions(const GuidedSet& g) {
+  torch::Tensor y = torch::empty({static_cast<int64_t>(g.steps.size()), 2}, torch::kFloat64);
+  for (size_t k = 0; k < g.steps.size(); ++k) {
+    const Vec2 d = g.steps[k].click - g.steps[k].now;
+    const double n = std::max(1e-9, d.norm());
+    y[k][0] = d.x() / n;
+    y[k][1] = d.y() / n;
+  }
+  return y;
+}
+
+double probe_agreement(const torch::Tensor& predicted, const GuidedSet& g) {
+  double agree = 0;
+  for (size_t k = 0; k < g.steps.size(); ++k) {
+    const Vec2 p(predicted[k][0].item<double>(), predicted[k][1].item<double>());
+    agree += cosine(p, g.steps[k].click - g.steps[k].now) >= kCos45 ? 1 : 0;
+  }
+  return agree / static_cast<double>(g.steps.size());
+}
+
+// Ridge regression from standardised features (and a bias) to the operator's move
+// direction, fitted on `fit`, its agreement on `fit` and on `held_out`.
+GuidanceProbe linear_probe(const std::string& encoder_policy, const GuidedSet& fit, const GuidedSet& held_out) {
+  CheckpointMeta meta;
+  PolicyNet net = load_checkpoint(policy_file(encoder_policy), &meta);
+  if (net->kind != NetKind::Single)
+    throw TrainError(encoder_policy + ": the probe reads a single encoder's features (IL, IL-Long, PE-T), not " + meta.stage);
+  const torch::Tensor xf = encoder_features(net, fit), xh = encoder_features(net, held_out);
+  const torch::Tensor mean = xf.mean(0), scale = xf.std(0).clamp_min(1e-6);
+  auto design = [&](const torch::Tensor& x) {
+    return torch::cat({(x - mean) / scale, torch::ones({x.size(0), 1}, torch::kFloat64)}, 1);
+  };
+  const torch::Tensor a = design(xf), b = design(xh);
+  const double ridge = 0.01 * static_cast<double>(a.size(0));
+  const torch::Tensor w = torch::linalg::solve(a.t().mm(a) + ridge * torch::eye(a.size(1), torch::kFloat64),
+                                               a.t().mm(operator_directions(fit)), true);
+  GuidanceProbe p;
+  p.features = static_cast<int>(xf.size(1));
+  p.fit_within_45deg = probe_agreement(a.mm(w), fit);
+  p.held_out_within_45deg = probe_agreement(b.mm(w), held_out);
+  return p;
+}
+
+// The fine-tuning stage's epoch checkpoints of a run (train.keep_epochs), in order.
+std::vector<std::pair<int, std::string>> epoch_checkpoints(const std::string& run) {
+  std::vector<std::pair<int, std::string>> found;
+  const std::filesystem::path dir = std::filesystem::path(run) / "stages" / "ft";
+  if (std::filesystem::is_directory(dir))
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("epoch_", 0) == 0 && entry.path().extension() == ".pt")
+        found.emplace_back(std::stoi(name.substr(6)), entry.path().string());
+    }
+  if (found.empty()) throw TrainError(run + ": no stages/ft/epoch_N.pt (fine-tune with train.keep_epochs=true)");
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
 }  // namespace
 
-GuidanceReport analyze_guidance(const std::string& before, const std::string& after,
-                                const std::vector<std::string>& data, const Config& cfg) {
-  // The records once: the samples are rendered from them, and their clicks read.
-  std::vector<EpisodeRecord> records;
-  std::vector<DatasetReader> readers;
-  for (const auto& path : data) readers.emplace_back(path);
-  for (const auto& [d, name] : select_episodes(data, {})) records.push_back(readers[d].read(name));
-  const SampleSet set = samples_from_records(records, cfg, 1.0);
-  const std::vector<HumanStep> steps = human_steps(set, records, cfg);
+GuidanceReport analyze_guidance(const GuidanceRequest& q, const Config& cfg) {
+  const GuidedSet held_out = load_guided(q.held_out, {}, false, cfg);
   GuidanceReport r;
-  r.episodes = static_cast<int>(records.size());
-  r.steps = static_cast<long>(set.size_n());
-  r.human_samples = static_cast<long>(steps.size());
-  if (steps.empty()) throw std::runtime_error("--data: no human-controlled steps (record them with hns guide)");
-  for (const HumanStep& h : steps) r.label_within_45deg += cosine(h.label - h.now, h.click - h.now) >= kCos45 ? 1 : 0;
-  r.label_within_45deg /= static_cast<double>(steps.size());
-  r.before = measure(before, set, steps, cfg);
-  r.after = measure(after, set, steps, cfg);
+  r.episodes = static_cast<int>(held_out.records.size());
+  r.steps = static_cast<long>(held_out.set.size_n());
+  r.human_samples = static_cast<long>(held_out.steps.size());
+  for (const HumanStep& h : held_out.steps) r.label_within_45deg += cosine(h.label - h.now, h.click - h.now) >= kCos45 ? 1 : 0;
+  r.label_within_45deg /= static_cast<double>(held_out.steps.size());
+  r.before = measure(q.before, held_out.set, held_out.steps, cfg);
+  r.after = measure(q.after, held_out.set, held_out.steps, cfg);
+  if (q.fit.empty()) {
+    if (!q.course.empty()) throw TrainError("--course needs --fit (the D_human it was fine-tuned on)");
+    return r;
+  }
+  const GuidedSet fit = load_guided(q.fit, {cfg.train.guidance_fraction, cfg.train.guidance_minutes}, true, cfg);
+  r.fit_samples = static_cast<long>(fit.steps.size());
+  r.fit_before = measure(q.before, fit.set, fit.steps, cfg);
+  r.fit_after = measure(q.after, fit.set, fit.steps, cfg);
+  r.probe = linear_probe(q.before, fit, held_out);
+  if (!q.course.empty())
+    for (const auto& [epoch, path] : epoch_checkpoints(q.course))
+      r.course.push_back({epoch, measure(path, fit.set, fit.steps, cfg), measure(path, held_out.set, held_out.steps, cfg)});
   return r;
 }
 

@@ -12,7 +12,6 @@
 
 #include "hns/data/dataset.hpp"
 #include "hns/learn/samples.hpp"
-#include "hns/learn/train.hpp"
 #include "hns/util/files.hpp"
 #include "hns/util/progress.hpp"
 

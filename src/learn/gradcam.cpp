@@ -6,7 +6,7 @@
 
 #include "checkpoint.hpp"
 #include "hns/data/dataset.hpp"
-#include "hns/learn/train.hpp"
+#include "hns/learn/errors.hpp"
 #include "hns/render/observer.hpp"
 #include "hns/util/files.hpp"
 

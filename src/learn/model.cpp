@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "distributed.hpp"
+#include "hns/learn/errors.hpp"
 #include "hns/util/parallel.hpp"
 
 namespace hns {
@@ -373,6 +374,11 @@ void keep_freed_memory() {
 }
 
 }  // namespace
+
+void check_device(const std::string& device) {
+  if (device == "cuda" && !torch::cuda::is_available())
+    throw TrainError("--device cuda: this LibTorch has no CUDA (build with -DTorch_DIR=<a CUDA LibTorch>)");
+}
 
 void set_torch_threads(int n) {
   keep_freed_memory();

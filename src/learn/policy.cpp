@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "checkpoint.hpp"
-#include "hns/learn/train.hpp"
+#include "hns/learn/errors.hpp"
 
 namespace hns {
 

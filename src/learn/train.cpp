@@ -281,6 +281,11 @@ struct StageProgress {
   double best_val = std::numeric_limits<double>::infinity();
 };
 
+// A stage's learning rate: fine-tuning's own where train.finetune_lr is set.
+double stage_lr(const TrainConfig& t, const StageDef& s) {
+  return s.mode == Mode::FineTune && t.finetune_lr > 0 ? t.finetune_lr : t.lr;
+}
+
 // The trained parameters and their optimiser, resumed from the stage's last
 // checkpoint when there is one; every rank starts from the writer's state.
 StageProgress resume_stage(Context& c, const StageDef& s, PolicyNet& net) {
@@ -289,7 +294,7 @@ StageProgress resume_stage(Context& c, const StageDef& s, PolicyNet& net) {
   std::vector<torch::Tensor> params;
   for (auto& p : (s.mode == Mode::Full ? net->parameters() : net->head_parameters()))
     if (p.requires_grad()) params.push_back(p);
-  StageProgress st{params, torch::optim::Adam(params, torch::optim::AdamOptions(c.cfg.train.lr))};
+  StageProgress st{params, torch::optim::Adam(params, torch::optim::AdamOptions(stage_lr(c.cfg.train, s)))};
   if (c.run.writer() && c.request.resume && fs::exists(last) && fs::exists(optim_path)) {
     CheckpointMeta saved;
     PolicyNet resumed = load_checkpoint(last, &saved);
@@ -379,7 +384,8 @@ EpochSteps train_epoch(Context& c, const StageDef& s, Forward& forward, const Sa
   EpochSteps done;
   const long steps = static_cast<long>(batches.size());
   for (size_t k = 0; k < batches.size(); ++k) {
-    set_learning_rate(st.optimizer, scheduled_lr(c.cfg.train, epoch * steps + static_cast<long>(k), epochs * steps));
+    set_learning_rate(st.optimizer, scheduled_lr(c.cfg.train, epoch * steps + static_cast<long>(k), epochs * steps,
+                                                 stage_lr(c.cfg.train, s)));
     // Each rank its slice of the same global batch; gradients summed.
     const auto mine = local_batch(batches[k], c.group);
     if (!mine) continue;
@@ -442,6 +448,7 @@ void record_epoch(Context& c, const StageDef& s, PolicyNet& net, CheckpointMeta&
     std::ostringstream optimizer;
     torch::save(st.optimizer, optimizer);
     write_files_atomically({{dir + "/last_optim.pt", optimizer.str()}, {dir + "/last.pt", checkpoint_bytes(net, meta)}});
+    if (c.cfg.train.keep_epochs) save_checkpoint(dir + "/epoch_" + std::to_string(epoch) + ".pt", net, meta);
   }
   c.run.metric(s.name, epoch, train_loss, val, samples_per_s);
   std::string comm;
@@ -590,14 +597,10 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
 
 }  // namespace
 
-double scheduled_lr(const TrainConfig& t, long step, long total) {
-  if (t.lr_schedule != "cosine" || total <= 0) return t.lr;
-  return 0.5 * t.lr * (1.0 + std::cos(M_PI * static_cast<double>(step) / static_cast<double>(total)));
-}
-
-void check_device(const std::string& device) {
-  if (device == "cuda" && !torch::cuda::is_available())
-    throw TrainError("--device cuda: this LibTorch has no CUDA (build with -DTorch_DIR=<a CUDA LibTorch>)");
+double scheduled_lr(const TrainConfig& t, long step, long total, double base) {
+  const double lr = base < 0 ? t.lr : base;
+  if (t.lr_schedule != "cosine" || total <= 0) return lr;
+  return 0.5 * lr * (1.0 + std::cos(M_PI * static_cast<double>(step) / static_cast<double>(total)));
 }
 
 void check_train_request(const TrainRequest& r) {

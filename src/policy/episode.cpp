@@ -77,13 +77,17 @@ EpisodeRecord Episode::finish() {
   return std::move(record_);
 }
 
-EpisodeRecord play(Episode& episode, Decider* decider) {
+EpisodeRecord play(Episode& episode, Decider* decider, const std::function<bool()>& stop) {
+  bool stopped = false;
   while (!episode.done()) {
+    if ((stopped = stop && stop())) break;
     episode.begin_decision_step();
     if (decider) decider->decide(episode);
     episode.run_decision_step();
   }
-  return episode.finish();
+  EpisodeRecord record = episode.finish();
+  record.truncated = stopped;
+  return record;
 }
 
 EpisodeRecord run_heuristic_episode(const SimConfig& cfg, Setting setting, uint64_t seed, int index) {

@@ -99,6 +99,41 @@ TEST(Runner, AHeuristicTeamOnThreadsIsTheSameOnOne) {
   }
 }
 
+// A stop (guidance's q or a signal) asked before each decision step: the episodes in
+// flight end truncated where they are and are handed on; no episode runs past it.
+TEST(Runner, AStopEndsTheEpisodesInFlightTruncated) {
+  Config cfg = small_config();
+  cfg.run.jobs = 1;
+  const Setting setting{2, 1};
+  int asked = 0;
+  EpisodeExtras extras;
+  extras.stop = [&] { return ++asked > 45; };  // episodes are at most 40 decision steps
+  std::vector<EpisodeRecord> records;
+  run_episodes(cfg, heuristic_team(setting), setting, jobs_of(4), extras,
+               [&](int, EpisodeRecord& r) { records.push_back(std::move(r)); });
+  ASSERT_EQ(records.size(), 4u);
+  EXPECT_FALSE(records[0].truncated);
+  EXPECT_TRUE(records[1].truncated);
+  EXPECT_GT(records[1].num_steps, 0);
+  EXPECT_EQ(records[0].num_steps + records[1].num_steps, 45);  // asked once before each step
+  EXPECT_TRUE(records[2].truncated && records[3].truncated);
+  EXPECT_EQ(records[2].num_steps + records[3].num_steps, 0);
+
+  // Lockstep: every lane in flight is cut at the same step; no job starts after.
+  const size_t bytes = static_cast<size_t>(cfg.observation.frames) * 4 * cfg.observation.size * cfg.observation.size;
+  TeamSpec team = heuristic_team(setting, "offset");
+  team.per_seeker = {std::make_shared<OffsetPolicy>(bytes), nullptr};
+  asked = 0;
+  extras.stop = [&] { return ++asked > 10; };
+  records.clear();
+  run_episodes(cfg, team, setting, jobs_of(3), extras, [&](int, EpisodeRecord& r) { records.push_back(std::move(r)); });
+  ASSERT_EQ(records.size(), 3u);
+  for (const EpisodeRecord& r : records) {
+    EXPECT_TRUE(r.truncated);
+    EXPECT_EQ(r.num_steps, 10);
+  }
+}
+
 TEST(Runner, RefusesATeamOfTheWrongSize) {
   const Config cfg = small_config();
   EXPECT_THROW(run_episodes(cfg, heuristic_team({2, 1}), {3, 1}, jobs_of(1), {}, [](int, EpisodeRecord&) {}),

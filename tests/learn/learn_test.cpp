@@ -433,6 +433,7 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   cfg.train.finetune_epochs = 2;
   cfg.train.batch = 16;
   cfg.train.subset = 0.5;
+  cfg.train.keep_epochs = true;
   cfg.guide.operator_kind = "scripted";
   cfg.guide.episodes = 2;
   cfg.guide.setting = {3, 3};
@@ -458,6 +459,19 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   EXPECT_TRUE(head_changed);
   auto ab = after->named_buffers(), bb = before->named_buffers();
   for (const auto& p : ab) EXPECT_TRUE(torch::equal(p.value(), bb[p.key()])) << p.key();  // BN statistics too
+
+  // Where it stops: fit on the fine-tuning set, each kept epoch, and the probe on the
+  // frozen features (here the fine-tuning set is also the held-out one).
+  const GuidanceReport g = analyze_guidance({req.out + "/stages/il-long/best.pt", req.out, {human}, {human}, req.out}, cfg);
+  EXPECT_GT(g.fit_samples, 0);
+  EXPECT_LE(g.fit_samples, g.human_samples);  // the run's training episodes only
+  ASSERT_EQ(g.course.size(), 2u);
+  EXPECT_EQ(g.course[0].epoch, 0);
+  EXPECT_EQ(g.course[1].epoch, 1);
+  EXPECT_EQ(g.probe.features, 512);
+  // A least-squares fit reproduces its own targets better than a coin (1/4 within 45 deg).
+  EXPECT_GT(g.probe.fit_within_45deg, 0.4);
+  EXPECT_NE(g.fit_before.error_m, g.fit_after.error_m);
   // A finished run refuses to be overwritten without --resume.
   EXPECT_THROW(train(req), TrainError);
 
@@ -650,7 +664,7 @@ TEST(Analysis, GuidanceMeasuresTheHumanControlledSteps) {
   record_guidance(cfg, human, false);
   PolicyNet net(NetKind::Single, 20, 2);
   const std::string policy = save_il_long_32(net, "analyze_policy.pt");
-  const GuidanceReport r = analyze_guidance(policy, policy, {human}, cfg);
+  const GuidanceReport r = analyze_guidance({policy, policy, {human}}, cfg);
   EXPECT_EQ(r.episodes, 2);
   EXPECT_GT(r.human_samples, 0);
   EXPECT_LT(r.human_samples, r.steps);
@@ -658,6 +672,8 @@ TEST(Analysis, GuidanceMeasuresTheHumanControlledSteps) {
   EXPECT_DOUBLE_EQ(r.before.within_45deg, r.after.within_45deg);
   // Where a guided seeker went follows the clicks far more often than chance (1/4).
   EXPECT_GT(r.label_within_45deg, 0.6);
+  EXPECT_EQ(r.fit_samples, 0);  // no fine-tuning set given, no fit or probe
+  EXPECT_TRUE(r.course.empty());
 }
 
 }  // namespace

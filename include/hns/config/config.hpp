@@ -347,6 +347,7 @@ struct TrainConfig {
   int finetune_epochs = 50;  // stages on D_human
   int batch = 128;
   double lr = 1e-3;
+  double finetune_lr = 0;  // fine-tuning's learning rate (0: train.lr, the paper's)
   int seed = 42;
   double subset = 0.2;         // random fraction of all samples kept
   double val_fraction = 0.1;   // of the kept samples
@@ -380,6 +381,7 @@ struct TrainConfig {
   std::string samples = "auto";
   int buffer_samples = 4096;
   int stream_workers = 1;
+  bool keep_epochs = false;  // every epoch's checkpoint kept (stages/NAME/epoch_N.pt)
   template <class V>
   void visit(V& v) {
     v.choice("method", method, {"il", "il-long", "il-ft", "il-long-ft", "pe-n", "pe-h", "pe-t"}, "the method");
@@ -387,6 +389,7 @@ struct TrainConfig {
     v.number("finetune_epochs", finetune_epochs, 1, 100000, "epochs of fine-tuning on D_human");
     v.number("batch", batch, 1, 65536, "batch size (fine-tuning: per half)");
     v.number("lr", lr, 1e-8, 10.0, "Adam learning rate");
+    v.number("finetune_lr", finetune_lr, 0.0, 10.0, "Adam learning rate of fine-tuning on D_human (0: train.lr)");
     v.number("seed", seed, 0, 2000000000, "training seed (init, subset, split, shuffling)");
     v.number("subset", subset, 1e-6, 1.0, "random fraction of all samples kept");
     v.number("val_fraction", val_fraction, 0.0, 0.9, "validation share of the kept samples");
@@ -425,6 +428,8 @@ struct TrainConfig {
     v.number("buffer_samples", buffer_samples, 1, 100000000,
              "samples=stream: shuffle buffer size in samples (its memory: this x the stack's bytes)");
     v.number("stream_workers", stream_workers, 1, 256, "samples=stream: threads that read and render episodes");
+    v.flag("keep_epochs", keep_epochs,
+           "keep every epoch's checkpoint as stages/NAME/epoch_N.pt (hns analyze guidance --course reads them)");
   }
 };
 

@@ -30,6 +30,11 @@ using EpisodeDone = std::function<void(int job, EpisodeRecord& record)>;
 struct EpisodeExtras {
   DeciderFactory decider;
   std::vector<int> rollout_horizons;
+  // Asked before every decision step (may be empty): once it says yes, the episodes in
+  // flight end where they are, marked truncated, and are handed on; jobs not yet
+  // started are handed on as truncated records of no step (threads) or not at all
+  // (lockstep).
+  std::function<bool()> stop;
 };
 
 // Plays `jobs` of one setting; returns the learned seeker decisions made.

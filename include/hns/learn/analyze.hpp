@@ -43,13 +43,38 @@ struct GuidanceSide {
   double within_45deg = 0;  // share of moves within 45 deg of the operator's move
   double cos_operator = 0;  // mean cosine of the move and the operator's move
 };
+// Where fine-tuning stops (with `fit`, the D_human the policy was fine-tuned on, selected
+// and split as hns train does: its training episodes):
+// - fit or generalisation: the same measures on the fine-tuning samples themselves,
+//   and, with `course` (a run trained with train.keep_epochs), after every epoch;
+// - do the features carry the operator's move: a linear probe (ridge regression) from
+//   the frozen encoder's features (the `before` policy's) to the unit direction of the
+//   operator's move, fitted on the fine-tuning set's human-controlled steps, scored
+//   on both (single-encoder policies: IL, IL-Long, PE-T).
+struct GuidanceEpoch {
+  int epoch = 0;
+  GuidanceSide fit, held_out;
+};
+struct GuidanceProbe {
+  int features = 0;
+  double fit_within_45deg = 0, held_out_within_45deg = 0;
+};
+struct GuidanceRequest {
+  std::string before, after;
+  std::vector<std::string> held_out;  // guided episodes held out from fine-tuning
+  std::vector<std::string> fit;       // the fine-tuning D_human (optional)
+  std::string course;                 // the fine-tuned run, with epoch checkpoints (optional)
+};
 struct GuidanceReport {
   int episodes = 0;
   long steps = 0, human_samples = 0;  // seeker-steps in all, and human-controlled ones
   GuidanceSide before, after;
   double label_within_45deg = 0;  // the labels' moves within 45 deg of the operator's
+  long fit_samples = 0;           // human-controlled steps of the fine-tuning set (0: no fit given)
+  GuidanceSide fit_before, fit_after;
+  GuidanceProbe probe;
+  std::vector<GuidanceEpoch> course;
 };
-GuidanceReport analyze_guidance(const std::string& before, const std::string& after,
-                                const std::vector<std::string>& data, const Config& cfg);
+GuidanceReport analyze_guidance(const GuidanceRequest& request, const Config& cfg);
 
 }  // namespace hns

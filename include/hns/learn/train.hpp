@@ -15,12 +15,9 @@
 #include <vector>
 
 #include "hns/config/config.hpp"
+#include "hns/learn/errors.hpp"
 
 namespace hns {
-
-struct TrainError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // Data-parallel training over c10d (Gloo): world_size processes, each with the
 // whole network and its part of every batch; rank 0 writes the run folder.
@@ -59,13 +56,11 @@ std::string train(const TrainRequest& request);
 
 // The learning rate at step `step` of a stage's `total` (train.lr_schedule:
 // constant, or cosine from train.lr to 0).
-double scheduled_lr(const TrainConfig& t, long step, long total);
+// `base` is the stage's rate (fine-tuning: train.finetune_lr where set), train.lr when negative.
+double scheduled_lr(const TrainConfig& t, long step, long total, double base = -1);
 
 // A checkpoint's header (method, stage, network, input spec, epoch, best
 // validation loss) as one line of JSON; throws TrainError for a file that is not one.
 std::string checkpoint_summary(const std::string& path);
-
-// Throws TrainError unless the device can be used ("cpu", or "cuda" with CUDA).
-void check_device(const std::string& device);
 
 }  // namespace hns

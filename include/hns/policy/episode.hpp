@@ -63,7 +63,9 @@ class Decider {
 using DeciderFactory = std::function<std::unique_ptr<Decider>(Episode&)>;
 
 // Plays an episode to the end, the decider (if any) acting at every decision step.
-EpisodeRecord play(Episode& episode, Decider* decider = nullptr);
+// `stop`, when given, is asked before each decision step: once it says yes the episode
+// ends where it is, its record marked truncated.
+EpisodeRecord play(Episode& episode, Decider* decider = nullptr, const std::function<bool()>& stop = {});
 
 // Runs a heuristic-team episode to the end.
 EpisodeRecord run_heuristic_episode(const SimConfig& cfg, Setting setting, uint64_t seed, int index = 0);
