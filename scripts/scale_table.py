@@ -2,10 +2,13 @@
 
     /usr/bin/python3 scripts/scale_table.py OUT_DIR TABLES_DIR
 
-For each evaluated point OUT_DIR/eval/NAME.json (NAME = base or LEVER-VALUE): the run's
-training samples, epochs, training minutes (OUT_DIR/times), best validation loss and mean
-samples/s (its metrics.csv), 3v3 success, and the paired difference against base on
-the same games (scripts/paired_diff.py's rule). Writes TABLES_DIR/scale.csv and scale.png.
+For each evaluated point OUT_DIR/eval/NAME[@SEED].json (NAME = base or LEVER-VALUE; SEED a
+training seed, 42 without it): the run's training samples, epochs, training minutes
+(OUT_DIR/times), best validation loss and mean samples/s (its metrics.csv), 3v3 success, and
+the paired difference against base on the same games (scripts/paired_diff.py's rule). A point
+on several training seeds is their mean; its interval pools the paired games of every seed,
+and sign_agrees says whether each seed's own difference has the pooled one's sign.
+Writes TABLES_DIR/scale.csv and scale.png.
 """
 import csv
 import json
@@ -17,7 +20,8 @@ sys.path.insert(0, os.path.dirname(__file__))
 from paired_diff import outcomes, paired  # noqa: E402
 
 COLUMNS = ["lever", "value", "samples", "epochs", "train_minutes", "val_loss", "success_3v3", "episodes",
-           "samples_per_s", "diff_vs_base", "ci95", "pairs"]
+           "samples_per_s", "diff_vs_base", "ci95", "pairs", "train_seeds", "sign_agrees"]
+DEFAULT_SEED = "42"  # the profile's train.seed: a point without @SEED
 
 
 def run_facts(run):
@@ -31,39 +35,69 @@ def run_facts(run):
         rows = [r for r in csv.DictReader(f) if r["stage"] == "il-long"]
     if rows:
         facts["epochs"] = str(len(rows))
-        facts["val_loss"] = f"{min(float(r['val_loss']) for r in rows):.3f}"
-        facts["samples_per_s"] = f"{sum(float(r['samples_per_s']) for r in rows) / len(rows):.0f}"
+        facts["val_loss"] = min(float(r["val_loss"]) for r in rows)
+        facts["samples_per_s"] = sum(float(r["samples_per_s"]) for r in rows) / len(rows)
     return facts
 
 
-def main():
-    out, tables = sys.argv[1], sys.argv[2]
-    base_json = os.path.join(out, "eval", "base.json")
-    base = outcomes(base_json)[1] if os.path.exists(base_json) else None
-    rows = []
+def parse(point):
+    """NAME[@SEED] -> (lever, value, seed)."""
+    name, _, seed = point.partition("@")
+    lever, value = ("base", "profile") if name == "base" else name.split("-", 1)
+    return lever, value, seed or DEFAULT_SEED
+
+
+def collect_points(out):
+    """Per (lever, value): per training seed, the run's facts and its per-game outcomes."""
+    points = {}
     for name in sorted(os.listdir(os.path.join(out, "eval"))):
         if not name.endswith(".json"):
             continue
         point = name[:-5]
-        lever, value = ("base", "profile") if point == "base" else point.split("-", 1)
-        run = os.path.join(out, "runs", point)
-        facts = run_facts(run)
+        lever, value, seed = parse(point)
+        facts = run_facts(os.path.join(out, "runs", point))
         times = os.path.join(out, "times", point + ".train_s")
-        minutes = sum(float(x) for x in open(times).read().split()) / 60 if os.path.exists(times) else float("nan")
-        with open(os.path.join(out, "eval", name)) as f:
-            result = json.load(f)
-        mine = outcomes(os.path.join(out, "eval", name))[1]
-        diff = ci = pairs = ""
-        if base is not None and point != "base":
-            d, h, n, _, _ = paired(mine, base)
-            diff, ci, pairs = f"{100 * d:.1f}", f"{100 * h:.1f}", str(n)
-        rows.append({"lever": lever, "value": value, "samples": facts["samples"], "epochs": facts["epochs"],
-                     "train_minutes": f"{minutes:.1f}", "val_loss": facts["val_loss"],
-                     "success_3v3": f"{100 * result['success_mean']:.1f}",
-                     "episodes": value if lever == "episodes" else "40",
-                     "samples_per_s": facts["samples_per_s"], "diff_vs_base": diff, "ci95": ci, "pairs": pairs})
-    order = {"base": 0}
-    rows.sort(key=lambda r: (order.get(r["lever"], 1), r["lever"], float(re.sub(r"[^0-9.]", "", r["value"]) or 0)))
+        facts["minutes"] = sum(float(x) for x in open(times).read().split()) / 60 if os.path.exists(times) else float("nan")
+        facts["outcomes"] = outcomes(os.path.join(out, "eval", name))[1]
+        points.setdefault((lever, value), {})[seed] = facts
+    return points
+
+
+def mean(values):
+    values = [v for v in values if v != ""]
+    return sum(values) / len(values) if values else float("nan")
+
+
+def row_of(lever, value, seeds, base):
+    """The point's mean over its training seeds; its difference against base pooled over
+    the paired games of every seed that base also ran on."""
+    row = {"lever": lever, "value": value, "episodes": value if lever == "episodes" else "40",
+           "train_seeds": " ".join(sorted(seeds))}
+    row["samples"] = seeds[sorted(seeds)[0]]["samples"]
+    row["epochs"] = seeds[sorted(seeds)[0]]["epochs"]
+    row["train_minutes"] = f"{mean([f['minutes'] for f in seeds.values()]):.1f}"
+    row["val_loss"] = f"{mean([f['val_loss'] for f in seeds.values()]):.3f}"
+    row["samples_per_s"] = f"{mean([f['samples_per_s'] for f in seeds.values()]):.0f}"
+    row["success_3v3"] = f"{100 * mean([sum(f['outcomes'].values()) / len(f['outcomes']) for f in seeds.values()]):.1f}"
+    row["diff_vs_base"] = row["ci95"] = row["pairs"] = row["sign_agrees"] = ""
+    shared = sorted(s for s in seeds if base and s in base)
+    if lever != "base" and shared:
+        mine = {(s,) + k: v for s in shared for k, v in seeds[s]["outcomes"].items()}
+        theirs = {(s,) + k: v for s in shared for k, v in base[s]["outcomes"].items()}
+        d, h, n, _, _ = paired(mine, theirs)
+        signs = {paired(seeds[s]["outcomes"], base[s]["outcomes"])[0] > 0 for s in shared}
+        row.update(diff_vs_base=f"{100 * d:.1f}", ci95=f"{100 * h:.1f}", pairs=str(n),
+                   sign_agrees="yes" if len(signs) == 1 else "no")
+    return row
+
+
+def main():
+    out, tables = sys.argv[1], sys.argv[2]
+    points = collect_points(out)
+    base = points.get(("base", "profile"))
+    rows = [row_of(lever, value, seeds, base) for (lever, value), seeds in points.items()]
+    order = {"base": 0, "best": 2}
+    rows.sort(key=lambda r: (order.get(r["lever"], 1), r["lever"], float(re.sub(r"[^0-9.]", "", r["value"])[:8] or 0)))
     os.makedirs(tables, exist_ok=True)
     with open(os.path.join(tables, "scale.csv.tmp"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)

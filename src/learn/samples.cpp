@@ -34,7 +34,13 @@ SampleTargets make_targets(const EpisodeRecord& r, int t, int s, const TrainConf
   const auto future = [&](int j, int horizon, int k) {
     return rollout ? r.rollout_at(t, j, k) : r.seeker_pose(std::min(t + horizon, r.num_steps), j).position;
   };
-  const Vec2 il = future(s, cfg.horizon_il, k_il), own = future(s, cfg.horizon_long, k_long);
+  Vec2 il = future(s, cfg.horizon_il, k_il), own = future(s, cfg.horizon_long, k_long);
+  // train.human_target = waypoint: a guided step's own targets are the operator's click.
+  if (cfg.human_target == "waypoint" && r.controller_at(t, s) == static_cast<uint8_t>(ControllerKind::Human)) {
+    const size_t at = (static_cast<size_t>(t) * r.seekers() + s) * 2;
+    if (at + 1 < r.waypoint.size() && std::isfinite(r.waypoint[at]))
+      il = own = Vec2(r.waypoint[at], r.waypoint[at + 1]);
+  }
   out.own_il[0] = float(il.x()), out.own_il[1] = float(il.y());
   out.own_long[0] = float(own.x()), out.own_long[1] = float(own.y());
   // The team at t + horizon_long, nearest to this seeker first (itself, at distance 0).

@@ -36,6 +36,26 @@ TEST(Samples, PerturbedFuturesAreLeftOutAndTheirRecoveriesKept) {
   r.rollout.assign(30 * 3 * 2 * 2, 0.f);
   EXPECT_EQ(samples_from_records({r}, cfg, 1.0).size_n(), static_cast<size_t>(30 * 3));
 }
+TEST(Samples, AGuidedStepsTargetIsTheClickWhenAsked) {
+  EpisodeRecord r = hand_made_episode(20);
+  r.controller[4 * 3 + 1] = 1;  // seeker 1 guided at step 4, clicked (7, -9)
+  r.waypoint[(4 * 3 + 1) * 2] = 7.f;
+  r.waypoint[(4 * 3 + 1) * 2 + 1] = -9.f;
+  TrainConfig t;
+  t.targets = "relative";
+  const SampleTargets future = make_targets(r, 4, 1, t);
+  t.human_target = "waypoint";
+  const SampleTargets click = make_targets(r, 4, 1, t);
+  const Vec2 now = r.seeker_pose(4, 1).position;
+  EXPECT_FLOAT_EQ(click.own_long[0], float(7 - now.x()));
+  EXPECT_FLOAT_EQ(click.own_long[1], float(-9 - now.y()));
+  EXPECT_FLOAT_EQ(click.own_il[0], click.own_long[0]);
+  EXPECT_NE(future.own_long[0], click.own_long[0]);
+  // Steps under the seeker's own control keep where it went.
+  TrainConfig paper = t;
+  paper.human_target = "future";
+  EXPECT_FLOAT_EQ(make_targets(r, 4, 0, t).own_long[0], make_targets(r, 4, 0, paper).own_long[0]);
+}
 TEST(Samples, SubsetIsSeededAndAboutTheFraction) {
   int kept = 0;
   for (int t = 0; t < 20000; ++t) kept += in_subset(77, t, t % 3, 0.2, 42);

@@ -382,6 +382,9 @@ struct TrainConfig {
   int buffer_samples = 4096;
   int stream_workers = 1;
   bool keep_epochs = false;  // every epoch's checkpoint kept (stages/NAME/epoch_N.pt)
+  // The own targets of human-controlled steps: where the seeker went (future, the
+  // paper's) or the waypoint the operator clicked (waypoint, beyond the paper).
+  std::string human_target = "future";
   template <class V>
   void visit(V& v) {
     v.choice("method", method, {"il", "il-long", "il-ft", "il-long-ft", "pe-n", "pe-h", "pe-t"}, "the method");
@@ -428,6 +431,9 @@ struct TrainConfig {
     v.number("buffer_samples", buffer_samples, 1, 100000000,
              "samples=stream: shuffle buffer size in samples (its memory: this x the stack's bytes)");
     v.number("stream_workers", stream_workers, 1, 256, "samples=stream: threads that read and render episodes");
+    v.choice("human_target", human_target, {"future", "waypoint"},
+             "own targets of human-controlled steps: where the seeker went (future, the paper's) or the waypoint the "
+             "operator clicked (waypoint)");
     v.flag("keep_epochs", keep_epochs,
            "keep every epoch's checkpoint as stages/NAME/epoch_N.pt (hns analyze guidance --course reads them)");
   }
