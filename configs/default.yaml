@@ -114,6 +114,7 @@ train:  # hns train (learning.md)
   finetune_epochs: 50  # epochs of fine-tuning on D_human
   batch: 128  # batch size (fine-tuning: per half)
   lr: 0.001  # Adam learning rate
+  finetune_lr: 0  # Adam learning rate of fine-tuning on D_human (0: train.lr)
   seed: 42  # training seed (init, subset, split, shuffling)
   subset: 0.2  # random fraction of all samples kept
   val_fraction: 0.1  # validation share of the kept samples
@@ -128,6 +129,7 @@ train:  # hns train (learning.md)
   head_encoders: frozen  # PE-T/PE-H head stage: encoders frozen (paper) or trained with the new head from their pretrained weights
   bn_recalibrate: 50  # training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)
   lr_schedule: constant  # learning rate over a stage: constant (paper) or cosine to 0
+  augment: none  # full-network stages on D_heuristic: none (paper) or dihedral (each sample of a batch rotated or reflected by one of the square arena's 8 symmetries, its targets alike)
   guidance_fraction: 1  # share of D_human episodes for fine-tuning
   guidance_minutes: 0  # min of guidance for fine-tuning: whole D_human episodes, in turn from each dataset, up to this session length in all (0: guidance_fraction)
   device: cpu  # torch device
@@ -136,6 +138,8 @@ train:  # hns train (learning.md)
   samples: auto  # D_heuristic's frame stacks: memory (rendered once and held; fastest where they fit), stream (rendered each epoch by worker threads into a shuffle buffer; memory set by buffer_samples), auto (memory when the estimate fits in 60% of the available memory)
   buffer_samples: 4096  # samples=stream: shuffle buffer size in samples (its memory: this x the stack's bytes)
   stream_workers: 1  # samples=stream: threads that read and render episodes
+  human_target: future  # own targets of human-controlled steps: where the seeker went (future, the paper's) or the waypoint the operator clicked (waypoint)
+  keep_epochs: false  # keep every epoch's checkpoint as stages/NAME/epoch_N.pt (hns analyze guidance --course reads them)
 guide:  # hns guide and its headless operators
   operator: human  # who guides: a person in the window, the scripted play, or the planner (the expert stand-in)
   setting: "3v3"  # NvM
