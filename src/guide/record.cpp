@@ -17,7 +17,8 @@ std::string display_problem() {
   const char* x = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
   if ((x && *x) || (wayland && *wayland)) return "";
-  return "no display for the guide window: run under a display (e.g. xvfb-run hns guide ...) or use --operator planner or scripted";
+  return "no display for the guide window: run under a display (e.g. xvfb-run hns guide ...) or use --operator planner "
+         "or scripted";
 }
 
 namespace {
@@ -27,7 +28,8 @@ extern "C" void on_stop_signal(int) { stop_flag.store(true); }
 
 // SIGINT/SIGTERM stop the session like q while it runs; the old handlers come back after.
 struct StopSignals {
-  struct sigaction old_int {}, old_term {};
+  struct sigaction old_int {
+  }, old_term{};
   StopSignals() {
     stop_flag.store(false);
     struct sigaction a {};
@@ -141,8 +143,7 @@ void record_in_window(const Config& cfg, const std::vector<EpisodeJob>& jobs, co
 
 }  // namespace
 
-GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume,
-                             const DeciderFactory& teammates) {
+GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume, const DeciderFactory& teammates) {
   const Setting setting = cfg.guide.setting;
   const bool headless = headless_operator(cfg.guide.operator_kind);
   const std::string config_yaml = to_yaml(cfg);

@@ -7,12 +7,11 @@
 #include <set>
 
 #include "checkpoint.hpp"
-#include "methods.hpp"
-#include "hns/learn/errors.hpp"
-
 #include "hns/data/dataset.hpp"
+#include "hns/learn/errors.hpp"
 #include "hns/learn/policy.hpp"
 #include "hns/learn/samples.hpp"
+#include "methods.hpp"
 
 namespace hns {
 
@@ -105,7 +104,8 @@ std::vector<HumanStep> human_steps(const SampleSet& set, const std::vector<Episo
     if (!std::isfinite(click.x())) continue;
     const Vec2 now(set.motion[i][0], set.motion[i][1]);
     const float* label = set.targets[i].own_long;
-    steps.push_back({i, now, waypoint_of(Vec2(label[0], label[1]), now, cfg.train.targets, cfg.train.direction_step), click});
+    steps.push_back(
+        {i, now, waypoint_of(Vec2(label[0], label[1]), now, cfg.train.targets, cfg.train.direction_step), click});
   }
   return steps;
 }
@@ -147,8 +147,8 @@ GuidedSet load_guided(const std::vector<std::string>& paths, const EpisodeSelect
   g.set = samples_from_records(g.records, cfg, 1.0);
   g.steps = human_steps(g.set, g.records, cfg);
   if (training_only) {
-    const std::vector<uint8_t> val = validation_mask(static_cast<int>(g.records.size()), cfg.train.val_fraction,
-                                                     cfg.train.seed);
+    const std::vector<uint8_t> val =
+        validation_mask(static_cast<int>(g.records.size()), cfg.train.val_fraction, cfg.train.seed);
     std::erase_if(g.steps, [&](const HumanStep& h) { return val[g.set.episode[h.sample]] != 0; });
   }
   if (g.steps.empty()) throw TrainError(paths.front() + ": no human-controlled steps (record them with hns guide)");
@@ -162,7 +162,8 @@ torch::Tensor encoder_features(PolicyNet& net, const GuidedSet& g) {
   std::vector<torch::Tensor> parts;
   for (size_t start = 0; start < g.steps.size(); start += 128) {
     std::vector<const uint8_t*> stacks;
-    for (size_t k = start; k < std::min(g.steps.size(), start + 128); ++k) stacks.push_back(g.set.stack(g.steps[k].sample));
+    for (size_t k = start; k < std::min(g.steps.size(), start + 128); ++k)
+      stacks.push_back(g.set.stack(g.steps[k].sample));
     parts.push_back(net->features(to_input(stacks, g.set.frames * 4, g.set.size, torch::kCPU, false)));
   }
   return torch::cat(parts, 0).to(torch::kFloat64);
@@ -195,7 +196,8 @@ GuidanceProbe linear_probe(const std::string& encoder_policy, const GuidedSet& f
   CheckpointMeta meta;
   PolicyNet net = load_checkpoint(policy_file(encoder_policy), &meta);
   if (net->kind != NetKind::Single)
-    throw TrainError(encoder_policy + ": the probe reads a single encoder's features (IL, IL-Long, PE-T), not " + meta.stage);
+    throw TrainError(encoder_policy + ": the probe reads a single encoder's features (IL, IL-Long, PE-T), not " +
+                     meta.stage);
   const torch::Tensor xf = encoder_features(net, fit), xh = encoder_features(net, held_out);
   const torch::Tensor mean = xf.mean(0), scale = xf.std(0).clamp_min(1e-6);
   auto design = [&](const torch::Tensor& x) {
@@ -235,7 +237,8 @@ GuidanceReport analyze_guidance(const GuidanceRequest& q, const Config& cfg) {
   r.episodes = static_cast<int>(held_out.records.size());
   r.steps = static_cast<long>(held_out.set.size_n());
   r.human_samples = static_cast<long>(held_out.steps.size());
-  for (const HumanStep& h : held_out.steps) r.label_within_45deg += cosine(h.label - h.now, h.click - h.now) >= kCos45 ? 1 : 0;
+  for (const HumanStep& h : held_out.steps)
+    r.label_within_45deg += cosine(h.label - h.now, h.click - h.now) >= kCos45 ? 1 : 0;
   r.label_within_45deg /= static_cast<double>(held_out.steps.size());
   r.before = measure(q.before, held_out.set, held_out.steps, cfg);
   r.after = measure(q.after, held_out.set, held_out.steps, cfg);
@@ -250,7 +253,8 @@ GuidanceReport analyze_guidance(const GuidanceRequest& q, const Config& cfg) {
   r.probe = linear_probe(q.before, fit, held_out);
   if (!q.course.empty())
     for (const auto& [epoch, path] : epoch_checkpoints(q.course))
-      r.course.push_back({epoch, measure(path, fit.set, fit.steps, cfg), measure(path, held_out.set, held_out.steps, cfg)});
+      r.course.push_back(
+          {epoch, measure(path, fit.set, fit.steps, cfg), measure(path, held_out.set, held_out.steps, cfg)});
   return r;
 }
 
