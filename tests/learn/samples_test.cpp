@@ -203,18 +203,24 @@ TEST(Stream, StoppingEarlyEndsThePass) {
   stream.for_each_batch(3, true, 4, [&](const SampleSet&) { return ++batches < 2; });
   EXPECT_EQ(batches, 2);
 }
-TEST(Stream, AStreamedRunIsTheSameWhateverTheRenderThreads) {
-  Config cfg;
-  const std::string& data = stream_dataset(cfg);
+// A one-epoch IL-Long request on one dataset, on one thread (the runs these tests compare).
+TrainRequest one_epoch_il_long(const Config& cfg, const std::string& data) {
   TrainRequest req;
   req.cfg = cfg;
   req.cfg.train.method = "il-long";
   req.cfg.train.epochs = 1;
   req.cfg.train.batch = 16;
   req.cfg.train.threads = 1;
+  req.heuristic = {data};
+  return req;
+}
+
+TEST(Stream, AStreamedRunIsTheSameWhateverTheRenderThreads) {
+  Config cfg;
+  const std::string& data = stream_dataset(cfg);
+  TrainRequest req = one_epoch_il_long(cfg, data);
   req.cfg.train.samples = "stream";
   req.cfg.train.buffer_samples = 40;
-  req.heuristic = {data};
   std::vector<std::string> policies;
   for (int workers : {1, 2}) {
     req.cfg.train.stream_workers = workers;
@@ -234,13 +240,7 @@ TEST(Stream, AStreamedRunIsTheSameWhateverTheRenderThreads) {
 TEST(Augment, AnAugmentedRunIsTheSameTwiceAndNotThePlainRun) {
   Config cfg;
   const std::string& data = stream_dataset(cfg);
-  TrainRequest req;
-  req.cfg = cfg;
-  req.cfg.train.method = "il-long";
-  req.cfg.train.epochs = 1;
-  req.cfg.train.batch = 16;
-  req.cfg.train.threads = 1;
-  req.heuristic = {data};
+  TrainRequest req = one_epoch_il_long(cfg, data);
   std::vector<std::string> policies;
   for (const char* run : {"dihedral_a", "dihedral_b", "none"}) {
     req.cfg.train.augment = std::string(run) == "none" ? "none" : "dihedral";
