@@ -139,6 +139,8 @@ train:  # hns train (learning.md)
   buffer_samples: 4096  # samples=stream: shuffle buffer size in samples (its memory: this x the stack's bytes)
   stream_workers: 1  # samples=stream: threads that read and render episodes
   human_target: future  # own targets of human-controlled steps: where the seeker went (future, the paper's) or the waypoint the operator clicked (waypoint)
+  finetune_encoder: none  # what fine-tuning on D_human trains besides the head: none (the paper's), the encoder's top block (layer4) or the whole encoder (all); BatchNorm statistics are kept as trained
+  human_share: 0.5  # weight of the human-controlled half of each fine-tuning batch in its loss, the heuristic-controlled half the rest (0.5: the paper's balanced batches)
   keep_epochs: false  # keep every epoch's checkpoint as stages/NAME/epoch_N.pt (hns analyze guidance --course reads them)
 guide:  # hns guide and its headless operators
   operator: human  # who guides: a person in the window, the scripted play, or the planner (the expert stand-in)

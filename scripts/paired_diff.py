@@ -6,6 +6,11 @@ mean(d) +- 1.96 * sd(d) / sqrt(n) over the per-episode differences d in {-1, 0, 
     /usr/bin/python3 scripts/paired_diff.py A.json B.json [--common]
     # diff_points=<100 * (A - B)> ci95_points=<half-width> pairs=<n> a=<%> b=<%> resolved=<yes|no>
 
+Several training seeds: A1.json B1.json A2.json B2.json ... (one A/B pair per seed) prints
+each seed's line, then the pooled one: the interval over the paired games of every seed,
+and sign_agrees=<yes|no>, whether each seed's own difference has the pooled one's sign.
+A difference over training seeds is a claim only where it is resolved and the signs agree.
+
 --common pairs the episodes both hold (episode (seed, k) is the same game whatever the
 count, so a 3 x 50 evaluation pairs with the first 50 of each seed of a 3 x 150 one);
 without it, evaluations of different episodes are refused.
@@ -34,21 +39,42 @@ def paired(a, b):
     return mean, 1.96 * sd / math.sqrt(n), n, sum(a[k] for k in keys) / n, sum(b[k] for k in keys) / n
 
 
+def pair_of(path_a, path_b, common):
+    """The two evaluations' outcomes, checked to be of the same episodes."""
+    (sa, a), (sb, b) = outcomes(path_a), outcomes(path_b)
+    if sa != sb:
+        sys.exit(f"{path_a} is {sa} and {path_b} is {sb}: not the same episodes")
+    if not set(a) & set(b) or (set(a) != set(b) and not common):
+        sys.exit(f"{path_a} and {path_b} hold different (seed, episode) pairs: "
+                 f"{len(set(a) ^ set(b))} in one only (--common pairs those both hold)")
+    return a, b
+
+
+def line(mean, half, n, ra, rb):
+    resolved = "yes" if abs(mean) > half else "no"
+    return (f"diff_points={100 * mean:.1f} ci95_points={100 * half:.1f} pairs={n} a={100 * ra:.1f} "
+            f"b={100 * rb:.1f} resolved={resolved}")
+
+
 def main():
     args = [a for a in sys.argv[1:] if a != "--common"]
     common = len(args) < len(sys.argv) - 1
-    if len(args) != 2:
+    if len(args) < 2 or len(args) % 2:
         sys.exit(__doc__)
-    (sa, a), (sb, b) = outcomes(args[0]), outcomes(args[1])
-    if sa != sb:
-        sys.exit(f"{args[0]} is {sa} and {args[1]} is {sb}: not the same episodes")
-    if not set(a) & set(b) or (set(a) != set(b) and not common):
-        sys.exit(f"{args[0]} and {args[1]} hold different (seed, episode) pairs: "
-                 f"{len(set(a) ^ set(b))} in one only (--common pairs those both hold)")
-    mean, half, n, ra, rb = paired(a, b)
-    resolved = "yes" if abs(mean) > half else "no"
-    print(f"diff_points={100 * mean:.1f} ci95_points={100 * half:.1f} pairs={n} a={100 * ra:.1f} b={100 * rb:.1f} "
-          f"resolved={resolved}")
+    pairs = [pair_of(args[i], args[i + 1], common) for i in range(0, len(args), 2)]
+    if len(pairs) == 1:
+        print(line(*paired(*pairs[0])))
+        return
+    # Pooled: every seed's games, keyed apart by the seed's place.
+    pooled_a = {(k,) + key: v for k, (a, _) in enumerate(pairs) for key, v in a.items()}
+    pooled_b = {(k,) + key: v for k, (_, b) in enumerate(pairs) for key, v in b.items()}
+    pooled = paired(pooled_a, pooled_b)
+    signs = []
+    for k, (a, b) in enumerate(pairs):
+        own = paired(a, b)
+        signs.append(own[0] * pooled[0] > 0)
+        print(f"seed {k + 1} ({args[2 * k]}): {line(*own)}")
+    print(f"pooled: {line(*pooled)} train_seeds={len(pairs)} sign_agrees={'yes' if all(signs) else 'no'}")
 
 
 if __name__ == "__main__":

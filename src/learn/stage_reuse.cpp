@@ -16,7 +16,7 @@ namespace {
 
 std::vector<std::string> stage_free_keys() {
   std::vector<std::string> keys = resume_free_keys();
-  keys.insert(keys.end(), {"train.method", "train.finetune_epochs", "train.finetune_lr", "train.human_target", "train.guidance_fraction", "train.guidance_minutes",
+  keys.insert(keys.end(), {"train.method", "train.finetune_epochs", "train.finetune_lr", "train.human_target", "train.finetune_encoder", "train.human_share", "train.guidance_fraction", "train.guidance_minutes",
                            "collect.", "eval.", "guide."});
   return keys;
 }

@@ -132,6 +132,20 @@ void set_learning_rate(torch::optim::Adam& optimizer, double lr) {
   for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
 }
 
+// Fine-tuning's trained part of the seeker's own encoder (train.finetune_encoder).
+void unfreeze_for_finetune(EncoderImpl& encoder, const std::string& part) {
+  if (part == "all")
+    for (auto& p : encoder.parameters()) p.set_requires_grad(true);
+  else if (part == "layer4")
+    for (auto& p : encoder.layer4->parameters()) p.set_requires_grad(true);
+}
+
+// Whether a stage trains encoder weights: a full stage, or fine-tuning with part of
+// the encoder (its features cannot be cached then).
+bool trains_encoder(const TrainConfig& t, const StageDef& s) {
+  return s.mode == Mode::Full || (s.mode == Mode::FineTune && t.finetune_encoder != "none");
+}
+
 // Builds a stage's network from the stages before it.
 PolicyNet initial_net(Context& c, const StageDef& s) {
   torch::manual_seed(static_cast<uint64_t>(c.cfg.train.seed) + std::hash<std::string>{}(s.name) % 1000);
@@ -154,9 +168,11 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
     copy_parameters(*net->mates_encoder, *need(StageId::Mates)->encoder);
     if (s.mode == Mode::Head) net->freeze_encoders();
   } else if (s.id == StageId::FineTune) {
-    // The stage before it in the method's order, its encoders frozen.
+    // The stage before it in the method's order, its encoders frozen but for what
+    // train.finetune_encoder trains.
     copy_parameters(*net, *need(c.last_stage));
     net->freeze_encoders();
+    unfreeze_for_finetune(*net->encoder, c.cfg.train.finetune_encoder);
   }
   net->to(c.device);
   return net;
@@ -228,8 +244,8 @@ double allreduce_gradients(ProcessGroup& group, const std::vector<torch::Tensor>
   return flat[offset].item<double>();
 }
 
-// A step's loss: the mean squared error of the batch (fine-tuning: half human,
-// half heuristic). In a distributed run `mine` is this rank's slice and the counts
+// A step's loss: the mean squared error of the batch (fine-tuning: its human half
+// weighted by train.human_share, its heuristic half by the rest). In a distributed run `mine` is this rank's slice and the counts
 // are the global batch's, so summing the ranks' gradients gives the gradient of
 // the global mean.
 torch::Tensor step_loss(Context& c, Forward& forward, const SampleSet& set, const StageDef& s,
@@ -246,7 +262,8 @@ torch::Tensor step_loss(Context& c, Forward& forward, const SampleSet& set, cons
     count_b = counts[1].item<double>();
   }
   torch::Tensor loss = a.sum / std::max(1.0, count_a);
-  if (mine_other) loss = 0.5 * loss + 0.5 * (b.sum / std::max(1.0, count_b));
+  const double share = c.cfg.train.human_share;
+  if (mine_other) loss = share * loss + (1.0 - share) * (b.sum / std::max(1.0, count_b));
   return loss;
 }
 
@@ -292,7 +309,7 @@ StageProgress resume_stage(Context& c, const StageDef& s, PolicyNet& net) {
   const std::string dir = c.run.stage_dir(s.name);
   const std::string best = dir + "/best.pt", last = dir + "/last.pt", optim_path = dir + "/last_optim.pt";
   std::vector<torch::Tensor> params;
-  for (auto& p : (s.mode == Mode::Full ? net->parameters() : net->head_parameters()))
+  for (auto& p : (trains_encoder(c.cfg.train, s) ? net->parameters() : net->head_parameters()))
     if (p.requires_grad()) params.push_back(p);
   StageProgress st{params, torch::optim::Adam(params, torch::optim::AdamOptions(stage_lr(c.cfg.train, s)))};
   if (c.run.writer() && c.request.resume && fs::exists(last) && fs::exists(optim_path)) {
@@ -420,14 +437,16 @@ EpochSteps train_streamed_epoch(Context& c, const StageDef& s, Forward& forward,
   return done;
 }
 
-// The validation loss (fine-tuning: the mean of its two halves); the training
+// The validation loss (fine-tuning: its two halves weighted as in training); the training
 // loss where too few samples were held out.
 double validation_loss(Context& c, const StageDef& s, Forward& forward, const StagePools& pools, double train_loss) {
   const int batch = c.cfg.train.batch;
   const bool mask = c.cfg.train.mask_padding;
-  const double val = s.mode == Mode::FineTune ? 0.5 * mean_loss(forward, pools.val_a, s.target, batch, mask, c.group) +
-                                                    0.5 * mean_loss(forward, pools.val_b, s.target, batch, mask, c.group)
-                                              : mean_loss(forward, pools.val_a, s.target, batch, mask, c.group);
+  const double share = c.cfg.train.human_share;
+  const double val = s.mode == Mode::FineTune
+                         ? share * mean_loss(forward, pools.val_a, s.target, batch, mask, c.group) +
+                               (1.0 - share) * mean_loss(forward, pools.val_b, s.target, batch, mask, c.group)
+                         : mean_loss(forward, pools.val_a, s.target, batch, mask, c.group);
   return std::isnan(val) ? train_loss : val;
 }
 
@@ -565,7 +584,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   const StagePools pools = streamed ? StagePools{} : stage_pools(c, s, set);
   StageProgress st = resume_stage(c, s, net);
   CheckpointMeta meta = meta_for(c, s);
-  if (!streamed && s.mode != Mode::Full)
+  if (!streamed && !trains_encoder(c.cfg.train, s))
     forward.features = cache_features(net, set, c.device, c.cfg.train.batch, c.channels_last());
   if (!streamed && s.mode == Mode::Full && net->kind == NetKind::PeN)
     forward.mate_predictions = cache_mate_predictions(net, set, c.device, c.cfg.train.batch, c.channels_last());

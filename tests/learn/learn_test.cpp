@@ -510,6 +510,42 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   longer.out = scratch("run_ft_longer");
   train(longer);
   EXPECT_NE(done_note(longer.out, "il-long"), "from");
+
+  // train.finetune_encoder: layer4 moves the encoder's top block and nothing below
+  // it, all moves the first convolution too; BatchNorm statistics stay as trained.
+  TrainRequest top = req;
+  top.cfg.train.finetune_encoder = "layer4";
+  top.from = {req.out};
+  top.out = scratch("run_ft_layer4");
+  train(top);
+  EXPECT_EQ(done_note(top.out, "il-long"), "from");
+  PolicyNet top_net = load_checkpoint(top.out + "/policy.pt");
+  bool layer4_changed = false;
+  for (const auto& p : top_net->named_parameters()) {
+    const bool same = torch::equal(p.value(), b[p.key()]);
+    if (p.key().rfind("encoder.layer4.", 0) == 0)
+      layer4_changed |= !same;
+    else if (p.key().rfind("encoder.", 0) == 0)
+      EXPECT_TRUE(same) << p.key();
+  }
+  EXPECT_TRUE(layer4_changed);
+  for (const auto& p : top_net->named_buffers()) EXPECT_TRUE(torch::equal(p.value(), bb[p.key()])) << p.key();
+  TrainRequest whole = top;
+  whole.cfg.train.finetune_encoder = "all";
+  whole.out = scratch("run_ft_all");
+  train(whole);
+  PolicyNet whole_net = load_checkpoint(whole.out + "/policy.pt");
+  EXPECT_FALSE(torch::equal(whole_net->named_parameters()["encoder.conv1.weight"], b["encoder.conv1.weight"]));
+
+  // train.human_share: the human-controlled half weighted alone fits another head.
+  TrainRequest human_only = req;
+  human_only.cfg.train.human_share = 1.0;
+  human_only.from = {req.out};
+  human_only.out = scratch("run_ft_human_only");
+  train(human_only);
+  EXPECT_NE(done_note(human_only.out, "ft"), "from");
+  PolicyNet human_net = load_checkpoint(human_only.out + "/policy.pt");
+  EXPECT_FALSE(torch::equal(human_net->named_parameters()["head.fc3.weight"], a["head.fc3.weight"]));
 }
 
 // Eval-mode output of a checkpoint on every sample of a set, against the same

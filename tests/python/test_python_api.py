@@ -341,3 +341,14 @@ def test_paired_diff_gives_the_paired_interval(scratch):
     out = subprocess.run([sys.executable, script, a, fewer, "--common"], capture_output=True, text=True,
                          check=True).stdout
     assert "pairs=4" in out and "diff_points=0.0" in out and "a=100.0" in out
+    # Two training seeds: their games pooled (16 pairs, mean 0.25), each seed's sign
+    # checked against the pooled one's.
+    out = subprocess.run([sys.executable, script, a, b, a, a], capture_output=True, text=True,
+                         check=True).stdout.splitlines()
+    pooled = dict(item.split("=") for item in out[-1].split()[1:])
+    assert pooled["pairs"] == "16" and pooled["diff_points"] == "25.0" and pooled["train_seeds"] == "2"
+    assert pooled["sign_agrees"] == "no"  # the second seed's difference is 0, not positive
+    out = subprocess.run([sys.executable, script, a, b, a, b], capture_output=True, text=True,
+                         check=True).stdout.splitlines()
+    assert out[-1].endswith("sign_agrees=yes") and "resolved=yes" in out[-1]
+    assert subprocess.run([sys.executable, script, a, b, a], capture_output=True, text=True).returncode != 0

@@ -385,6 +385,10 @@ struct TrainConfig {
   // The own targets of human-controlled steps: where the seeker went (future, the
   // paper's) or the waypoint the operator clicked (waypoint, beyond the paper).
   std::string human_target = "future";
+  // Fine-tuning trains the head only (none, the paper's), the encoder's top block
+  // too (layer4) or the whole encoder (all); BatchNorm statistics stay as trained.
+  std::string finetune_encoder = "none";
+  double human_share = 0.5;  // weight of the human-controlled half of a fine-tuning batch's loss
   template <class V>
   void visit(V& v) {
     v.choice("method", method, {"il", "il-long", "il-ft", "il-long-ft", "pe-n", "pe-h", "pe-t"}, "the method");
@@ -434,6 +438,12 @@ struct TrainConfig {
     v.choice("human_target", human_target, {"future", "waypoint"},
              "own targets of human-controlled steps: where the seeker went (future, the paper's) or the waypoint the "
              "operator clicked (waypoint)");
+    v.choice("finetune_encoder", finetune_encoder, {"none", "layer4", "all"},
+             "what fine-tuning on D_human trains besides the head: none (the paper's), the encoder's top block "
+             "(layer4) or the whole encoder (all); BatchNorm statistics are kept as trained");
+    v.number("human_share", human_share, 0.0, 1.0,
+             "weight of the human-controlled half of each fine-tuning batch in its loss, the heuristic-controlled "
+             "half the rest (0.5: the paper's balanced batches)");
     v.flag("keep_epochs", keep_epochs,
            "keep every epoch's checkpoint as stages/NAME/epoch_N.pt (hns analyze guidance --course reads them)");
   }
