@@ -11,9 +11,10 @@ each seed's line, then the pooled one: the interval over the paired games of eve
 and sign_agrees=<yes|no>, whether each seed's own difference has the pooled one's sign.
 A difference over training seeds is a claim only where it is resolved and the signs agree.
 
---common pairs the episodes both hold (episode (seed, k) is the same game whatever the
-count, so a 3 x 50 evaluation pairs with the first 50 of each seed of a 3 x 150 one);
-without it, evaluations of different episodes are refused.
+--common pairs the episodes both hold (episode (seed, k) starts the same whatever the
+count, so a 3 x 50 evaluation pairs with the first 50 of each seed of a 3 x 150 one; learned
+seekers act in one batch across the episodes in flight, so their games may differ in the
+last bits of fp32 between counts); without it, evaluations of different episodes are refused.
 
 `resolved=yes` where the interval excludes 0: only then is the difference a claim.
 """
