@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../scratch.hpp"
 #include "hns/data/dataset.hpp"
 
 namespace fs = std::filesystem;
@@ -23,7 +24,7 @@ struct CliRun {
 
 // Runs hns with the arguments (after an optional env prefix); captures stderr.
 CliRun hns_env(const std::string& prefix, const std::string& args) {
-  const std::string err_file = (fs::temp_directory_path() / ("hns_cli_err_" + std::to_string(::getpid()))).string();
+  const std::string err_file = (hns::test_scratch_folder("hns_cli_err_") / "stderr").string();
   const std::string cmd = prefix + " " + std::string(HNS_BINARY) + " " + args + " >/dev/null 2>" + err_file;
   const int raw = std::system(cmd.c_str());
   CliRun r;
@@ -37,9 +38,7 @@ CliRun hns_env(const std::string& prefix, const std::string& args) {
 CliRun hns(const std::string& args) { return hns_env("", args); }
 
 fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / ("hns_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
+  return hns::test_scratch_folder("hns_cli_");
 }
 
 void expect_one_line_error(const CliRun& r, const std::string& fragment) {

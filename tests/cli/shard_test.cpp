@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../scratch.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
 
@@ -18,9 +19,7 @@ namespace {
 const std::string kSmoke = std::string(HNS_SOURCE_DIR) + "/configs/profiles/smoke.yaml";
 
 fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / ("hns_shard_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
+  return hns::test_scratch_folder("hns_shard_");
 }
 
 struct Run {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../scratch.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
 #include "hns/policy/episode.hpp"
@@ -17,9 +18,7 @@ namespace hns {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hns_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
+  return (test_scratch_folder("hns_test_") / name).string();
 }
 
 std::string file_bytes(const std::string& path) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "../scratch.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/guide/record.hpp"
 #include "hns/guide/planner_operator.hpp"
@@ -68,7 +69,7 @@ TEST(Guidance, AStoppedSessionKeepsTheEpisodeInProgress) {
   cfg.guide.setting = {2, 1};
   cfg.guide.episodes = 3;
   const std::string out =
-      (std::filesystem::temp_directory_path() / ("hns_guide_stop_" + std::to_string(::getpid()) + ".h5")).string();
+      (test_scratch_folder("hns_guide_") / "stop.h5").string();
   int made = 0;
   const DeciderFactory quit_on_second = [&](Episode&) -> std::unique_ptr<Decider> {
     return ++made == 2 ? std::make_unique<QuitAt>(30) : nullptr;

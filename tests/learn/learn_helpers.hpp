@@ -6,15 +6,13 @@
 #include <filesystem>
 #include <string>
 
+#include "../scratch.hpp"
 #include "hns/sim/trajectory.hpp"
 
 namespace hns {
 
 inline std::string scratch(const std::string& name) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("hns_learn_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  return (test_scratch_folder("hns_learn_") / name).string();
 }
 
 // 3 seekers moving along x at known speeds: seeker s is at x = s * 10 + t * (s + 1).

@@ -1,5 +1,6 @@
 // Checked writes: a failed or short write is one WriteError naming the file and the
 // cause, and leaves the file as it was (no temporary, no half line).
+#include "../scratch.hpp"
 #include "hns/util/files.hpp"
 
 #include <gtest/gtest.h>
@@ -13,9 +14,7 @@ namespace hns {
 namespace {
 
 std::string scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hns_files_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
+  return (test_scratch_folder("hns_files_test_") / name).string();
 }
 
 TEST(CheckedWrites, AFullDeviceIsOneErrorNamingTheFileAndTheCause) {
