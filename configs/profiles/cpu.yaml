@@ -13,10 +13,21 @@
 # setting, the heuristic team's rollout labels every state it visits, every method
 # trains on the union), and PE-T's own-target head trains the team encoder with it
 # (head_encoders: trained; the paper freezes it, which won 0-5% at this scale).
+# From the learning curve (results/cpu/scale.md), symmetry augmentation: each training
+# sample moved by one of the square arena's 8 rotations and reflections (augment:
+# dihedral), +12.4 +- 4.6 points of 3v3 IL-Long success on the tuning seeds and +9.9 +- 3.8
+# on the evaluation seeds, pooled over three training seeds and resolved on each, at no
+# extra training time; 10 epochs, a second aggregation round and twice the episodes were
+# not resolved, and 10 epochs on top of it played worse. From the guidance analysis
+# (results/cpu/guidance_analysis.md), guided steps learn the operator's click (human_target:
+# waypoint; the paper: where the seeker went): PE-T after fine-tuning against before,
+# +11.5 +- 4.8 points on 2v2 (heuristic + PE-T) and +17.7 +- 5.4 on 3v3 (IL-Long + PE-T 2+1)
+# over two training seeds, where the paper's label gave -11.8 and -2.5. The study in
+# results/cpu/table.md ran before both: train.augment=none train.human_target=future.
 # D_human comes from the planner operator (the expert stand-in for the paper's skilled
 # person), 30 episodes per setting, of which fine-tuning takes whole episodes up to the
 # paper's 40 minutes of guidance (its sessions end sooner than a heuristic team's games).
-# Arena, agents, timing, network, optimiser and fine-tuning are the paper's.
+# Arena, agents, timing, network, optimiser and fine-tuning's schedule are the paper's.
 observation:
   size: 32
 collect:
@@ -42,6 +53,8 @@ train:
   head_encoders: trained
   guidance_minutes: 40
   targets: relative
+  augment: dihedral
+  human_target: waypoint
   device: cpu
 eval:
   seeds: 3
