@@ -13,17 +13,16 @@
 # setting, the heuristic team's rollout labels every state it visits, every method
 # trains on the union), and PE-T's own-target head trains the team encoder with it
 # (head_encoders: trained; the paper freezes it, which won 0-5% at this scale).
-# From the learning curve (results/cpu/scale.md), symmetry augmentation: each training
-# sample moved by one of the square arena's 8 rotations and reflections (augment:
-# dihedral), +12.4 +- 4.6 points of 3v3 IL-Long success on the tuning seeds and +9.9 +- 3.8
-# on the evaluation seeds, pooled over three training seeds and resolved on each, at no
-# extra training time; 10 epochs, a second aggregation round and twice the episodes were
-# not resolved, and 10 epochs on top of it played worse. From the guidance analysis
-# (results/cpu/guidance_analysis.md), guided steps learn the operator's click (human_target:
-# waypoint; the paper: where the seeker went): PE-T after fine-tuning against before,
-# +11.5 +- 4.8 points on 2v2 (heuristic + PE-T) and +17.7 +- 5.4 on 3v3 (IL-Long + PE-T 2+1)
-# over two training seeds, where the paper's label gave -11.8 and -2.5. The study in
-# results/cpu/table.md ran before both: train.augment=none train.human_target=future.
+# From the guidance analysis (results/cpu/guidance_analysis.md), guided steps learn the
+# operator's click (human_target: waypoint; the paper: where the seeker went): PE-T after
+# fine-tuning against before, +11.5 +- 4.8 points on 2v2 (heuristic + PE-T) and +17.7 +- 5.4
+# on 3v3 (IL-Long + PE-T 2+1) over two training seeds, where the paper's label gave -11.8
+# and -2.5. The study in results/cpu/table.md ran before it: train.human_target=future.
+# Not taken, though it is the learning curve's best lever (results/cpu/scale.md): symmetry
+# augmentation (train.augment=dihedral) lifts IL-Long alone by +9.9 +- 3.8 points on 3v3
+# (evaluation seeds, three training seeds), but with it the guided 3v3 team (IL-Long + PE-T
+# 2+1 after fine-tuning on the clicks) wins 10.7 +- 5.3 points less (two training seeds):
+# studies of imitation alone should set it.
 # D_human comes from the planner operator (the expert stand-in for the paper's skilled
 # person), 30 episodes per setting, of which fine-tuning takes whole episodes up to the
 # paper's 40 minutes of guidance (its sessions end sooner than a heuristic team's games).
@@ -53,7 +52,6 @@ train:
   head_encoders: trained
   guidance_minutes: 40
   targets: relative
-  augment: dihedral
   human_target: waypoint
   device: cpu
 eval:
