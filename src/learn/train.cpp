@@ -244,6 +244,13 @@ double allreduce_gradients(ProcessGroup& group, const std::vector<torch::Tensor>
   return flat[offset].item<double>();
 }
 
+// A fine-tuning loss from its two halves: the human-controlled one weighted by
+// train.human_share, the heuristic-controlled one by the rest.
+template <class Loss>
+Loss weigh_halves(const TrainConfig& t, const Loss& human, const Loss& heuristic) {
+  return t.human_share * human + (1.0 - t.human_share) * heuristic;
+}
+
 // A step's loss: the mean squared error of the batch (fine-tuning: its human half
 // weighted by train.human_share, its heuristic half by the rest). In a distributed run `mine` is this rank's slice and the counts
 // are the global batch's, so summing the ranks' gradients gives the gradient of
@@ -262,8 +269,7 @@ torch::Tensor step_loss(Context& c, Forward& forward, const SampleSet& set, cons
     count_b = counts[1].item<double>();
   }
   torch::Tensor loss = a.sum / std::max(1.0, count_a);
-  const double share = c.cfg.train.human_share;
-  if (mine_other) loss = share * loss + (1.0 - share) * (b.sum / std::max(1.0, count_b));
+  if (mine_other) loss = weigh_halves(c.cfg.train, loss, b.sum / std::max(1.0, count_b));
   return loss;
 }
 
@@ -442,10 +448,9 @@ EpochSteps train_streamed_epoch(Context& c, const StageDef& s, Forward& forward,
 double validation_loss(Context& c, const StageDef& s, Forward& forward, const StagePools& pools, double train_loss) {
   const int batch = c.cfg.train.batch;
   const bool mask = c.cfg.train.mask_padding;
-  const double share = c.cfg.train.human_share;
   const double val = s.mode == Mode::FineTune
-                         ? share * mean_loss(forward, pools.val_a, s.target, batch, mask, c.group) +
-                               (1.0 - share) * mean_loss(forward, pools.val_b, s.target, batch, mask, c.group)
+                         ? weigh_halves(c.cfg.train, mean_loss(forward, pools.val_a, s.target, batch, mask, c.group),
+                                        mean_loss(forward, pools.val_b, s.target, batch, mask, c.group))
                          : mean_loss(forward, pools.val_a, s.target, batch, mask, c.group);
   return std::isnan(val) ? train_loss : val;
 }

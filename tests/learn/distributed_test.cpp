@@ -10,6 +10,7 @@
 
 #include <thread>
 
+#include "../scratch.hpp"
 #include "../../src/learn/checkpoint.hpp"
 #include "../../src/learn/distributed.hpp"
 #include "hns/data/dataset.hpp"
@@ -23,20 +24,8 @@ namespace {
 const std::string kHns = HNS_BINARY;
 const std::string kSmoke = std::string(HNS_SOURCE_DIR) + "/configs/profiles/smoke.yaml";
 
-std::string scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hns_dist_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
-
-// The runs hold checkpoints of 45 MB each: a test process removes its scratch folder.
-struct RemoveScratch : ::testing::Environment {
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(fs::temp_directory_path() / ("hns_dist_" + std::to_string(::getpid())), ec);
-  }
-};
-const auto* const kRemoveScratch = ::testing::AddGlobalTestEnvironment(new RemoveScratch);
+// The runs hold checkpoints of 45 MB each; the folder goes when the process's tests end.
+std::string scratch(const std::string& name) { return (test_scratch_folder("hns_dist_") / name).string(); }
 
 // A port of its own per test process (two suites may run at once).
 int free_port(int offset) { return 20000 + (::getpid() * 7 + offset * 101) % 20000; }

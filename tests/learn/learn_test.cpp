@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <fstream>
 #include <cstring>
@@ -483,25 +484,24 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
     in >> word;
     return word;
   };
-  TrainRequest other = req;
-  other.cfg.train.finetune_epochs = 1;
-  other.from = {req.out};
-  other.out = scratch("run_ft_other");
-  train(other);
+  // The same request trained again from req's run into NAME, with `change` applied.
+  auto trained_from_req = [&](const std::string& name, const std::function<void(TrainRequest&)>& change) {
+    TrainRequest r = req;
+    r.from = {req.out};
+    r.out = scratch(name);
+    change(r);
+    train(r);
+    return r;
+  };
+  const TrainRequest other = trained_from_req("run_ft_other", [](TrainRequest& r) { r.cfg.train.finetune_epochs = 1; });
   EXPECT_EQ(done_note(other.out, "il-long"), "from");
   EXPECT_NE(done_note(other.out, "ft"), "from");
-  TrainRequest same = req;
-  same.from = {req.out};
-  same.out = scratch("run_ft_same");
-  train(same);
+  const TrainRequest same = trained_from_req("run_ft_same", [](TrainRequest&) {});
   EXPECT_EQ(done_note(same.out, "ft"), "from");
   // The same config on another D_human (another operator's) fine-tunes again.
-  TrainRequest other_human = req;
-  other_human.human = {scratch("ft_g2.h5")};
-  fs::copy_file(human, other_human.human[0], fs::copy_options::overwrite_existing);
-  other_human.from = {req.out};
-  other_human.out = scratch("run_ft_other_human");
-  train(other_human);
+  fs::copy_file(human, scratch("ft_g2.h5"), fs::copy_options::overwrite_existing);
+  const TrainRequest other_human =
+      trained_from_req("run_ft_other_human", [](TrainRequest& r) { r.human = {scratch("ft_g2.h5")}; });
   EXPECT_EQ(done_note(other_human.out, "il-long"), "from");
   EXPECT_NE(done_note(other_human.out, "ft"), "from");
   // A D_heuristic stage trained with other settings that shape it is trained again.
@@ -513,11 +513,8 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
 
   // train.finetune_encoder: layer4 moves the encoder's top block and nothing below
   // it, all moves the first convolution too; BatchNorm statistics stay as trained.
-  TrainRequest top = req;
-  top.cfg.train.finetune_encoder = "layer4";
-  top.from = {req.out};
-  top.out = scratch("run_ft_layer4");
-  train(top);
+  const TrainRequest top =
+      trained_from_req("run_ft_layer4", [](TrainRequest& r) { r.cfg.train.finetune_encoder = "layer4"; });
   EXPECT_EQ(done_note(top.out, "il-long"), "from");
   PolicyNet top_net = load_checkpoint(top.out + "/policy.pt");
   bool layer4_changed = false;
@@ -530,19 +527,14 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   }
   EXPECT_TRUE(layer4_changed);
   for (const auto& p : top_net->named_buffers()) EXPECT_TRUE(torch::equal(p.value(), bb[p.key()])) << p.key();
-  TrainRequest whole = top;
-  whole.cfg.train.finetune_encoder = "all";
-  whole.out = scratch("run_ft_all");
-  train(whole);
+  const TrainRequest whole =
+      trained_from_req("run_ft_all", [](TrainRequest& r) { r.cfg.train.finetune_encoder = "all"; });
   PolicyNet whole_net = load_checkpoint(whole.out + "/policy.pt");
   EXPECT_FALSE(torch::equal(whole_net->named_parameters()["encoder.conv1.weight"], b["encoder.conv1.weight"]));
 
   // train.human_share: the human-controlled half weighted alone fits another head.
-  TrainRequest human_only = req;
-  human_only.cfg.train.human_share = 1.0;
-  human_only.from = {req.out};
-  human_only.out = scratch("run_ft_human_only");
-  train(human_only);
+  const TrainRequest human_only =
+      trained_from_req("run_ft_human_only", [](TrainRequest& r) { r.cfg.train.human_share = 1.0; });
   EXPECT_NE(done_note(human_only.out, "ft"), "from");
   PolicyNet human_net = load_checkpoint(human_only.out + "/policy.pt");
   EXPECT_FALSE(torch::equal(human_net->named_parameters()["head.fc3.weight"], a["head.fc3.weight"]));
