@@ -45,14 +45,25 @@ for s in ["2v1", "2v2"]:
             lines.append(f"| heuristic + {x} | {s} | {ma:.1f} ± {sa:.1f} | {mb:.1f} ± {sb:.1f} |")
 (dest / "ablation.md").write_text("\n".join(lines) + "\n")
 
-# The guidance curve (scripts/guidance_curve wrote guidance.csv beside the tables).
+# The guidance curve (scripts/guidance_curve wrote guidance.csv beside the tables): each
+# cell the success and, where it was paired, the difference against 0 minutes.
 curve = dest / "guidance.csv"
 if curve.exists():
     rows = list(csv.DictReader(open(curve)))
-    lines = ["| operator | minutes | heuristic + PE-T, 2v1 (%) | heuristic + PE-T, 2v2 (%) | IL-Long + PE-T 2+1, 3v3 (%) |",
-             "|---|---|---|---|---|"]
-    for op, m in sorted({(r["operator"], float(r["minutes"])) for r in rows}):
-        cell = {r["setting"]: f"{r['mean']} ± {r['std']}" for r in rows if r["operator"] == op and float(r["minutes"]) == m}
-        lines.append(f"| {op} | {m:g} | " + " | ".join(cell.get(s, "-") for s in ["2v1", "2v2", "3v3"]) + " |")
+    lines = ["| operator | fine-tuning | training seed | minutes | heuristic + PE-T, 2v1 (%) | heuristic + PE-T, 2v2 (%) "
+             "| IL-Long + PE-T 2+1, 3v3 (%) | held-out agreement (%) |", "|---|---|---|---|---|---|---|---|"]
+
+    def key(r):
+        return r["operator"], r.get("finetune") or "future", r.get("train_seed") or "42", float(r["minutes"])
+
+    def cell(r):
+        paired = f" ({float(r['diff_vs_0']):+.1f} ± {r['ci95_vs_0']})" if r.get("diff_vs_0") and float(r["minutes"]) else ""
+        return f"{r['mean']} ± {r['std']}{paired}"
+
+    for k in sorted({key(r) for r in rows}):
+        cells = {r["setting"]: cell(r) for r in rows if key(r) == k}
+        agree = next((r.get("agreement") for r in rows if key(r) == k and r.get("agreement")), "-")
+        lines.append(f"| {k[0]} | {k[1]} | {k[2]} | {k[3]:g} | " + " | ".join(cells.get(s, "-") for s in ["2v1", "2v2", "3v3"])
+                     + f" | {agree} |")
     (dest / "guidance.md").write_text("\n".join(lines) + "\n")
 print((dest / "table.md").read_text())

@@ -352,3 +352,42 @@ def test_paired_diff_gives_the_paired_interval(scratch):
                          check=True).stdout.splitlines()
     assert out[-1].endswith("sign_agrees=yes") and "resolved=yes" in out[-1]
     assert subprocess.run([sys.executable, script, a, b, a], capture_output=True, text=True).returncode != 0
+
+
+def test_guidance_table_pairs_each_amount_against_zero_minutes(scratch):
+    import csv
+    import json
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "guidance_table.py")
+    res = scratch / "curve_results"
+    res.mkdir()
+
+    def write(tag, minutes, wins):
+        episodes = [{"seed": 1000 + k // 4, "episode": k % 4, "success": w} for k, w in enumerate(wins)]
+        mean = sum(wins) / len(wins)
+        (res / f"guidance_{tag}_{minutes}min_2v2.json").write_text(
+            json.dumps({"setting": "2v2", "episodes": episodes, "success_mean": mean, "success_std": 0.0}))
+
+    # Seed 42 gains 4 of 8 games at 40 minutes, seed 43 loses one: pooled +3 of 16.
+    write("planner_waypoint", 0, [True] * 2 + [False] * 6)
+    write("planner_waypoint", 40, [True] * 6 + [False] * 2)
+    write("planner_waypoint@43", 0, [True] * 4 + [False] * 4)
+    write("planner_waypoint@43", 40, [True] * 3 + [False] * 5)
+    (res / "guidance_planner_waypoint_40min_agreement.txt").write_text(
+        "before: error_m=3.0 within_45deg_of_operator=0.640\nafter: error_m=2.5 within_45deg_of_operator=0.700\n")
+    dest = scratch / "guidance.csv"
+    # A row from before the finetune column: kept, read as the paper's target on seed 42.
+    dest.write_text("operator,minutes,policy,team,setting,mean,std\nplanner,0,heuristic+pe-t,1+1,2v1,90.0,5.7\n")
+    for seed, tag in [("42", "planner_waypoint"), ("43", "planner_waypoint@43")]:
+        subprocess.run([sys.executable, script, str(res), str(dest), "planner", "waypoint", seed, tag],
+                       capture_output=True, text=True, check=True)
+    rows = list(csv.DictReader(open(dest)))
+    old = [r for r in rows if r["setting"] == "2v1"]
+    assert len(old) == 1 and old[0]["finetune"] == "future" and old[0]["train_seed"] == "42"
+    at40 = {r["train_seed"]: r for r in rows if r["setting"] == "2v2" and r["minutes"] == "40"}
+    assert at40["42"]["diff_vs_0"] == "50.0" and at40["42"]["mean"] == "75.0" and at40["42"]["agreement"] == "70.0"
+    assert at40["43"]["diff_vs_0"] == "-12.5" and at40["43"]["agreement"] == ""
+    zero = [r for r in rows if r["train_seed"] == "42" and r["setting"] == "2v2" and r["minutes"] == "0"]
+    assert zero[0]["agreement"] == "64.0" and zero[0]["diff_vs_0"] == "0.0"
+    pooled = list(csv.DictReader(open(scratch / "guidance_seeds.csv")))
+    assert len(pooled) == 1 and pooled[0]["train_seeds"] == "42 43" and pooled[0]["pairs"] == "16"
+    assert pooled[0]["diff"] == "18.8" and pooled[0]["sign_agrees"] == "no"

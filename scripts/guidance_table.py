@@ -1,0 +1,117 @@
+"""The guidance curve's tables from scripts/guidance_curve's evaluations (called by it):
+
+    /usr/bin/python3 scripts/guidance_table.py RESULTS TABLES/guidance.csv OPERATOR FINETUNE SEED TAG
+
+guidance.csv: one row per (operator, finetune, train_seed, minutes, setting), each amount's
+success paired against 0 minutes on the same games (diff_vs_0, ci95_vs_0, in points) and
+`hns analyze guidance`'s held-out agreement (%) where it ran; the rows of this operator,
+fine-tuning and seed are replaced, the others kept (rows from before the finetune column
+were the paper's target: future, seed 42).
+guidance_seeds.csv beside it: where an amount ran on several training seeds, the pooled
+paired difference against 0 minutes and whether every seed's own difference has its sign
+(a rise is a claim only where the pooled interval excludes 0 and the signs agree).
+"""
+import csv
+import json
+import pathlib
+import re
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from paired_diff import outcomes, paired  # noqa: E402
+
+FIELDS = ["operator", "finetune", "train_seed", "minutes", "policy", "team", "setting", "mean", "std",
+          "diff_vs_0", "ci95_vs_0", "agreement"]
+TEAMS = [("2v1", "heuristic+pe-t", "1+1"), ("2v2", "heuristic+pe-t", "1+1"), ("3v3", "il-long+pe-t", "2+1")]
+
+
+def agreement(report, side):
+    """The held-out within-45-degree agreement (%) of one side (before/after) of a report."""
+    m = re.search(rf"^{side}: .*within_45deg_of_operator=([0-9.]+)", report.read_text(), re.M)
+    return f"{100 * float(m.group(1)):.1f}" if m else ""
+
+
+def curve_rows(res, op, finetune, seed, tag):
+    """This curve's rows: every amount evaluated so far (earlier calls' too)."""
+    found = sorted({p.name[len(f"guidance_{tag}_"):].split("min_")[0] for p in res.glob(f"guidance_{tag}_*min_*.json")},
+                   key=float)
+    reports = sorted(res.glob(f"guidance_{tag}_*min_agreement.txt"))
+    rows = []
+    for m in found:
+        report = res / f"guidance_{tag}_{m}min_agreement.txt"
+        agree = agreement(report, "after") if report.exists() else (agreement(reports[0], "before") if reports and m == "0" else "")
+        for s, policy, team in TEAMS:
+            path, zero = res / f"guidance_{tag}_{m}min_{s}.json", res / f"guidance_{tag}_0min_{s}.json"
+            if not path.exists():
+                continue  # a setting left out (--settings)
+            _, a = outcomes(path)
+            summary = json.loads(path.read_text())
+            diff = half = ""
+            if zero.exists():
+                d, h, *_ = paired(a, outcomes(zero)[1])
+                diff, half = f"{100 * d:.1f}", f"{100 * h:.1f}"
+            rows.append(dict(operator=op, finetune=finetune, train_seed=seed, minutes=m, policy=policy, team=team,
+                             setting=s, mean=f"{100 * summary['success_mean']:.1f}",
+                             std=f"{100 * summary['success_std']:.1f}", diff_vs_0=diff,
+                             ci95_vs_0=half, agreement=agree))
+    return rows
+
+
+def pooled_rows(res, rows):
+    """Amounts on several training seeds: the paired difference against 0 minutes pooled."""
+    groups = {}
+    for r in rows:
+        if r["minutes"] not in ("0", "0.0") and r["diff_vs_0"]:
+            groups.setdefault((r["operator"], r["finetune"], r["minutes"], r["setting"]), []).append(r["train_seed"])
+    out = []
+    for (op, ft, m, s), seeds in sorted(groups.items()):
+        if len(seeds) < 2:
+            continue
+        pa, pb, signs = {}, {}, []
+        for k, seed in enumerate(sorted(seeds)):
+            tag = f"{op}_{ft.replace('+', '-')}" + ("" if seed == "42" else f"@{seed}")
+            a = outcomes(res / f"guidance_{tag}_{m}min_{s}.json")[1]
+            b = outcomes(res / f"guidance_{tag}_0min_{s}.json")[1]
+            signs.append(paired(a, b)[0])
+            pa.update({(k,) + key: v for key, v in a.items()})
+            pb.update({(k,) + key: v for key, v in b.items()})
+        d, h, n, ra, rb = paired(pa, pb)
+        out.append(dict(operator=op, finetune=ft, minutes=m, setting=s, train_seeds=" ".join(sorted(seeds)),
+                        success_0=f"{100 * rb:.1f}", success=f"{100 * ra:.1f}", diff=f"{100 * d:.1f}",
+                        ci95=f"{100 * h:.1f}", pairs=n, resolved="yes" if abs(d) > h else "no",
+                        sign_agrees="yes" if all(x * d > 0 for x in signs) else "no"))
+    return out
+
+
+def write(path, fields, rows):
+    tmp = path.with_suffix(".csv.tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        w.writerows(rows)
+    tmp.rename(path)
+
+
+def main():
+    res, dest, op, finetune, seed, tag = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), *sys.argv[3:7]
+    rows = []
+    if dest.exists():
+        for r in csv.DictReader(open(dest)):
+            r = {k: r.get(k) or "" for k in FIELDS} | {"finetune": r.get("finetune") or "future",
+                                                       "train_seed": r.get("train_seed") or "42"}
+            if (r["operator"], r["finetune"], r["train_seed"]) != (op, finetune, seed):
+                rows.append(r)
+    rows += curve_rows(res, op, finetune, seed, tag)
+    rows.sort(key=lambda r: (r["operator"], r["finetune"], r["train_seed"], r["setting"], float(r["minutes"])))
+    write(dest, FIELDS, rows)
+    pooled = pooled_rows(res, rows)
+    if pooled:
+        write(dest.with_name("guidance_seeds.csv"), list(pooled[0]), pooled)
+    print(dest.read_text(), end="")
+    for r in pooled:
+        print(f"pooled {r['setting']} {r['finetune']} {r['minutes']} min over seeds {r['train_seeds']}: "
+              f"{r['diff']} ± {r['ci95']} resolved={r['resolved']} sign_agrees={r['sign_agrees']}")
+
+
+if __name__ == "__main__":
+    main()
