@@ -391,3 +391,33 @@ def test_guidance_table_pairs_each_amount_against_zero_minutes(scratch):
     pooled = list(csv.DictReader(open(scratch / "guidance_seeds.csv")))
     assert len(pooled) == 1 and pooled[0]["train_seeds"] == "42 43" and pooled[0]["pairs"] == "16"
     assert pooled[0]["diff"] == "18.8" and pooled[0]["sign_agrees"] == "no"
+
+
+def test_seed_study_pools_training_seeds(scratch):
+    import csv
+    import json
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "seed_study.py")
+    curve, scale, out = scratch / "seed_curve", scratch / "seed_scale", scratch / "seed_out"
+    for folder in (curve / "alone", curve / "results", scale / "eval_final", out):
+        folder.mkdir(parents=True)
+
+    def write(path, wins):
+        episodes = [{"seed": 1000 + k // 4, "episode": k % 4, "success": w} for k, w in enumerate(wins)]
+        path.write_text(json.dumps({"setting": "3v3", "episodes": episodes, "success_mean": sum(wins) / len(wins)}))
+
+    # IL-Long wins 2 of 8 on seed 42 and 4 of 8 on seed 43; the heuristic 1 of 8 (the same games).
+    write(curve / "alone/3v3_heuristic.json", [True] + [False] * 7)
+    write(scale / "eval_final/3v3_base.json", [True] * 2 + [False] * 6)
+    write(scale / "eval_final/3v3_base@43.json", [True] * 4 + [False] * 4)
+    write(curve / "alone/3v3_pe-t.json", [True] * 3 + [False] * 5)
+    write(curve / "alone/3v3_pe-t@43.json", [True] * 3 + [False] * 5)
+    subprocess.run([sys.executable, script, "--curve", str(curve), "--scale", str(scale), "--out", str(out),
+                    "--seeds", "42 43"], capture_output=True, text=True, check=True)
+    table = {r["policy"]: r for r in csv.DictReader(open(out / "seeds_table.csv"))}
+    assert table["il-long"]["mean"] == "37.5" and table["il-long"]["per_seed"] == "25.0 50.0"
+    assert table["heuristic"]["train_seeds"] == "42 43"  # one heuristic, paired with each seed
+    comparisons = {r["comparison"]: r for r in csv.DictReader(open(out / "seeds_comparisons.csv"))}
+    over_heuristic = comparisons["IL-Long over the heuristic"]
+    assert over_heuristic["pairs"] == "16" and over_heuristic["diff"] == "25.0" and over_heuristic["sign_agrees"] == "yes"
+    pe_t = comparisons["PE-T over IL-Long"]  # +1 of 8 on seed 42, -1 of 8 on seed 43
+    assert pe_t["diff"] == "0.0" and pe_t["sign_agrees"] == "no" and pe_t["resolved"] == "no"

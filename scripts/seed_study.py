@@ -1,0 +1,111 @@
+"""The cpu profile's rows and named comparisons over training seeds, on the evaluation seeds:
+
+    /usr/bin/python3 scripts/seed_study.py [--curve work/curve] [--scale work/scale] [--out results/cpu]
+                                           [--seeds "42 43 44"]
+
+Reads the evaluations that scripts/guidance_curve (CURVE/results: the IL-Long + PE-T 2+1 team
+before and after fine-tuning), the learning curve (SCALE/eval_final: IL-Long on 3v3) and the
+single-policy evaluations in CURVE/alone (`hns eval --episodes 150` of PE-T, IL-Long on 2v1 and
+the heuristic) made for each training seed (42 is the plain name, others @S), and writes
+OUT/seeds_table.csv (each row's mean over the training seeds, their spread and every seed's
+rate) and OUT/seeds_comparisons.csv (each named comparison's pooled paired difference over the
+seeds' games, and whether every seed's own difference has its sign: a claim needs both).
+"""
+import argparse
+import csv
+import json
+import pathlib
+import statistics
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from paired_diff import outcomes, paired  # noqa: E402
+
+
+def at(seed):
+    return "" if seed == "42" else f"@{seed}"
+
+
+def rows_of(curve, scale):
+    """(setting, policy, team) -> a function from training seed to its eval JSON."""
+    return {
+        ("3v3", "heuristic", "3"): lambda s: curve / "alone/3v3_heuristic.json",
+        ("3v3", "il-long", "3"): lambda s: scale / f"eval_final/3v3_base{at(s)}.json",
+        ("3v3", "pe-t", "3"): lambda s: curve / f"alone/3v3_pe-t{at(s)}.json",
+        ("3v3", "il-long+pe-t (before fine-tuning)", "2+1"):
+            lambda s: curve / f"results/guidance_planner_waypoint{at(s)}_0min_3v3.json",
+        ("3v3", "il-long+pe-t", "2+1"): lambda s: curve / f"results/guidance_planner_waypoint{at(s)}_40min_3v3.json",
+        ("2v1", "heuristic", "2"): lambda s: curve / "alone/2v1_heuristic.json",
+        ("2v1", "il-long", "2"): lambda s: curve / f"alone/2v1_il-long{at(s)}.json",
+    }
+
+
+COMPARISONS = [  # name, setting, A row, B row
+    ("IL-Long over the heuristic", "3v3", "il-long", "heuristic"),
+    ("PE-T over IL-Long", "3v3", "pe-t", "il-long"),
+    ("IL-Long + PE-T 2+1 over IL-Long", "3v3", "il-long+pe-t", "il-long"),
+    ("IL-Long + PE-T 2+1 after fine-tuning over before", "3v3", "il-long+pe-t", "il-long+pe-t (before fine-tuning)"),
+    ("IL-Long over the heuristic", "2v1", "il-long", "heuristic"),
+]
+
+
+def write(path, rows):
+    tmp = path.with_suffix(".csv.tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    tmp.rename(path)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--curve", default="work/curve")
+    ap.add_argument("--scale", default="work/scale")
+    ap.add_argument("--out", default="results/cpu")
+    ap.add_argument("--seeds", default="42 43 44")
+    args = ap.parse_args()
+    seeds = args.seeds.split()
+    found = rows_of(pathlib.Path(args.curve), pathlib.Path(args.scale))
+    table, by_row = [], {}
+    for (setting, policy, team), path_of in found.items():
+        have = [s for s in seeds if path_of(s).exists()]
+        if not have:
+            continue
+        rates = [100 * json.loads(path_of(s).read_text())["success_mean"] for s in have]
+        by_row[(setting, policy)] = (have, path_of)
+        table.append(dict(setting=setting, policy=policy, team=team, train_seeds=" ".join(have),
+                          mean=f"{statistics.mean(rates):.1f}",
+                          spread=f"{statistics.stdev(rates):.1f}" if len(rates) > 1 else "",
+                          per_seed=" ".join(f"{r:.1f}" for r in rates)))
+    comparisons = []
+    for name, setting, a, b in COMPARISONS:
+        if (setting, a) not in by_row or (setting, b) not in by_row:
+            continue
+        (sa, pa), (sb, pb) = by_row[(setting, a)], by_row[(setting, b)]
+        both = [s for s in sa if s in sb]
+        pooled_a, pooled_b, own = {}, {}, []
+        for k, s in enumerate(both):
+            xa, xb = outcomes(pa(s))[1], outcomes(pb(s))[1]
+            if set(xa) != set(xb):
+                sys.exit(f"{pa(s)} and {pb(s)} are not the same episodes")
+            own.append(paired(xa, xb)[0])
+            pooled_a.update({(k,) + key: v for key, v in xa.items()})
+            pooled_b.update({(k,) + key: v for key, v in xb.items()})
+        d, h, n, _, _ = paired(pooled_a, pooled_b)
+        comparisons.append(dict(comparison=name, setting=setting, train_seeds=" ".join(both), diff=f"{100 * d:.1f}",
+                                ci95=f"{100 * h:.1f}", pairs=n, resolved="yes" if abs(d) > h else "no",
+                                sign_agrees="yes" if all(x * d > 0 for x in own) else "no",
+                                per_seed=" ".join(f"{100 * x:+.1f}" for x in own)))
+    out = pathlib.Path(args.out)
+    write(out / "seeds_table.csv", table)
+    write(out / "seeds_comparisons.csv", comparisons)
+    for r in table:
+        print(f"{r['setting']} {r['policy']:<36} {r['mean']:>5} ± {r['spread'] or '-':<4} seeds {r['train_seeds']}: {r['per_seed']}")
+    for c in comparisons:
+        print(f"{c['setting']} {c['comparison']:<50} {c['diff']:>6} ± {c['ci95']} ({c['pairs']} pairs) "
+              f"resolved={c['resolved']} sign_agrees={c['sign_agrees']} per seed {c['per_seed']}")
+
+
+if __name__ == "__main__":
+    main()
