@@ -26,6 +26,11 @@
 # D_human comes from the planner operator (the expert stand-in for the paper's skilled
 # person), 30 episodes per setting, of which fine-tuning takes whole episodes up to the
 # paper's 40 minutes of guidance (its sessions end sooner than a heuristic team's games).
+# The amount stays the paper's: on the evaluation seeds over three training seeds
+# (results/cpu/guidance_curve.md) 10 minutes rise on every seed (3v3 +10.9 +- 3.7, 2v2
+# +9.9 +- 3.3) and 40 on two of three (+8.1, +10.8 pooled); 40 against 10 is +0.7, +0.9 and
+# -2.7 points on 2v1, 2v2, 3v3 (none resolved), so neither amount is better by
+# the rule; train.guidance_minutes=10 runs the shorter one.
 # Arena, agents, timing, network, optimiser and fine-tuning's schedule are the paper's.
 observation:
   size: 32
