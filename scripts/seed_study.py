@@ -37,6 +37,8 @@ def rows_of(curve, scale):
         ("3v3", "il-long+pe-t", "2+1"): lambda s: curve / f"results/guidance_planner_waypoint{at(s)}_40min_3v3.json",
         ("2v1", "heuristic", "2"): lambda s: curve / "alone/2v1_heuristic.json",
         ("2v1", "il-long", "2"): lambda s: curve / f"alone/2v1_il-long{at(s)}.json",
+        ("2v1", "pe-t", "2"): lambda s: curve / f"alone/2v1_pe-t{at(s)}.json",
+        ("2v1", "il-long+pe-t", "1+1"): lambda s: curve / f"alone/2v1_il-long+pe-t{at(s)}.json",
     }
 
 
@@ -46,6 +48,8 @@ COMPARISONS = [  # name, setting, A row, B row
     ("IL-Long + PE-T 2+1 over IL-Long", "3v3", "il-long+pe-t", "il-long"),
     ("IL-Long + PE-T 2+1 after fine-tuning over before", "3v3", "il-long+pe-t", "il-long+pe-t (before fine-tuning)"),
     ("IL-Long over the heuristic", "2v1", "il-long", "heuristic"),
+    ("PE-T over IL-Long", "2v1", "pe-t", "il-long"),
+    ("IL-Long + PE-T 1+1 over IL-Long", "2v1", "il-long+pe-t", "il-long"),
 ]
 
 
