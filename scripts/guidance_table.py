@@ -18,7 +18,7 @@ import re
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from paired_diff import outcomes, paired  # noqa: E402
+from paired_diff import outcomes, paired, pooled  # noqa: E402
 
 FIELDS = ["operator", "finetune", "train_seed", "minutes", "policy", "team", "setting", "mean", "std",
           "diff_vs_0", "ci95_vs_0", "agreement"]
@@ -67,15 +67,12 @@ def pooled_rows(res, rows):
     for (op, ft, m, s), seeds in sorted(groups.items()):
         if len(seeds) < 2:
             continue
-        pa, pb, signs = {}, {}, []
-        for k, seed in enumerate(sorted(seeds)):
+        pairs = []
+        for seed in sorted(seeds):
             tag = f"{op}_{ft.replace('+', '-')}" + ("" if seed == "42" else f"@{seed}")
-            a = outcomes(res / f"guidance_{tag}_{m}min_{s}.json")[1]
-            b = outcomes(res / f"guidance_{tag}_0min_{s}.json")[1]
-            signs.append(paired(a, b)[0])
-            pa.update({(k,) + key: v for key, v in a.items()})
-            pb.update({(k,) + key: v for key, v in b.items()})
-        d, h, n, ra, rb = paired(pa, pb)
+            pairs.append((outcomes(res / f"guidance_{tag}_{m}min_{s}.json")[1],
+                          outcomes(res / f"guidance_{tag}_0min_{s}.json")[1]))
+        (d, h, n, ra, rb), signs = pooled(pairs)
         out.append(dict(operator=op, finetune=ft, minutes=m, setting=s, train_seeds=" ".join(sorted(seeds)),
                         success_0=f"{100 * rb:.1f}", success=f"{100 * ra:.1f}", diff=f"{100 * d:.1f}",
                         ci95=f"{100 * h:.1f}", pairs=n, resolved="yes" if abs(d) > h else "no",

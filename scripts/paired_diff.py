@@ -57,6 +57,14 @@ def line(mean, half, n, ra, rb):
             f"b={100 * rb:.1f} resolved={resolved}")
 
 
+def pooled(pairs):
+    """Several training seeds' (A, B) outcomes: the paired statistics over all their games (each
+    seed's keyed apart by its place) and each seed's own difference."""
+    pooled_a = {(k,) + key: v for k, (a, _) in enumerate(pairs) for key, v in a.items()}
+    pooled_b = {(k,) + key: v for k, (_, b) in enumerate(pairs) for key, v in b.items()}
+    return paired(pooled_a, pooled_b), [paired(a, b)[0] for a, b in pairs]
+
+
 def main():
     args = [a for a in sys.argv[1:] if a != "--common"]
     common = len(args) < len(sys.argv) - 1
@@ -66,16 +74,11 @@ def main():
     if len(pairs) == 1:
         print(line(*paired(*pairs[0])))
         return
-    # Pooled: every seed's games, keyed apart by the seed's place.
-    pooled_a = {(k,) + key: v for k, (a, _) in enumerate(pairs) for key, v in a.items()}
-    pooled_b = {(k,) + key: v for k, (_, b) in enumerate(pairs) for key, v in b.items()}
-    pooled = paired(pooled_a, pooled_b)
-    signs = []
+    total, own = pooled(pairs)
     for k, (a, b) in enumerate(pairs):
-        own = paired(a, b)
-        signs.append(own[0] * pooled[0] > 0)
-        print(f"seed {k + 1} ({args[2 * k]}): {line(*own)}")
-    print(f"pooled: {line(*pooled)} train_seeds={len(pairs)} sign_agrees={'yes' if all(signs) else 'no'}")
+        print(f"seed {k + 1} ({args[2 * k]}): {line(*paired(a, b))}")
+    agrees = all(d * total[0] > 0 for d in own)
+    print(f"pooled: {line(*total)} train_seeds={len(pairs)} sign_agrees={'yes' if agrees else 'no'}")
 
 
 if __name__ == "__main__":

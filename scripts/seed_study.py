@@ -19,7 +19,7 @@ import statistics
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from paired_diff import outcomes, paired  # noqa: E402
+from paired_diff import outcomes, pooled  # noqa: E402
 
 
 def at(seed):
@@ -35,6 +35,7 @@ def rows_of(curve, scale):
         ("3v3", "il-long+pe-t (before fine-tuning)", "2+1"):
             lambda s: curve / f"results/guidance_planner_waypoint{at(s)}_0min_3v3.json",
         ("3v3", "il-long+pe-t", "2+1"): lambda s: curve / f"results/guidance_planner_waypoint{at(s)}_40min_3v3.json",
+        ("3v3", "il-long+pe-t (1+2)", "1+2"): lambda s: curve / f"alone/3v3_il-long+pe-t_1+2{at(s)}.json",
         ("2v1", "heuristic", "2"): lambda s: curve / "alone/2v1_heuristic.json",
         ("2v1", "il-long", "2"): lambda s: curve / f"alone/2v1_il-long{at(s)}.json",
         ("2v1", "pe-t", "2"): lambda s: curve / f"alone/2v1_pe-t{at(s)}.json",
@@ -46,6 +47,7 @@ COMPARISONS = [  # name, setting, A row, B row
     ("IL-Long over the heuristic", "3v3", "il-long", "heuristic"),
     ("PE-T over IL-Long", "3v3", "pe-t", "il-long"),
     ("IL-Long + PE-T 2+1 over IL-Long", "3v3", "il-long+pe-t", "il-long"),
+    ("IL-Long + PE-T 1+2 over IL-Long", "3v3", "il-long+pe-t (1+2)", "il-long"),
     ("IL-Long + PE-T 2+1 after fine-tuning over before", "3v3", "il-long+pe-t", "il-long+pe-t (before fine-tuning)"),
     ("IL-Long over the heuristic", "2v1", "il-long", "heuristic"),
     ("PE-T over IL-Long", "2v1", "pe-t", "il-long"),
@@ -88,20 +90,19 @@ def main():
             continue
         (sa, pa), (sb, pb) = by_row[(setting, a)], by_row[(setting, b)]
         both = [s for s in sa if s in sb]
-        pooled_a, pooled_b, own = {}, {}, []
-        for k, s in enumerate(both):
+        pairs = []
+        for s in both:
             xa, xb = outcomes(pa(s))[1], outcomes(pb(s))[1]
             if set(xa) != set(xb):
                 sys.exit(f"{pa(s)} and {pb(s)} are not the same episodes")
-            own.append(paired(xa, xb)[0])
-            pooled_a.update({(k,) + key: v for key, v in xa.items()})
-            pooled_b.update({(k,) + key: v for key, v in xb.items()})
-        d, h, n, _, _ = paired(pooled_a, pooled_b)
+            pairs.append((xa, xb))
+        (d, h, n, _, _), own = pooled(pairs)
         comparisons.append(dict(comparison=name, setting=setting, train_seeds=" ".join(both), diff=f"{100 * d:.1f}",
                                 ci95=f"{100 * h:.1f}", pairs=n, resolved="yes" if abs(d) > h else "no",
                                 sign_agrees="yes" if all(x * d > 0 for x in own) else "no",
                                 per_seed=" ".join(f"{100 * x:+.1f}" for x in own)))
     out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
     write(out / "seeds_table.csv", table)
     write(out / "seeds_comparisons.csv", comparisons)
     for r in table:
