@@ -1,12 +1,13 @@
 """The guidance curve's tables from scripts/guidance_curve's evaluations (called by it):
 
-    /usr/bin/python3 scripts/guidance_table.py RESULTS TABLES/guidance.csv OPERATOR FINETUNE SEED TAG
+    /usr/bin/python3 scripts/guidance_table.py RESULTS TABLES/guidance.csv OPERATOR FINETUNE SEED [TAG]
 
 guidance.csv: one row per (operator, finetune, train_seed, minutes, setting), each amount's
 success paired against 0 minutes on the same games (diff_vs_0, ci95_vs_0, in points) and
 `hns analyze guidance`'s held-out agreement (%) where it ran; the rows of this operator,
 fine-tuning and seed are replaced, the others kept (rows from before the finetune column
-were the paper's target: future, seed 42).
+were the paper's target: future, seed 42). TAG, the results' name, is guidance_curve's
+(OPERATOR_FINETUNE[@SEED]) unless given: the first study's files are guidance_OPERATOR_*.
 guidance_seeds.csv beside it: where an amount ran on several training seeds, the pooled
 paired difference against 0 minutes and whether every seed's own difference has its sign
 (a rise is a claim only where the pooled interval excludes 0 and the signs agree).
@@ -57,53 +58,63 @@ def curve_rows(res, op, finetune, seed, tag):
     return rows
 
 
-def pooled_rows(res, rows):
-    """Amounts on several training seeds: the paired difference against 0 minutes pooled."""
+def tag_of(op, finetune, seed):
+    """The name scripts/guidance_curve gives a curve's runs and results."""
+    return f"{op}_{finetune.replace('+', '-')}" + ("" if seed == "42" else f"@{seed}")
+
+
+def pooled_rows(res, rows, op, finetune):
+    """This curve's amounts on several training seeds: the paired difference against 0 minutes pooled."""
     groups = {}
     for r in rows:
-        if r["minutes"] not in ("0", "0.0") and r["diff_vs_0"]:
-            groups.setdefault((r["operator"], r["finetune"], r["minutes"], r["setting"]), []).append(r["train_seed"])
+        if (r["operator"], r["finetune"]) == (op, finetune) and float(r["minutes"]) and r["diff_vs_0"]:
+            groups.setdefault((r["minutes"], r["setting"]), []).append(r["train_seed"])
     out = []
-    for (op, ft, m, s), seeds in sorted(groups.items()):
+    for (m, s), seeds in sorted(groups.items(), key=lambda g: (float(g[0][0]), g[0][1])):
         if len(seeds) < 2:
             continue
-        pairs = []
-        for seed in sorted(seeds):
-            tag = f"{op}_{ft.replace('+', '-')}" + ("" if seed == "42" else f"@{seed}")
-            pairs.append((outcomes(res / f"guidance_{tag}_{m}min_{s}.json")[1],
-                          outcomes(res / f"guidance_{tag}_0min_{s}.json")[1]))
+        pairs = [(outcomes(res / f"guidance_{tag_of(op, finetune, seed)}_{m}min_{s}.json")[1],
+                  outcomes(res / f"guidance_{tag_of(op, finetune, seed)}_0min_{s}.json")[1]) for seed in sorted(seeds)]
         (d, h, n, ra, rb), signs = pooled(pairs)
-        out.append(dict(operator=op, finetune=ft, minutes=m, setting=s, train_seeds=" ".join(sorted(seeds)),
+        out.append(dict(operator=op, finetune=finetune, minutes=m, setting=s, train_seeds=" ".join(sorted(seeds)),
                         success_0=f"{100 * rb:.1f}", success=f"{100 * ra:.1f}", diff=f"{100 * d:.1f}",
                         ci95=f"{100 * h:.1f}", pairs=n, resolved="yes" if abs(d) > h else "no",
                         sign_agrees="yes" if all(x * d > 0 for x in signs) else "no"))
     return out
 
 
-def write(path, fields, rows):
+def merge(path, fields, mine, new_rows, order):
+    """The table at `path` with the rows `mine` selects replaced by `new_rows`, sorted by `order`;
+    rows from before the finetune and train_seed columns read as the paper's target on seed 42."""
+    old = []
+    if path.exists():
+        for r in csv.DictReader(open(path)):
+            r = {k: r.get(k) or "" for k in fields}
+            r |= {k: v for k, v in {"finetune": r.get("finetune") or "future",
+                                    "train_seed": r.get("train_seed") or "42"}.items() if k in fields}
+            if not mine(r):
+                old.append(r)
+    rows = sorted(old + new_rows, key=order)
     tmp = path.with_suffix(".csv.tmp")
     with open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         w.writerows(rows)
     tmp.rename(path)
+    return rows
 
 
 def main():
-    res, dest, op, finetune, seed, tag = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), *sys.argv[3:7]
-    rows = []
-    if dest.exists():
-        for r in csv.DictReader(open(dest)):
-            r = {k: r.get(k) or "" for k in FIELDS} | {"finetune": r.get("finetune") or "future",
-                                                       "train_seed": r.get("train_seed") or "42"}
-            if (r["operator"], r["finetune"], r["train_seed"]) != (op, finetune, seed):
-                rows.append(r)
-    rows += curve_rows(res, op, finetune, seed, tag)
-    rows.sort(key=lambda r: (r["operator"], r["finetune"], r["train_seed"], r["setting"], float(r["minutes"])))
-    write(dest, FIELDS, rows)
-    pooled = pooled_rows(res, rows)
+    res, dest, op, finetune, seed = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), *sys.argv[3:6]
+    tag = sys.argv[6] if len(sys.argv) > 6 else tag_of(op, finetune, seed)  # older results' own names
+    rows = merge(dest, FIELDS, lambda r: (r["operator"], r["finetune"], r["train_seed"]) == (op, finetune, seed),
+                 curve_rows(res, op, finetune, seed, tag),
+                 lambda r: (r["operator"], r["finetune"], r["train_seed"], r["setting"], float(r["minutes"])))
+    pooled = pooled_rows(res, rows, op, finetune)
     if pooled:
-        write(dest.with_name("guidance_seeds.csv"), list(pooled[0]), pooled)
+        merge(dest.with_name("guidance_seeds.csv"), list(pooled[0]),
+              lambda r: (r["operator"], r["finetune"]) == (op, finetune), pooled,
+              lambda r: (r["operator"], r["finetune"], float(r["minutes"]), r["setting"]))
     print(dest.read_text(), end="")
     for r in pooled:
         print(f"pooled {r['setting']} {r['finetune']} {r['minutes']} min over seeds {r['train_seeds']}: "

@@ -377,8 +377,13 @@ def test_guidance_table_pairs_each_amount_against_zero_minutes(scratch):
     dest = scratch / "guidance.csv"
     # A row from before the finetune column: kept, read as the paper's target on seed 42.
     dest.write_text("operator,minutes,policy,team,setting,mean,std\nplanner,0,heuristic+pe-t,1+1,2v1,90.0,5.7\n")
-    for seed, tag in [("42", "planner_waypoint"), ("43", "planner_waypoint@43")]:
-        subprocess.run([sys.executable, script, str(res), str(dest), "planner", "waypoint", seed, tag],
+    # Another fine-tuning's pooled row, from results elsewhere: kept, never recomputed here.
+    (scratch / "guidance_seeds.csv").write_text(
+        "operator,finetune,minutes,setting,train_seeds,success_0,success,diff,ci95,pairs,resolved,sign_agrees\n"
+        "planner,future,40,3v3,42 43,50.0,55.0,5.0,4.0,900,yes,yes\n")
+    # Seed 42 names its results' tag; seed 43's is derived (guidance_curve's OPERATOR_FINETUNE@SEED).
+    for args in [("42", "planner_waypoint"), ("43",)]:
+        subprocess.run([sys.executable, script, str(res), str(dest), "planner", "waypoint", *args],
                        capture_output=True, text=True, check=True)
     rows = list(csv.DictReader(open(dest)))
     old = [r for r in rows if r["setting"] == "2v1"]
@@ -389,8 +394,10 @@ def test_guidance_table_pairs_each_amount_against_zero_minutes(scratch):
     zero = [r for r in rows if r["train_seed"] == "42" and r["setting"] == "2v2" and r["minutes"] == "0"]
     assert zero[0]["agreement"] == "64.0" and zero[0]["diff_vs_0"] == "0.0"
     pooled = list(csv.DictReader(open(scratch / "guidance_seeds.csv")))
-    assert len(pooled) == 1 and pooled[0]["train_seeds"] == "42 43" and pooled[0]["pairs"] == "16"
-    assert pooled[0]["diff"] == "18.8" and pooled[0]["sign_agrees"] == "no"
+    assert [r["finetune"] for r in pooled] == ["future", "waypoint"] and pooled[0]["diff"] == "5.0"
+    pooled = pooled[1]
+    assert pooled["train_seeds"] == "42 43" and pooled["pairs"] == "16"
+    assert pooled["diff"] == "18.8" and pooled["sign_agrees"] == "no"
 
 
 def test_seed_study_pools_training_seeds(scratch):
