@@ -198,6 +198,11 @@ int run_bench_infer(const BenchInferOptions& o) {
     std::printf("target_gap_mean_m=%.4f\ntarget_gap_max_m=%.4f\n", r.mean_gap_m, r.max_gap_m);
     std::printf("fp32_direct_per_s=%.1f\ndense_small_convs_speedup=%.2f\ndense_target_gap_max_m=%.6f\n",
                 r.fp32_direct_per_s, r.fp32_per_s / r.fp32_direct_per_s, r.direct_max_gap_m);
+    if (r.int8)
+      std::printf("int8_per_s=%.1f\nint8_speedup=%.2f\nint8_target_gap_mean_m=%.4f\nint8_target_gap_max_m=%.4f\n",
+                  r.int8_per_s, r.int8_per_s / r.fp32_per_s, r.int8_mean_gap_m, r.int8_max_gap_m);
+    else
+      std::printf("int8: not in this build (libdnnl-dev)\n");
     return 0;
   });
 }

@@ -118,7 +118,7 @@ std::vector<Command> command_table() {
             e.add_option("--team", o.team, "k+m split of a mixed team");
             e.add_option("--out", o.out, "output .json");
             e.add_option("--device", o.device, "cpu or cuda (learned policies)");
-            e.add_option("--precision", o.precision, "fp32 or bf16 forward passes of learned policies (eval.precision, fp32)");
+            e.add_option("--precision", o.precision, "fp32, bf16 or int8 forward passes of learned policies (eval.precision, fp32)");
             e.add_option("--operator", o.op, "scripted or planner: guided teams (that headless operator intervenes)");
             e.add_option("--save-rollouts", o.save_rollouts,
                          "write the evaluated episodes as an hns dataset (learned seekers: controller 2) for hns replay");
@@ -210,7 +210,7 @@ std::vector<Command> command_table() {
           },
           run_bench_train),
       command<BenchInferOptions>(
-          "bench", "infer", "a trained policy's decisions/s in fp32 and bf16, and their target gap", kStandard,
+          "bench", "infer", "a trained policy's decisions/s in fp32, bf16 and int8, and their target gaps", kStandard,
           [](CLI::App& b, BenchInferOptions& o) {
             b.add_option("--policy", o.policy, "run folder or checkpoint")->required();
             b.add_option("--data", o.data, "dataset whose frame stacks it acts on")->required();

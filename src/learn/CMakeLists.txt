@@ -1,5 +1,5 @@
 # The only module that includes LibTorch.
-hns_module(learn SOURCES samples.cpp augment.cpp stream.cpp methods.cpp forward.cpp stage_reuse.cpp model.cpp checkpoint.cpp loss.cpp train.cpp policy.cpp bench.cpp gradcam.cpp analyze.cpp export.cpp
+hns_module(learn SOURCES samples.cpp augment.cpp stream.cpp methods.cpp forward.cpp stage_reuse.cpp model.cpp checkpoint.cpp loss.cpp train.cpp policy.cpp int8.cpp bench.cpp gradcam.cpp analyze.cpp export.cpp
   distributed.cpp
   DEPS hns_render hns_data hns_policy ${TORCH_LIBRARIES} opencv_imgproc opencv_imgcodecs)
 target_compile_options(hns_learn PRIVATE -Wno-unused-parameter)
@@ -17,3 +17,18 @@ else()
 endif()
 # export.cpp writes robomimic's layout with HDF5's C API.
 target_include_directories(hns_learn PRIVATE ${HDF5_INCLUDE_DIRS})
+
+# eval.precision = int8 runs the encoders on oneDNN's int8 convolutions directly
+# (Debian's libdnnl-dev: the same oneDNN Debian's LibTorch links). Without it, or
+# with -DHNS_WITH_ONEDNN=OFF (a LibTorch that bundles another oneDNN), int8 says so.
+option(HNS_WITH_ONEDNN "int8 inference through oneDNN (libdnnl-dev)" ON)
+if(HNS_WITH_ONEDNN)
+  find_package(dnnl CONFIG QUIET)
+endif()
+if(HNS_WITH_ONEDNN AND dnnl_FOUND)
+  target_compile_definitions(hns_learn PRIVATE HNS_WITH_ONEDNN)
+  target_link_libraries(hns_learn PRIVATE DNNL::dnnl)
+  message(STATUS "hns: int8 inference through oneDNN ${dnnl_VERSION}")
+else()
+  message(STATUS "hns: no oneDNN (libdnnl-dev): eval.precision=int8 is refused")
+endif()

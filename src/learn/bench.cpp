@@ -5,11 +5,12 @@
 #include <functional>
 #include <thread>
 
+#include "forward.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/learn/model.hpp"
 #include "hns/learn/policy.hpp"
 #include "hns/learn/samples.hpp"
-#include "forward.hpp"
+#include "int8.hpp"
 #include "stream.hpp"
 
 namespace hns {
@@ -20,7 +21,8 @@ namespace {
 std::vector<EpisodeRecord> first_episodes(const std::string& data, int max_episodes) {
   DatasetReader reader(data);
   std::vector<EpisodeRecord> records;
-  for (size_t i = 0; i < reader.episodes().size() && static_cast<int>(i) < max_episodes; ++i) records.push_back(reader.read(i));
+  for (size_t i = 0; i < reader.episodes().size() && static_cast<int>(i) < max_episodes; ++i)
+    records.push_back(reader.read(i));
   return records;
 }
 
@@ -32,11 +34,13 @@ namespace {
 // (rendered on its worker threads while the network trains), and a pass of the
 // stream alone: its render rate.
 void bench_stream(const Config& cfg, const std::string& data, int steps, int max_episodes,
-                  const std::function<void(const torch::Tensor&, const torch::Tensor&)>& train_step, TrainBenchResult& r) {
+                  const std::function<void(const torch::Tensor&, const torch::Tensor&)>& train_step,
+                  TrainBenchResult& r) {
   using Clock = std::chrono::steady_clock;
   EpisodeCatalog catalog = catalog_episodes({data}, cfg, cfg.train.subset);
   if (static_cast<int>(catalog.episodes.size()) > max_episodes) catalog.episodes.resize(max_episodes);
-  SampleStream stream(catalog, catalog.episodes, cfg, cfg.train.subset, cfg.train.buffer_samples, cfg.train.stream_workers);
+  SampleStream stream(catalog, catalog.episodes, cfg, cfg.train.subset, cfg.train.buffer_samples,
+                      cfg.train.stream_workers);
   const int batch = cfg.train.batch;
   auto t0 = Clock::now();
   stream.for_each_batch(1, true, batch, [&](const SampleSet& b) {
@@ -48,7 +52,8 @@ void bench_stream(const Config& cfg, const std::string& data, int steps, int max
   for (uint64_t pass = 2; r.stream_trained < static_cast<long>(steps) * batch; ++pass)
     stream.for_each_batch(pass, true, batch, [&](const SampleSet& b) {
       torch::Tensor targets = torch::empty({static_cast<long>(b.size_n()), 2});
-      for (size_t i = 0; i < b.size_n(); ++i) std::memcpy(targets.data_ptr<float>() + 2 * i, b.targets[i].own_long, 2 * sizeof(float));
+      for (size_t i = 0; i < b.size_n(); ++i)
+        std::memcpy(targets.data_ptr<float>() + 2 * i, b.targets[i].own_long, 2 * sizeof(float));
       train_step(gather_input(b, all_of(b), torch::kCPU, true), targets);
       r.stream_trained += static_cast<long>(b.size_n());
       return r.stream_trained < static_cast<long>(steps) * batch;
@@ -164,6 +169,19 @@ InferBenchResult bench_infer(const Config& base, const std::string& policy, cons
   const auto [ref, fp32_s] = act_on(*exact, set, batch);
   const auto [plain, direct_s] = act_on(*direct, set, batch);
   const auto [got, bf16_s] = act_on(*fast, set, batch);
+  if ((r.int8 = int8_built())) {
+    Config int8 = fp32;
+    int8.eval.precision = "int8";
+    auto quantised = LearnedPolicy::load(policy, int8);
+    act_on(*quantised, set, batch);
+    const auto [coarse, int8_s] = act_on(*quantised, set, batch);
+    r.int8_per_s = r.samples / int8_s;
+    for (size_t i = 0; i < ref.size(); ++i) {
+      const double gap = (coarse[i] - ref[i]).norm();
+      r.int8_mean_gap_m += gap / ref.size();
+      r.int8_max_gap_m = std::max(r.int8_max_gap_m, gap);
+    }
+  }
   r.fp32_per_s = r.samples / fp32_s;
   r.fp32_direct_per_s = r.samples / direct_s;
   r.bf16_per_s = r.samples / bf16_s;

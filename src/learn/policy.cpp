@@ -2,10 +2,16 @@
 
 #include <ATen/autocast_mode.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 #include "checkpoint.hpp"
+#include "hns/data/dataset.hpp"
 #include "hns/learn/errors.hpp"
+#include "hns/learn/samples.hpp"
+#include "int8.hpp"
 
 namespace hns {
 
@@ -15,6 +21,8 @@ struct LearnedPolicy::Impl {
   PolicyNet net{nullptr};
   torch::Device device{torch::kCPU};
   bool bf16 = false;
+  // eval.precision = int8: the encoders quantised (the heads act in fp32).
+  std::unique_ptr<Int8Encoder> int8, int8_mates;
 };
 
 namespace {
@@ -47,6 +55,64 @@ class CpuBf16Autocast {
   at::ScalarType was_dtype_ = at::kBFloat16;
 };
 
+namespace fs = std::filesystem;
+
+// The D_heuristic int8 calibrates on: eval.calibration, else the first heuristic
+// dataset a stage of the policy's run trained on (its stages' inputs.txt).
+std::string calibration_data(const Config& cfg, const std::string& where) {
+  if (!cfg.eval.calibration.empty()) return cfg.eval.calibration;
+  const fs::path at = fs::is_directory(where) ? fs::path(where) : fs::path(where).parent_path();
+  // A run folder (its policy.pt), or a checkpoint in the run's stages/<stage>/.
+  for (const fs::path& run : {at, at.parent_path().parent_path()}) {
+    if (!fs::is_directory(run / "stages")) continue;
+    std::vector<fs::path> stages;
+    for (const auto& e : fs::directory_iterator(run / "stages")) stages.push_back(e.path());
+    std::sort(stages.begin(), stages.end());
+    for (const fs::path& stage : stages) {
+      std::ifstream in(stage / "inputs.txt");
+      // Lines "kind path bytes".
+      for (std::string line; std::getline(in, line);) {
+        const size_t last = line.rfind(' ');
+        if (line.rfind("heuristic ", 0) != 0 || last <= 10) continue;
+        const std::string data = line.substr(10, last - 10);
+        if (!fs::exists(data))
+          throw TrainError(where + ": eval.precision=int8 calibrates on " + data + " (" +
+                           (stage / "inputs.txt").string() + "), which is missing: set eval.calibration=DATASET");
+        return data;
+      }
+    }
+  }
+  throw TrainError(where +
+                   ": eval.precision=int8 needs calibration data and no stage of its run names a "
+                   "D_heuristic: set eval.calibration=DATASET");
+}
+
+// About eval.calibration_samples samples of episodes spread over the dataset (its
+// settings in turn), drawn as training draws them.
+SampleSet calibration_set(const std::string& data, const Config& cfg) {
+  const DatasetReader reader(data);
+  const size_t count = reader.episodes().size(), picks = std::min<size_t>(count, 16);
+  std::vector<EpisodeRecord> records;
+  long total = 0;
+  for (size_t j = 0; j < picks; ++j) {
+    records.push_back(reader.read(j * count / picks));
+    total += count_samples(records.back(), cfg, 1.0);
+  }
+  const double subset = std::min(1.0, cfg.eval.calibration_samples / static_cast<double>(std::max(1L, total)));
+  SampleSet set = samples_from_records(records, cfg, subset);
+  if (set.size_n() == 0) throw TrainError(data + ": no samples to calibrate eval.precision=int8 on");
+  return set;
+}
+
+void quantise_encoders(PolicyNetImpl& net, const Config& cfg, const std::string& where, int channels, int size,
+                       std::unique_ptr<Int8Encoder>& own, std::unique_ptr<Int8Encoder>& mates) {
+  const SampleSet set = calibration_set(calibration_data(cfg, where), cfg);
+  const auto n = static_cast<int64_t>(set.size_n());
+  own = std::make_unique<Int8Encoder>(*net.encoder, channels, size, set.stacks.data(), n);
+  if (net.mates_encoder)
+    mates = std::make_unique<Int8Encoder>(*net.mates_encoder, channels, size, set.stacks.data(), n);
+}
+
 }  // namespace
 
 LearnedPolicy::LearnedPolicy(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -67,25 +133,33 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   impl->net = load_checkpoint(file, &impl->meta);
   const auto& m = impl->meta;
   check_input_spec(m, cfg.observation, file);
-  if (m.outputs != 2) throw TrainError(file + ": stage '" + m.stage + "' predicts " + std::to_string(m.outputs) +
-                                       " values, not a position: use the run's policy.pt");
+  if (m.outputs != 2)
+    throw TrainError(file + ": stage '" + m.stage + "' predicts " + std::to_string(m.outputs) +
+                     " values, not a position: use the run's policy.pt");
   impl->device = torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU);
   impl->bf16 = cfg.eval.precision == "bf16";
   if (impl->bf16 && impl->device.is_cuda())
     throw TrainError("eval.precision=bf16 runs on the cpu only; use fp32 with train.device=cuda");
+  const bool int8 = cfg.eval.precision == "int8";
+  if (int8 && impl->device.is_cuda())
+    throw TrainError("eval.precision=int8 runs on the cpu only; use fp32 with train.device=cuda");
+  if (int8 && !int8_built())
+    throw TrainError("eval.precision=int8: this build has no oneDNN (install libdnnl-dev and rebuild)");
   // Without avx512_bf16 (or AMX) oneDNN emulates bf16: 23x slower than fp32 on an
   // AVX2-only EPYC (hns bench infer). Said once; the choice stays the user's (results differ).
   static bool warned = false;
   if (impl->bf16 && !warned && !__builtin_cpu_supports("avx512bf16")) {
     warned = true;
-    std::fprintf(stderr, "hns: warning: eval.precision=bf16 on a CPU without avx512_bf16 is emulated and much slower "
-                         "than fp32 (hns bench infer measures both)\n");
+    std::fprintf(stderr,
+                 "hns: warning: eval.precision=bf16 on a CPU without avx512_bf16 is emulated and much slower "
+                 "than fp32 (hns bench infer measures both)\n");
   }
   impl->net->to(impl->device);
   // Weights in the layout of the channels-last inputs predict() builds.
   if (impl->device.is_cpu()) to_channels_last(*impl->net);
   impl->net->eval();
   if (cfg.eval.small_convs == "dense") impl->net->prepare_small_inputs(m.size);
+  if (int8) quantise_encoders(*impl->net, cfg, where, m.channels, m.size, impl->int8, impl->int8_mates);
   return std::shared_ptr<LearnedPolicy>(new LearnedPolicy(std::move(impl)));
 }
 
@@ -105,16 +179,25 @@ std::vector<Vec2> LearnedPolicy::predict(const uint8_t* stacks, const std::vecto
   const auto& m = impl_->meta;
   const int n = static_cast<int>(positions.size());
   // Channels-last input: oneDNN's convolutions ran ~1.2x faster on it (fp32, 32 x 32, batch 128).
-  const torch::Tensor input = to_input(stacks, n, m.channels, m.size, impl_->device, true);
   torch::Tensor out;
-  {
+  PolicyNetImpl& net = *impl_->net;
+  if (impl_->int8) {
+    // The quantised encoders' features, then the fp32 heads as forward() composes them.
+    torch::Tensor features = impl_->int8->forward(stacks, n);
+    if (net.kind == NetKind::PeN)
+      features = torch::cat({features, net.mates_head(impl_->int8_mates->forward(stacks, n))}, 1);
+    if (net.kind == NetKind::PeH) features = torch::cat({features, impl_->int8_mates->forward(stacks, n)}, 1);
+    out = net.head_forward(features);
+  } else {
+    const torch::Tensor input = to_input(stacks, n, m.channels, m.size, impl_->device, true);
     CpuBf16Autocast autocast(impl_->bf16);
-    out = impl_->net->forward(input);
+    out = net.forward(input);
   }
   out = out.to(torch::kCPU, torch::kFloat32).contiguous();
   std::vector<Vec2> targets(n);
   const float* p = out.data_ptr<float>();
-  for (int i = 0; i < n; ++i) targets[i] = waypoint_of(Vec2(p[2 * i], p[2 * i + 1]), positions[i], m.targets, m.direction_step);
+  for (int i = 0; i < n; ++i)
+    targets[i] = waypoint_of(Vec2(p[2 * i], p[2 * i + 1]), positions[i], m.targets, m.direction_step);
   return targets;
 }
 

@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "../../src/learn/checkpoint.hpp"
+#include "../../src/learn/int8.hpp"
 #include "../../src/learn/loss.hpp"
 #include "../../src/learn/stream.hpp"
 #include "hns/data/dataset.hpp"
@@ -422,6 +423,74 @@ TEST(Policy, Bf16ActsCloseToFp32AndFp32MatchesTheNetwork) {
   EXPECT_GT(max_gap, 0.0);
   EXPECT_LT(max_gap, 0.05);
   EXPECT_FALSE(at::autocast::is_cpu_enabled());
+}
+
+// int8 must engage (features differ from fp32's) and stay close to them: the
+// trunk's folding, scales and in-place shortcuts wrong in any block would put its
+// features far off (a relative error of order 1).
+TEST(Int8, EncoderFeaturesFollowFp32) {
+  if (!int8_built()) GTEST_SKIP() << "no oneDNN in this build";
+  torch::manual_seed(7);
+  PolicyNet net(NetKind::Single, 20, 2);
+  // BatchNorm statistics other than the initial ones, so that folding matters.
+  for (auto& m : net->modules(false))
+    if (auto* bn = m->as<SyncBatchNorm2d>()) {
+      bn->running_mean.uniform_(-0.1, 0.1);
+      bn->running_var.uniform_(0.5, 2.0);
+      bn->weight.data().uniform_(0.5, 1.5);
+      bn->bias.data().uniform_(-0.1, 0.1);
+    }
+  net->eval();
+  for (int size : {32, 48}) {
+    const torch::Tensor calibration = torch::randint(0, 256, {64, 20, size, size}, torch::kUInt8);
+    const torch::Tensor pixels = torch::randint(0, 256, {37, 20, size, size}, torch::kUInt8);
+    Int8Encoder int8(*net->encoder, 20, size, calibration.data_ptr<uint8_t>(), 64);
+    const torch::Tensor got = int8.forward(pixels.data_ptr<uint8_t>(), 37);
+    torch::NoGradGuard no_grad;
+    const torch::Tensor want = net->encoder->forward(pixels.to(torch::kFloat32).div(255.0f));
+    const double error = ((got - want).norm() / want.norm()).item<double>();
+    EXPECT_GT(error, 0.0) << size;
+    EXPECT_LT(error, 0.1) << size;
+    // Batches over 128 run in pieces; each sample's features do not depend on its batch.
+    const torch::Tensor many = torch::cat({pixels, pixels, pixels, pixels}, 0);
+    const torch::Tensor again = int8.forward(many.data_ptr<uint8_t>(), 148);
+    EXPECT_TRUE(torch::equal(again.slice(0, 111, 148), got)) << size;
+  }
+}
+
+TEST(Int8, PolicyNeedsCalibrationDataAndActsNearFp32) {
+  if (!int8_built()) GTEST_SKIP() << "no oneDNN in this build";
+  torch::manual_seed(5);
+  PolicyNet net(NetKind::Single, 20, 2);
+  net->eval();
+  const std::string path = save_il_long_32(net, "int8.pt");
+  Config cfg;
+  cfg.observation.size = 32;
+  cfg.eval.precision = "int8";
+  // A bare checkpoint names no D_heuristic: one line saying which key to set.
+  try {
+    LearnedPolicy::load(path, cfg);
+    ADD_FAILURE() << "int8 without calibration data loaded";
+  } catch (const TrainError& e) {
+    EXPECT_NE(std::string(e.what()).find("eval.calibration"), std::string::npos) << e.what();
+  }
+  cfg.sim.time.episode_seconds = 12;
+  cfg.collect.settings = "3v3";
+  cfg.collect.episodes = 2;
+  const std::string data = scratch("int8_calibration.h5");
+  collect(cfg, data, false);
+  cfg.eval.calibration = data;
+  cfg.eval.calibration_samples = 64;
+  const int n = 8;
+  const torch::Tensor pixels = torch::randint(0, 256, {n, 20, 32, 32}, torch::kUInt8);
+  const std::vector<Vec2> at(n, Vec2(1.0, -2.0));
+  const auto coarse = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
+  cfg.eval.precision = "fp32";
+  const auto exact = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
+  double max_gap = 0.0;
+  for (int i = 0; i < n; ++i) max_gap = std::max(max_gap, (coarse[i] - exact[i]).norm());
+  EXPECT_GT(max_gap, 0.0);
+  EXPECT_LT(max_gap, 0.5);
 }
 
 TEST(Training, FineTuningChangesTheHeadOnly) {

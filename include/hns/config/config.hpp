@@ -319,8 +319,14 @@ struct EvalConfig {
   std::string policy = "heuristic";
   std::string team = "";  // "2+1" for a mixed team; empty = single policy
   // Arithmetic of learned policies when they act (evaluation, guidance teammates):
-  // fp32 (as trained), or bf16 on the CPU (oneDNN; about 1.9x faster with AMX).
+  // fp32 (as trained), bf16 on the CPU (oneDNN; about 1.9x faster with AMX), or
+  // int8 on the CPU (the encoders' convolutions quantised after training, calibrated
+  // on D_heuristic samples; learn/int8.hpp).
   std::string precision = "fp32";
+  // int8's calibration set: a dataset (empty: the first D_heuristic the policy's run
+  // trained on, from its stages' inputs.txt) and how many of its samples.
+  std::string calibration = "";
+  int calibration_samples = 1024;
   // Their convolutions on inputs of at most 2 x 2 pixels (ResNet-18's last stages
   // at 32 x 32): dense matrix products (~1.45x faster inference here, the same sums
   // rounded in another order) or oneDNN's kernels (as every build before this
@@ -334,7 +340,11 @@ struct EvalConfig {
     v.number("episodes", episodes, 1, 100000000, "episodes per seed");
     v.text("policy", policy, "heuristic, a run folder, or name=path,... for a mixed team");
     v.text("team", team, "k+m split of a mixed team, empty for a single policy");
-    v.choice("precision", precision, {"fp32", "bf16"}, "learned policies' arithmetic when they act (bf16: cpu only)");
+    v.choice("precision", precision, {"fp32", "bf16", "int8"},
+             "learned policies' arithmetic when they act (bf16, int8: cpu only)");
+    v.text("calibration", calibration,
+           "int8: the dataset its activation ranges are measured on (empty: the run's first D_heuristic)");
+    v.number("calibration_samples", calibration_samples, 16, 1000000, "int8: samples of the calibration dataset");
     v.choice("small_convs", small_convs, {"dense", "kernels"},
              "learned policies' convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster) or kernels (oneDNN's, as builds before the option)");
   }

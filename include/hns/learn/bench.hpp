@@ -34,8 +34,8 @@ struct TrainBenchResult {
 TrainBenchResult bench_train(const Config& cfg, const std::string& data, int size, int steps, int max_episodes,
                              bool stream = false);
 
-// `hns bench infer`: a trained policy acting on a dataset's frame stacks, in fp32
-// and in bf16 (eval.precision), and how far apart the two put their targets.
+// `hns bench infer`: a trained policy acting on a dataset's frame stacks, in fp32,
+// bf16 and int8 (eval.precision), and how far from fp32's each puts its targets.
 struct InferBenchResult {
   long samples = 0;           // stacks fed to each precision, batch by batch
   double fp32_per_s = 0, bf16_per_s = 0;
@@ -43,6 +43,10 @@ struct InferBenchResult {
   // fp32 (small_convs = dense) against fp32 with eval.small_convs = kernels, and
   // the largest |target - target_fp32| between the two.
   double fp32_direct_per_s = 0, direct_max_gap_m = 0;
+  // int8 (calibrated on the run's D_heuristic, or eval.calibration): rate and
+  // |target_int8 - target_fp32|; measured only where the build has oneDNN.
+  bool int8 = false;
+  double int8_per_s = 0, int8_mean_gap_m = 0, int8_max_gap_m = 0;
 };
 
 InferBenchResult bench_infer(const Config& cfg, const std::string& policy, const std::string& data, int batch,
