@@ -106,7 +106,9 @@ eval:  # hns eval
   episodes: 150  # episodes per seed
   policy: "heuristic"  # heuristic, a run folder, or name=path,... for a mixed team
   team: ""  # k+m split of a mixed team, empty for a single policy
-  precision: fp32  # learned policies' arithmetic when they act (bf16: cpu only)
+  precision: fp32  # learned policies' arithmetic when they act (bf16, int8: cpu only)
+  calibration: ""  # int8: the dataset its activation ranges are measured on (empty: the run's first D_heuristic)
+  calibration_samples: 1024  # int8: samples of the calibration dataset
   small_convs: dense  # learned policies' convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster) or kernels (oneDNN's, as builds before the option)
 train:  # hns train (learning.md)
   method: pe-t  # the method
