@@ -3,8 +3,13 @@
 # 40 x 40 and ~20x faster than at 156 x 156), 40 episodes per setting, a 4% subset,
 # 5 epochs (cosine schedule) on D_heuristic and 10 of fine-tuning, evaluation on
 # 3 seeds x 50 episodes (2v1 and 3v3). Targets are offsets from the seeker's own
-# position. Learned policies act in fp32 (eval.precision: bf16 is faster on a CPU with
-# avx512_bf16, 23x slower where it is emulated, as on an AVX2-only EPYC: `hns bench infer`).
+# position. Learned policies act in int8 (eval.precision: int8, beyond the paper; the
+# encoders quantised when a policy loads, calibrated on its run's D_heuristic): `hns bench
+# infer` 3.91x fp32's rate at 32 px, a 3v3 IL-Long row at 3 x 150 in 0.36 of fp32's time,
+# and over three training seeds 41.7% fp32 against 39.9% int8 on the same 1,350 games
+# (-1.9 +- 3.6, not resolved; docs/speed.md). Every study in results/cpu acted in fp32:
+# eval.precision=fp32 replays them bit for bit. (bf16 is faster than fp32 only on a CPU
+# with avx512_bf16, 23x slower where it is emulated.)
 #
 # Beyond the paper, chosen from the learning curve in README (plain imitation at
 # this scale wins almost no game): random heading perturbations during collection,
@@ -23,6 +28,11 @@
 # (evaluation seeds, three training seeds), but with it the guided 3v3 team (IL-Long + PE-T
 # 2+1 after fine-tuning on the clicks) wins 10.7 +- 5.3 points less (two training seeds):
 # studies of imitation alone should set it.
+# The learning curve's main lever, not yet taken: observation.size=48 (the same data drawn at
+# 48 x 48) lifts 3v3 IL-Long by +21.7 +- 4.4 points on tuning seeds over three training seeds,
+# and on the evaluation seeds to 61.9% (+22.0 +- 3.7 over 32 x 32; 2v1 86.6%), for 2.1x the
+# training time (results/cpu/scale.md). The study in results/cpu ran at 32 x 32 and has not
+# been re-run at 48, so the profile stays at 32 until it is.
 # D_human comes from the planner operator (the expert stand-in for the paper's skilled
 # person), 30 episodes per setting, of which fine-tuning takes whole episodes up to the
 # paper's 40 minutes of guidance (its sessions end sooner than a heuristic team's games).
@@ -62,4 +72,4 @@ train:
 eval:
   seeds: 3
   episodes: 50
-  precision: fp32
+  precision: int8
