@@ -121,6 +121,7 @@ void calibrate(Trunk& t, const uint8_t* stacks, int64_t samples, int channels, i
 // (oneDNN computes dst = scale * (sum + bias)).
 struct QWeights {
   memory::dims dims;
+  int64_t stride = 1, pad = 0;
   std::vector<int8_t> weights;  // oihw
   std::vector<float> output_scales, bias;
   // The weights reordered into the layouts primitives asked for.
@@ -131,6 +132,8 @@ QWeights quantise(const QConv& q) {
   QWeights w;
   const torch::Tensor wt = q.weight;
   w.dims = {wt.size(0), wt.size(1), wt.size(2), wt.size(3)};
+  w.stride = q.stride;
+  w.pad = q.pad;
   const int64_t per = wt.size(1) * wt.size(2) * wt.size(3);
   const float* src = wt.data_ptr<float>();
   const float* bias = q.bias.data_ptr<float>();
@@ -188,14 +191,13 @@ struct Int8Encoder::Impl {
   memory conv(Plan& p, size_t i, const memory& src, dt out_type, std::optional<memory> into, float sum_scale,
               dt sum_type, bool relu) {
     const QWeights& w = weights[i];
-    const QConv& q = i == 0 ? trunk.stem : conv_of(i);
     const memory::dims in = src.get_desc().dims();
-    const int64_t side = (in[2] + 2 * q.pad - w.dims[2]) / q.stride + 1;
+    const int64_t side = (in[2] + 2 * w.pad - w.dims[2]) / w.stride + 1;
     const memory::desc dst_md({in[0], w.dims[0], side, side}, out_type, tag::nhwc);
     const dnnl::convolution_forward::desc desc(dnnl::prop_kind::forward_inference, dnnl::algorithm::convolution_direct,
                                                src.get_desc(), memory::desc(w.dims, dt::s8, tag::any),
-                                               memory::desc({w.dims[0]}, dt::f32, tag::x), dst_md, {q.stride, q.stride},
-                                               {q.pad, q.pad}, {q.pad, q.pad});
+                                               memory::desc({w.dims[0]}, dt::f32, tag::x), dst_md, {w.stride, w.stride},
+                                               {w.pad, w.pad}, {w.pad, w.pad});
     dnnl::primitive_attr attr;
     attr.set_output_scales(2, w.output_scales);
     dnnl::post_ops ops;
@@ -210,18 +212,6 @@ struct Int8Encoder::Impl {
                         {DNNL_ARG_BIAS, biases[i]},
                         {DNNL_ARG_DST, dst}}});
     return dst;
-  }
-
-  const QConv& conv_of(size_t i) const {
-    const QBlock& b = trunk.blocks[(i - 1) / 3];
-    switch ((i - 1) % 3) {
-      case 0:
-        return b.conv1;
-      case 1:
-        return b.conv2;
-      default:
-        return *b.down;
-    }
   }
 
   Plan build(int64_t n) {
@@ -278,6 +268,10 @@ Int8Encoder::Int8Encoder(EncoderImpl& encoder, int channels, int size, const uin
     m.weights.push_back(b.down ? quantise(*b.down) : QWeights{});
   }
   for (QWeights& w : m.weights) {
+    if (w.bias.empty()) {  // a block without a downsample: no third convolution
+      m.biases.emplace_back();
+      continue;
+    }
     memory bias({{static_cast<int64_t>(w.bias.size())}, dt::f32, tag::x}, m.engine);
     std::copy(w.bias.begin(), w.bias.end(), static_cast<float*>(bias.get_data_handle()));
     m.biases.push_back(bias);
