@@ -99,6 +99,7 @@ collect:  # hns collect
   aggregate_episodes: 60  # scripts/pipeline: episodes per setting per round
   driver_subset: 0  # scripts/pipeline: train.subset of the IL-Long that drives aggregation round 1 (0: train.subset)
   driver_epochs: 0  # scripts/pipeline: train.epochs of the IL-Long that drives aggregation round 1 (0: train.epochs)
+  driver_size: 0  # scripts/pipeline: observation.size of the IL-Long that drives each aggregation round (0: observation.size)
 eval:  # hns eval
   setting: "3v3"  # NvM: N seekers against M hiders
   seeds: 3  # number of evaluation seeds

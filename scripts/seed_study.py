@@ -2,6 +2,9 @@
 
     /usr/bin/python3 scripts/seed_study.py [--curve work/curve] [--scale work/scale] [--out results/cpu]
                                            [--seeds "42 43 44"]
+    /usr/bin/python3 scripts/seed_study.py --study work/cpu --out results/cpu --prefix seeds48
+
+The second form reads the rows scripts/seed_runs evaluated (DIR/results/seeds).
 
 Reads the evaluations that scripts/guidance_curve (CURVE/results: the IL-Long + PE-T 2+1 team
 before and after fine-tuning), the learning curve (SCALE/eval_final: IL-Long on 3v3) and the
@@ -24,6 +27,24 @@ from paired_diff import outcomes, pooled  # noqa: E402
 
 def at(seed):
     return "" if seed == "42" else f"@{seed}"
+
+
+def rows_of_study(study):
+    """The same rows from scripts/seed_runs: STUDY/results/seeds/<setting>_<row><@S>.json."""
+    seeds = study / "results/seeds"
+    row = lambda name, per_seed=True: (lambda s: seeds / f"{name}{at(s) if per_seed else ''}.json")
+    return {
+        ("3v3", "heuristic", "3"): row("3v3_heuristic", False),
+        ("3v3", "il-long", "3"): row("3v3_il-long"),
+        ("3v3", "pe-t", "3"): row("3v3_pe-t"),
+        ("3v3", "il-long+pe-t (before fine-tuning)", "2+1"): row("3v3_il-long+pe-t_2+1_before"),
+        ("3v3", "il-long+pe-t", "2+1"): row("3v3_il-long+pe-t_2+1"),
+        ("3v3", "il-long+pe-t (1+2)", "1+2"): row("3v3_il-long+pe-t_1+2"),
+        ("2v1", "heuristic", "2"): row("2v1_heuristic", False),
+        ("2v1", "il-long", "2"): row("2v1_il-long"),
+        ("2v1", "pe-t", "2"): row("2v1_pe-t"),
+        ("2v1", "il-long+pe-t", "1+1"): row("2v1_il-long+pe-t_1+1"),
+    }
 
 
 def rows_of(curve, scale):
@@ -70,9 +91,14 @@ def main():
     ap.add_argument("--scale", default="work/scale")
     ap.add_argument("--out", default="results/cpu")
     ap.add_argument("--seeds", default="42 43 44")
+    ap.add_argument("--study", help="a scripts/seed_runs folder (instead of --curve and --scale)")
+    ap.add_argument("--prefix", default="seeds", help="the output files' stem: PREFIX_table.csv, PREFIX_comparisons.csv")
     args = ap.parse_args()
     seeds = args.seeds.split()
-    found = rows_of(pathlib.Path(args.curve), pathlib.Path(args.scale))
+    if args.study:
+        found = rows_of_study(pathlib.Path(args.study))
+    else:
+        found = rows_of(pathlib.Path(args.curve), pathlib.Path(args.scale))
     table, by_row = [], {}
     for (setting, policy, team), path_of in found.items():
         have = [s for s in seeds if path_of(s).exists()]
@@ -84,6 +110,8 @@ def main():
                           mean=f"{statistics.mean(rates):.1f}",
                           spread=f"{statistics.stdev(rates):.1f}" if len(rates) > 1 else "",
                           per_seed=" ".join(f"{r:.1f}" for r in rates)))
+    if not table:
+        sys.exit("seed_study: no evaluation JSON found for any row")
     comparisons = []
     for name, setting, a, b in COMPARISONS:
         if (setting, a) not in by_row or (setting, b) not in by_row:
@@ -103,8 +131,9 @@ def main():
                                 per_seed=" ".join(f"{100 * x:+.1f}" for x in own)))
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    write(out / "seeds_table.csv", table)
-    write(out / "seeds_comparisons.csv", comparisons)
+    write(out / f"{args.prefix}_table.csv", table)
+    if comparisons:
+        write(out / f"{args.prefix}_comparisons.csv", comparisons)
     for r in table:
         print(f"{r['setting']} {r['policy']:<36} {r['mean']:>5} ± {r['spread'] or '-':<4} seeds {r['train_seeds']}: {r['per_seed']}")
     for c in comparisons:

@@ -22,8 +22,16 @@ target_include_directories(hns_learn PRIVATE ${HDF5_INCLUDE_DIRS})
 # (Debian's libdnnl-dev: the same oneDNN Debian's LibTorch links). Without it, or
 # with -DHNS_WITH_ONEDNN=OFF (a LibTorch that bundles another oneDNN), int8 says so.
 option(HNS_WITH_ONEDNN "int8 inference through oneDNN (libdnnl-dev)" ON)
+# Debian's oneDNN is built with an OpenCL GPU runtime: its CMake config fails hard
+# without OpenCL's development files (ocl-icd-opencl-dev), so look for them first.
 if(HNS_WITH_ONEDNN)
-  find_package(dnnl CONFIG QUIET)
+  find_package(OpenCL QUIET)
+  find_path(HNS_DNNL_CONFIG_DIR dnnl-config.cmake PATH_SUFFIXES lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/dnnl)
+  if(OpenCL_FOUND OR NOT EXISTS "${HNS_DNNL_CONFIG_DIR}/FindOpenCL.cmake")
+    find_package(dnnl CONFIG QUIET)
+  else()
+    message(STATUS "hns: oneDNN needs OpenCL's development files (ocl-icd-opencl-dev)")
+  endif()
 endif()
 if(HNS_WITH_ONEDNN AND dnnl_FOUND)
   target_compile_definitions(hns_learn PRIVATE HNS_WITH_ONEDNN)

@@ -288,6 +288,8 @@ struct CollectConfig {
   // The IL-Long that drives round 1 may be trained longer than the methods (0: train's).
   double driver_subset = 0.0;
   int driver_epochs = 0;
+  // The aggregation drivers may see smaller maps than the methods (cheaper to train).
+  int driver_size = 0;
   template <class V>
   void visit(V& v) {
     v.settings("settings", settings, "'all' (the 10 settings) or a comma list such as 2v1,3v3");
@@ -308,6 +310,8 @@ struct CollectConfig {
              "scripts/pipeline: train.subset of the IL-Long that drives aggregation round 1 (0: train.subset)");
     v.number("driver_epochs", driver_epochs, 0, 100000,
              "scripts/pipeline: train.epochs of the IL-Long that drives aggregation round 1 (0: train.epochs)");
+    v.number("driver_size", driver_size, 0, 1024,
+             "scripts/pipeline: observation.size of the IL-Long that drives each aggregation round (0: observation.size)");
   }
 };
 
