@@ -44,6 +44,10 @@ def rows_of_study(study):
         ("2v1", "il-long", "2"): row("2v1_il-long"),
         ("2v1", "pe-t", "2"): row("2v1_pe-t"),
         ("2v1", "il-long+pe-t", "1+1"): row("2v1_il-long+pe-t_1+1"),
+        ("2v1", "heuristic+pe-t (before fine-tuning)", "1+1"): row("2v1_heuristic+pe-t_1+1_before"),
+        ("2v1", "heuristic+pe-t", "1+1"): row("2v1_heuristic+pe-t_1+1"),
+        ("2v2", "heuristic+pe-t (before fine-tuning)", "1+1"): row("2v2_heuristic+pe-t_1+1_before"),
+        ("2v2", "heuristic+pe-t", "1+1"): row("2v2_heuristic+pe-t_1+1"),
     }
 
 
@@ -73,6 +77,10 @@ COMPARISONS = [  # name, setting, A row, B row
     ("IL-Long over the heuristic", "2v1", "il-long", "heuristic"),
     ("PE-T over IL-Long", "2v1", "pe-t", "il-long"),
     ("IL-Long + PE-T 1+1 over IL-Long", "2v1", "il-long+pe-t", "il-long"),
+    ("heuristic + PE-T 1+1 after fine-tuning over before", "2v1", "heuristic+pe-t",
+     "heuristic+pe-t (before fine-tuning)"),
+    ("heuristic + PE-T 1+1 after fine-tuning over before", "2v2", "heuristic+pe-t",
+     "heuristic+pe-t (before fine-tuning)"),
 ]
 
 

@@ -13,6 +13,7 @@ collect:
   label: rollout
   aggregate_rounds: 1
   aggregate_episodes: 2
+  driver_size: 40  # the driver on other maps than the methods (the cpu profile: 32 under 48)
 guide:
   setting: 3v3
   episodes: 2
