@@ -1,6 +1,5 @@
 # A scaled protocol for a 2-core CPU (what it scales down, and why, is in README):
-# 32 x 32 maps (a pixel is 51/32 = 1.59 m; ResNet-18 runs ~1.8x faster than at
-# 40 x 40 and ~20x faster than at 156 x 156), 40 episodes per setting, a 4% subset,
+# 48 x 48 maps (a pixel is 51/48 = 1.06 m; the paper 156 x 156), 40 episodes per setting, a 4% subset,
 # 5 epochs (cosine schedule) on D_heuristic and 10 of fine-tuning, evaluation on
 # 3 seeds x 50 episodes (2v1 and 3v3). Targets are offsets from the seeker's own
 # position. Learned policies act in int8 (eval.precision: int8, beyond the paper; the
@@ -28,11 +27,15 @@
 # (evaluation seeds, three training seeds), but with it the guided 3v3 team (IL-Long + PE-T
 # 2+1 after fine-tuning on the clicks) wins 10.7 +- 5.3 points less (two training seeds):
 # studies of imitation alone should set it.
-# The learning curve's main lever, not yet taken: observation.size=48 (the same data drawn at
-# 48 x 48) lifts 3v3 IL-Long by +21.7 +- 4.4 points on tuning seeds over three training seeds,
-# and on the evaluation seeds to 61.9% (+22.0 +- 3.7 over 32 x 32; 2v1 86.6%), for 2.1x the
-# training time (results/cpu/scale.md). The study in results/cpu ran at 32 x 32 and has not
-# been re-run at 48, so the profile stays at 32 until it is.
+# The map size is the learning curve's main lever (results/cpu/scale.md): the same data drawn
+# at 48 x 48 lifts 3v3 IL-Long by +21.7 +- 4.4 points over 32 x 32 on tuning seeds over three
+# training seeds (every seed resolved), 64 x 64 by +33.8 +- 5.0 on two; 48 costs 2.1x the
+# training time, 64 about 3x. 48 is the profile's: the whole study's training fits an
+# afternoon and 64 was measured on two seeds only. The aggregation driver stays at 32 x 32
+# (collect.driver_size: the curve's 48 and 64 points trained on those datasets, and it is
+# the cheaper network to drive 300 games). The studies in results/cpu before
+# results/cpu/seeds48.md ran at 32: observation.size=32 collect.driver_size=0 (and
+# eval.precision=fp32) replays them.
 # D_human comes from the planner operator (the expert stand-in for the paper's skilled
 # person), 30 episodes per setting, of which fine-tuning takes whole episodes up to the
 # paper's 40 minutes of guidance (its sessions end sooner than a heuristic team's games).
@@ -43,7 +46,7 @@
 # the rule; train.guidance_minutes=10 runs the shorter one.
 # Arena, agents, timing, network, optimiser and fine-tuning's schedule are the paper's.
 observation:
-  size: 32
+  size: 48
 collect:
   settings: all
   episodes: 40
@@ -54,6 +57,7 @@ collect:
   aggregate_episodes: 30
   driver_subset: 0.06
   driver_epochs: 6
+  driver_size: 32
 guide:
   episodes: 30
   operator: planner
