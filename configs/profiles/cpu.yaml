@@ -33,9 +33,10 @@
 # training time, 64 about 3x. 48 is the profile's: the whole study's training fits an
 # afternoon and 64 was measured on two seeds only. The aggregation driver stays at 32 x 32
 # (collect.driver_size: the curve's 48 and 64 points trained on those datasets, and it is
-# the cheaper network to drive 300 games). The studies in results/cpu before
-# results/cpu/seeds48.md ran at 32: observation.size=32 collect.driver_size=0 (and
-# eval.precision=fp32) replays them.
+# the cheaper network to drive 300 games). Its first run (results/cpu/seeds48.md, one training
+# seed, 3v3, 3 x 50): IL-Long 61.3%, PE-T 44.7%, IL-Long + PE-T 2+1 72.0%. The studies in
+# results/cpu before it ran at 32: --config configs/profiles/cpu-32px.yaml after this file
+# replays them.
 # D_human comes from the planner operator (the expert stand-in for the paper's skilled
 # person), 30 episodes per setting, of which fine-tuning takes whole episodes up to the
 # paper's 40 minutes of guidance (its sessions end sooner than a heuristic team's games).
