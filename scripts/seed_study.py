@@ -29,26 +29,32 @@ def at(seed):
     return "" if seed == "42" else f"@{seed}"
 
 
+# The named rows: (setting, policy, team) and the stem scripts/seed_runs names its JSON by.
+STUDY_ROWS = [
+    ("3v3", "heuristic", "3", "3v3_heuristic"),
+    ("3v3", "il-long", "3", "3v3_il-long"),
+    ("3v3", "pe-t", "3", "3v3_pe-t"),
+    ("3v3", "il-long+pe-t (before fine-tuning)", "2+1", "3v3_il-long+pe-t_2+1_before"),
+    ("3v3", "il-long+pe-t", "2+1", "3v3_il-long+pe-t_2+1"),
+    ("3v3", "il-long+pe-t (1+2)", "1+2", "3v3_il-long+pe-t_1+2"),
+    ("2v1", "heuristic", "2", "2v1_heuristic"),
+    ("2v1", "il-long", "2", "2v1_il-long"),
+    ("2v1", "pe-t", "2", "2v1_pe-t"),
+    ("2v1", "il-long+pe-t", "1+1", "2v1_il-long+pe-t_1+1"),
+    ("2v1", "heuristic+pe-t (before fine-tuning)", "1+1", "2v1_heuristic+pe-t_1+1_before"),
+    ("2v1", "heuristic+pe-t", "1+1", "2v1_heuristic+pe-t_1+1"),
+    ("2v2", "heuristic+pe-t (before fine-tuning)", "1+1", "2v2_heuristic+pe-t_1+1_before"),
+    ("2v2", "heuristic+pe-t", "1+1", "2v2_heuristic+pe-t_1+1"),
+]
+
+
 def rows_of_study(study):
-    """The same rows from scripts/seed_runs: STUDY/results/seeds/<setting>_<row><@S>.json."""
+    """The rows from scripts/seed_runs: STUDY/results/seeds/<stem><@S>.json (the heuristic's once)."""
     seeds = study / "results/seeds"
-    row = lambda name, per_seed=True: (lambda s: seeds / f"{name}{at(s) if per_seed else ''}.json")
-    return {
-        ("3v3", "heuristic", "3"): row("3v3_heuristic", False),
-        ("3v3", "il-long", "3"): row("3v3_il-long"),
-        ("3v3", "pe-t", "3"): row("3v3_pe-t"),
-        ("3v3", "il-long+pe-t (before fine-tuning)", "2+1"): row("3v3_il-long+pe-t_2+1_before"),
-        ("3v3", "il-long+pe-t", "2+1"): row("3v3_il-long+pe-t_2+1"),
-        ("3v3", "il-long+pe-t (1+2)", "1+2"): row("3v3_il-long+pe-t_1+2"),
-        ("2v1", "heuristic", "2"): row("2v1_heuristic", False),
-        ("2v1", "il-long", "2"): row("2v1_il-long"),
-        ("2v1", "pe-t", "2"): row("2v1_pe-t"),
-        ("2v1", "il-long+pe-t", "1+1"): row("2v1_il-long+pe-t_1+1"),
-        ("2v1", "heuristic+pe-t (before fine-tuning)", "1+1"): row("2v1_heuristic+pe-t_1+1_before"),
-        ("2v1", "heuristic+pe-t", "1+1"): row("2v1_heuristic+pe-t_1+1"),
-        ("2v2", "heuristic+pe-t (before fine-tuning)", "1+1"): row("2v2_heuristic+pe-t_1+1_before"),
-        ("2v2", "heuristic+pe-t", "1+1"): row("2v2_heuristic+pe-t_1+1"),
-    }
+    def path_of(stem):
+        once = stem.endswith("_heuristic")
+        return lambda s: seeds / f"{stem}{'' if once else at(s)}.json"
+    return {(setting, policy, team): path_of(stem) for setting, policy, team, stem in STUDY_ROWS}
 
 
 def rows_of(curve, scale):
