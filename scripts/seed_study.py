@@ -2,9 +2,10 @@
 
     /usr/bin/python3 scripts/seed_study.py [--curve work/curve] [--scale work/scale] [--out results/cpu]
                                            [--seeds "42 43 44"]
-    /usr/bin/python3 scripts/seed_study.py --study work/cpu --out results/cpu --prefix seeds48
+    /usr/bin/python3 scripts/seed_study.py --study work/cpu --out results/cpu --prefix seeds48 [--tag _3x50]
 
-The second form reads the rows scripts/seed_runs evaluated (DIR/results/seeds).
+The second form reads the rows scripts/seed_runs evaluated (DIR/results/seeds); --tag picks the
+rows it ran at fewer episodes (`scripts/seed_runs --episodes 50` names them <stem><@S>_3x50.json).
 
 Reads the evaluations that scripts/guidance_curve (CURVE/results: the IL-Long + PE-T 2+1 team
 before and after fine-tuning), the learning curve (SCALE/eval_final: IL-Long on 3v3) and the
@@ -48,12 +49,12 @@ STUDY_ROWS = [
 ]
 
 
-def rows_of_study(study):
-    """The rows from scripts/seed_runs: STUDY/results/seeds/<stem><@S>.json (the heuristic's once)."""
+def rows_of_study(study, tag=""):
+    """The rows from scripts/seed_runs: STUDY/results/seeds/<stem><@S><tag>.json (the heuristic's once)."""
     seeds = study / "results/seeds"
     def path_of(stem):
         once = stem.endswith("_heuristic")
-        return lambda s: seeds / f"{stem}{'' if once else at(s)}.json"
+        return lambda s: seeds / f"{stem}{'' if once else at(s)}{tag}.json"
     return {(setting, policy, team): path_of(stem) for setting, policy, team, stem in STUDY_ROWS}
 
 
@@ -106,11 +107,12 @@ def main():
     ap.add_argument("--out", default="results/cpu")
     ap.add_argument("--seeds", default="42 43 44")
     ap.add_argument("--study", help="a scripts/seed_runs folder (instead of --curve and --scale)")
+    ap.add_argument("--tag", default="", help="with --study: the rows' episode tag, e.g. _3x50 (none: 3 x 150)")
     ap.add_argument("--prefix", default="seeds", help="the output files' stem: PREFIX_table.csv, PREFIX_comparisons.csv")
     args = ap.parse_args()
     seeds = args.seeds.split()
     if args.study:
-        found = rows_of_study(pathlib.Path(args.study))
+        found = rows_of_study(pathlib.Path(args.study), args.tag)
     else:
         found = rows_of(pathlib.Path(args.curve), pathlib.Path(args.scale))
     table, by_row = [], {}

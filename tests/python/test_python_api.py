@@ -428,3 +428,30 @@ def test_seed_study_pools_training_seeds(scratch):
     assert over_heuristic["pairs"] == "16" and over_heuristic["diff"] == "25.0" and over_heuristic["sign_agrees"] == "yes"
     pe_t = comparisons["PE-T over IL-Long"]  # +1 of 8 on seed 42, -1 of 8 on seed 43
     assert pe_t["diff"] == "0.0" and pe_t["sign_agrees"] == "no" and pe_t["resolved"] == "no"
+
+
+def test_seed_study_reads_a_seed_runs_folder_by_episode_tag(scratch):
+    import csv
+    import json
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "seed_study.py")
+    study, out = scratch / "tag_study", scratch / "tag_out"
+    rows = study / "results" / "seeds"
+    rows.mkdir(parents=True)
+
+    def write(name, wins):
+        episodes = [{"seed": 1000 + k // 4, "episode": k % 4, "success": w} for k, w in enumerate(wins)]
+        (rows / name).write_text(json.dumps({"setting": "3v3", "episodes": episodes,
+                                             "success_mean": sum(wins) / len(wins)}))
+
+    # The 3 x 50 rows (tagged) beside a 3 x 150 row of another outcome that --tag must not read.
+    write("3v3_heuristic_3x50.json", [False] * 8)
+    write("3v3_il-long_3x50.json", [True] * 2 + [False] * 6)
+    write("3v3_il-long@43_3x50.json", [True] * 6 + [False] * 2)
+    write("3v3_il-long.json", [True] * 8)
+    subprocess.run([sys.executable, script, "--study", str(study), "--tag", "_3x50", "--out", str(out),
+                    "--prefix", "t", "--seeds", "42 43"], capture_output=True, text=True, check=True)
+    table = {r["policy"]: r for r in csv.DictReader(open(out / "t_table.csv"))}
+    assert table["il-long"]["per_seed"] == "25.0 75.0" and table["il-long"]["mean"] == "50.0"
+    comparisons = {r["comparison"]: r for r in csv.DictReader(open(out / "t_comparisons.csv"))}
+    assert comparisons["IL-Long over the heuristic"]["pairs"] == "16"
+    assert comparisons["IL-Long over the heuristic"]["sign_agrees"] == "yes"
