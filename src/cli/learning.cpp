@@ -250,7 +250,10 @@ int run_analyze_guidance(const AnalyzeGuidanceOptions& o) {
     const GuidanceReport r = analyze_guidance({o.before, o.after, o.data, o.fit, o.course}, cfg);
     std::printf("guidance: %ld human-controlled seeker-steps (of %ld) in %d episodes\n", r.human_samples, r.steps,
                 r.episodes);
-    std::printf("labels: within_45deg_of_operator=%.3f\n", r.label_within_45deg);
+    // error_m is against the guided steps' own label, which train.human_target chooses: where the
+    // seeker went (future) or the clicked waypoint itself (waypoint); the line says which.
+    std::printf("labels: human_target=%s within_45deg_of_operator=%.3f\n", cfg.train.human_target.c_str(),
+                r.label_within_45deg);
     auto side_line = [](const std::string& name, const GuidanceSide& side) {
       std::printf("%s: error_m=%.3f within_45deg_of_operator=%.3f cos_operator=%.3f\n", name.c_str(), side.error_m,
                   side.within_45deg, side.cos_operator);
