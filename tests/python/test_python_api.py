@@ -400,17 +400,23 @@ def test_guidance_table_pairs_each_amount_against_zero_minutes(scratch):
     assert pooled["diff"] == "18.8" and pooled["sign_agrees"] == "no"
 
 
+SEED_STUDY = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "seed_study.py")
+
+
+def write_eval(path, wins):
+    """An `hns eval` JSON of 3v3 games: 4 episodes per evaluation seed from 1000, won as listed."""
+    import json
+    episodes = [{"seed": 1000 + k // 4, "episode": k % 4, "success": w} for k, w in enumerate(wins)]
+    path.write_text(json.dumps({"setting": "3v3", "episodes": episodes, "success_mean": sum(wins) / len(wins)}))
+
+
 def test_seed_study_pools_training_seeds(scratch):
     import csv
-    import json
-    script = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "seed_study.py")
+    script = SEED_STUDY
     curve, scale, out = scratch / "seed_curve", scratch / "seed_scale", scratch / "seed_out"
     for folder in (curve / "alone", curve / "results", scale / "eval_final", out):
         folder.mkdir(parents=True)
-
-    def write(path, wins):
-        episodes = [{"seed": 1000 + k // 4, "episode": k % 4, "success": w} for k, w in enumerate(wins)]
-        path.write_text(json.dumps({"setting": "3v3", "episodes": episodes, "success_mean": sum(wins) / len(wins)}))
+    write = write_eval
 
     # IL-Long wins 2 of 8 on seed 42 and 4 of 8 on seed 43; the heuristic 1 of 8 (the same games).
     write(curve / "alone/3v3_heuristic.json", [True] + [False] * 7)
@@ -432,23 +438,17 @@ def test_seed_study_pools_training_seeds(scratch):
 
 def test_seed_study_reads_a_seed_runs_folder_by_episode_tag(scratch):
     import csv
-    import json
-    script = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "seed_study.py")
     study, out = scratch / "tag_study", scratch / "tag_out"
     rows = study / "results" / "seeds"
     rows.mkdir(parents=True)
-
-    def write(name, wins):
-        episodes = [{"seed": 1000 + k // 4, "episode": k % 4, "success": w} for k, w in enumerate(wins)]
-        (rows / name).write_text(json.dumps({"setting": "3v3", "episodes": episodes,
-                                             "success_mean": sum(wins) / len(wins)}))
+    write = lambda name, wins: write_eval(rows / name, wins)  # noqa: E731
 
     # The 3 x 50 rows (tagged) beside a 3 x 150 row of another outcome that --tag must not read.
     write("3v3_heuristic_3x50.json", [False] * 8)
     write("3v3_il-long_3x50.json", [True] * 2 + [False] * 6)
     write("3v3_il-long@43_3x50.json", [True] * 6 + [False] * 2)
     write("3v3_il-long.json", [True] * 8)
-    subprocess.run([sys.executable, script, "--study", str(study), "--tag", "_3x50", "--out", str(out),
+    subprocess.run([sys.executable, SEED_STUDY, "--study", str(study), "--tag", "_3x50", "--out", str(out),
                     "--prefix", "t", "--seeds", "42 43"], capture_output=True, text=True, check=True)
     table = {r["policy"]: r for r in csv.DictReader(open(out / "t_table.csv"))}
     assert table["il-long"]["per_seed"] == "25.0 75.0" and table["il-long"]["mean"] == "50.0"
