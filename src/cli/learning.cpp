@@ -1,6 +1,7 @@
 // The commands and helpers that need LibTorch (built with HNS_WITH_TORCH; without
 // it, no_learning.cpp stands in): train, bench train and infer, the analyses, the
 // robomimic export, and what the other commands ask of the learning module.
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -260,6 +261,11 @@ int run_analyze_guidance(const AnalyzeGuidanceOptions& o) {
     };
     side_line("before", r.before);
     side_line("after", r.after);
+    // The same steps before and after: a paired change, its interval clustered by episode.
+    std::printf("after_minus_before: within_45deg=%+.3f ci95=%.3f error_m=%+.3f ci95=%.3f clusters=%d resolved=%s\n",
+                r.agreement_change.mean, r.agreement_change.ci95, r.error_change.mean, r.error_change.ci95,
+                r.agreement_change.clusters,
+                std::abs(r.agreement_change.mean) > r.agreement_change.ci95 ? "yes" : "no");
     if (r.fit_samples == 0) return 0;
     // The fine-tuning set itself: does the head fit what it was trained on?
     std::printf("fit: %ld human-controlled seeker-steps of the fine-tuning episodes\n", r.fit_samples);

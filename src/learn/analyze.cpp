@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <numeric>
 #include <set>
 
@@ -119,9 +121,11 @@ GuidanceSide measure(const std::string& policy_path, const SampleSet& set, const
   for (size_t k = 0; k < steps.size(); ++k) {
     const HumanStep& h = steps[k];
     const double c = cosine(predicted[k] - h.now, h.click - h.now);
-    side.error_m += (predicted[k] - h.label).norm();
+    side.step_error_m.push_back((predicted[k] - h.label).norm());
+    side.step_agrees.push_back(c >= kCos45 ? 1 : 0);
+    side.error_m += side.step_error_m.back();
     side.cos_operator += c;
-    side.within_45deg += c >= kCos45 ? 1 : 0;
+    side.within_45deg += side.step_agrees.back();
   }
   const double n = std::max<size_t>(1, steps.size());
   side.error_m /= n;
@@ -231,6 +235,29 @@ std::vector<std::pair<int, std::string>> epoch_checkpoints(const std::string& ru
 
 }  // namespace
 
+// The cluster-robust (sandwich) variance of a mean: the residuals summed within each
+// cluster, squared, with the small-sample factor G / (G - 1); 1.96 of its root.
+PairedChange paired_change(const std::vector<double>& before, const std::vector<double>& after,
+                           const std::vector<int>& cluster) {
+  PairedChange c;
+  const size_t n = before.size();
+  if (n == 0 || after.size() != n || cluster.size() != n) return c;
+  for (size_t i = 0; i < n; ++i) c.mean += after[i] - before[i];
+  c.mean /= static_cast<double>(n);
+  std::map<int, double> residual;
+  for (size_t i = 0; i < n; ++i) residual[cluster[i]] += after[i] - before[i] - c.mean;
+  c.clusters = static_cast<int>(residual.size());
+  if (c.clusters < 2) {
+    c.ci95 = std::numeric_limits<double>::infinity();
+    return c;
+  }
+  double sum = 0;
+  for (const auto& [id, r] : residual) sum += r * r;
+  const double g = c.clusters;
+  c.ci95 = 1.96 * std::sqrt(g / (g - 1) * sum) / static_cast<double>(n);
+  return c;
+}
+
 GuidanceReport analyze_guidance(const GuidanceRequest& q, const Config& cfg) {
   const GuidedSet held_out = load_guided(q.held_out, {}, false, cfg);
   GuidanceReport r;
@@ -242,6 +269,10 @@ GuidanceReport analyze_guidance(const GuidanceRequest& q, const Config& cfg) {
   r.label_within_45deg /= static_cast<double>(held_out.steps.size());
   r.before = measure(q.before, held_out.set, held_out.steps, cfg);
   r.after = measure(q.after, held_out.set, held_out.steps, cfg);
+  std::vector<int> episode_of;
+  for (const HumanStep& h : held_out.steps) episode_of.push_back(held_out.set.episode[h.sample]);
+  r.agreement_change = paired_change(r.before.step_agrees, r.after.step_agrees, episode_of);
+  r.error_change = paired_change(r.before.step_error_m, r.after.step_error_m, episode_of);
   if (q.fit.empty()) {
     if (!q.course.empty()) throw TrainError("--course needs --fit (the D_human it was fine-tuned on)");
     return r;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -767,10 +768,35 @@ TEST(Analysis, GuidanceMeasuresTheHumanControlledSteps) {
   EXPECT_LT(r.human_samples, r.steps);
   EXPECT_DOUBLE_EQ(r.before.error_m, r.after.error_m);
   EXPECT_DOUBLE_EQ(r.before.within_45deg, r.after.within_45deg);
+  // The same policy on both sides: no change, over the two episodes as clusters.
+  EXPECT_EQ(r.agreement_change.mean, 0.0);
+  EXPECT_EQ(r.agreement_change.ci95, 0.0);
+  EXPECT_EQ(r.agreement_change.clusters, 2);
+  EXPECT_EQ(r.before.step_agrees.size(), static_cast<size_t>(r.human_samples));
   // Where a guided seeker went follows the clicks far more often than chance (1/4).
   EXPECT_GT(r.label_within_45deg, 0.6);
   EXPECT_EQ(r.fit_samples, 0);  // no fine-tuning set given, no fit or probe
   EXPECT_TRUE(r.course.empty());
+}
+
+// The paired change's interval is clustered by episode: steps that move together within
+// an episode give a wider interval than the same changes spread over independent episodes.
+TEST(Analysis, PairedChangeIsClusteredByEpisode) {
+  const std::vector<double> before(8, 0.0);
+  const std::vector<double> after = {1, 1, 1, 1, 0, 0, 0, 0};
+  const PairedChange spread = paired_change(before, after, {0, 1, 2, 3, 4, 5, 6, 7});
+  const PairedChange lumped = paired_change(before, after, {0, 0, 0, 0, 1, 1, 1, 1});
+  EXPECT_DOUBLE_EQ(spread.mean, 0.5);
+  EXPECT_DOUBLE_EQ(lumped.mean, 0.5);
+  EXPECT_EQ(spread.clusters, 8);
+  EXPECT_EQ(lumped.clusters, 2);
+  // Eight independent residuals of +-0.5: sqrt(8/7 * 8 * 0.25) / 8 = 0.189, times 1.96.
+  EXPECT_NEAR(spread.ci95, 1.96 * std::sqrt(8.0 / 7.0 * 2.0) / 8.0, 1e-12);
+  // Two clusters with residual sums of +-2: sqrt(2 * 8) / 8 = 0.5, times 1.96.
+  EXPECT_NEAR(lumped.ci95, 1.96 * 0.5, 1e-12);
+  EXPECT_GT(lumped.ci95, spread.ci95);
+  // One episode gives no interval.
+  EXPECT_TRUE(std::isinf(paired_change(before, after, std::vector<int>(8, 3)).ci95));
 }
 
 }  // namespace

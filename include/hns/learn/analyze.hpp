@@ -42,7 +42,17 @@ struct GuidanceSide {
   double error_m = 0;       // mean distance from the label's position, m
   double within_45deg = 0;  // share of moves within 45 deg of the operator's move
   double cos_operator = 0;  // mean cosine of the move and the operator's move
+  std::vector<double> step_agrees, step_error_m;  // per step, for the paired change
 };
+// After minus before on the same steps: the mean change with its 95% half-width. Steps of
+// one episode are not independent draws, so the interval is clustered by episode (the
+// episodes are the pairs' independent units; a step-level interval would be too narrow).
+struct PairedChange {
+  double mean = 0, ci95 = 0;
+  int clusters = 0;
+};
+PairedChange paired_change(const std::vector<double>& before, const std::vector<double>& after,
+                           const std::vector<int>& cluster);
 // Where fine-tuning stops (with `fit`, the D_human the policy was fine-tuned on, selected
 // and split as hns train does: its training episodes):
 // - fit or generalisation: the same measures on the fine-tuning samples themselves,
@@ -69,6 +79,7 @@ struct GuidanceReport {
   int episodes = 0;
   long steps = 0, human_samples = 0;  // seeker-steps in all, and human-controlled ones
   GuidanceSide before, after;
+  PairedChange agreement_change, error_change;  // held-out, after minus before
   double label_within_45deg = 0;  // the labels' moves within 45 deg of the operator's
   long fit_samples = 0;           // human-controlled steps of the fine-tuning set (0: no fit given)
   GuidanceSide fit_before, fit_after;
