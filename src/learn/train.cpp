@@ -21,6 +21,7 @@
 #include "loss.hpp"
 #include "forward.hpp"
 #include "methods.hpp"
+#include "net_modes.hpp"
 #include "run_folder.hpp"
 #include "stage_reuse.hpp"
 #include "stream.hpp"
@@ -80,64 +81,6 @@ std::optional<std::vector<size_t>> local_batch(const std::vector<size_t>& batch,
   if (!group) return batch;
   if (batch.size() < static_cast<size_t>(group->size())) return std::nullopt;
   return rank_slice(batch, group->rank(), group->size());
-}
-
-// The encoders a full stage trains: PE-H's second encoder too, unless frozen
-// (PE-N's teammate network A is).
-std::vector<torch::nn::Module*> trained_encoders(PolicyNet& net) {
-  std::vector<torch::nn::Module*> out{net->encoder.ptr().get()};
-  if (net->mates_encoder && net->mates_encoder->parameters().front().requires_grad())
-    out.push_back(net->mates_encoder.ptr().get());
-  return out;
-}
-
-// Train mode for what this stage trains only: frozen networks (PE-N's teammate
-// network A, every encoder of a head-only stage) keep their BatchNorm statistics.
-void set_training(PolicyNet& net, Mode mode) {
-  net->eval();
-  if (mode == Mode::Full)
-    for (auto* e : trained_encoders(net)) e->train();
-  if (net->head)
-    net->head->train();
-  else
-    net->pen_head->train();
-}
-
-// BatchNorm statistics as an exact average over bn_recalibrate training batches of
-// the weights as they are now: the running averages (momentum 0.1) lag behind the
-// weights, which made validation, best-checkpoint choice and acting disagree with
-// training. Only the encoder a stage trains is re-estimated.
-// `run_batches(n)` makes the forward passes of n training batches.
-void recalibrate_batchnorm(PolicyNet& net, int batches, const std::function<void(int)>& run_batches) {
-  if (batches <= 0) return;
-  std::vector<SyncBatchNorm2dImpl*> norms;
-  for (auto* e : trained_encoders(net))
-    for (auto& m : e->modules(false))
-      if (auto* bn = m->as<SyncBatchNorm2d>()) norms.push_back(bn);
-  for (auto* bn : norms) {
-    bn->reset_running_stats();
-    bn->momentum = c10::nullopt;  // cumulative average over the batches below
-  }
-  {
-    torch::NoGradGuard no_grad;
-    net->eval();
-    for (auto* e : trained_encoders(net)) e->train();
-    run_batches(batches);
-  }
-  for (auto* bn : norms) bn->momentum = 0.1;
-  net->eval();
-}
-
-void set_learning_rate(torch::optim::Adam& optimizer, double lr) {
-  for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-}
-
-// Fine-tuning's trained part of the seeker's own encoder (train.finetune_encoder).
-void unfreeze_for_finetune(EncoderImpl& encoder, const std::string& part) {
-  if (part == "all")
-    for (auto& p : encoder.parameters()) p.set_requires_grad(true);
-  else if (part == "layer4")
-    for (auto& p : encoder.layer4->parameters()) p.set_requires_grad(true);
 }
 
 // Whether a stage trains encoder weights: a full stage, or fine-tuning with part of
