@@ -123,14 +123,13 @@ GuidanceSide measure(const std::string& policy_path, const SampleSet& set, const
     const double c = cosine(predicted[k] - h.now, h.click - h.now);
     side.step_error_m.push_back((predicted[k] - h.label).norm());
     side.step_agrees.push_back(c >= kCos45 ? 1 : 0);
-    side.error_m += side.step_error_m.back();
     side.cos_operator += c;
-    side.within_45deg += side.step_agrees.back();
   }
+  // The means from the per-step values the paired change reads.
   const double n = std::max<size_t>(1, steps.size());
-  side.error_m /= n;
+  side.error_m = std::accumulate(side.step_error_m.begin(), side.step_error_m.end(), 0.0) / n;
+  side.within_45deg = std::accumulate(side.step_agrees.begin(), side.step_agrees.end(), 0.0) / n;
   side.cos_operator /= n;
-  side.within_45deg /= n;
   return side;
 }
 
