@@ -13,7 +13,8 @@ single-policy evaluations in CURVE/alone (`hns eval --episodes 150` of PE-T, IL-
 the heuristic) made for each training seed (42 is the plain name, others @S), and writes
 OUT/seeds_table.csv (each row's mean over the training seeds, their spread and every seed's
 rate) and OUT/seeds_comparisons.csv (each named comparison's pooled paired difference over the
-seeds' games, and whether every seed's own difference has its sign: a claim needs both).
+seeds' games, and whether every seed's own difference has its sign; `claim` needs both, and at
+least two training seeds: one seed's resolved difference is one draw, not a claim).
 """
 import argparse
 import csv
@@ -47,6 +48,9 @@ STUDY_ROWS = [
     ("2v2", "heuristic+pe-t (before fine-tuning)", "1+1", "2v2_heuristic+pe-t_1+1_before"),
     ("2v2", "heuristic+pe-t", "1+1", "2v2_heuristic+pe-t_1+1"),
 ]
+# The pipeline's other methods, alone on the two settings the cpu profile plays.
+STUDY_ROWS += [(setting, method, setting[0], f"{setting}_{method}")
+               for setting in ("3v3", "2v1") for method in ("il", "il-ft", "il-long-ft", "pe-n", "pe-h")]
 
 
 def rows_of_study(study, tag=""):
@@ -89,6 +93,16 @@ COMPARISONS = [  # name, setting, A row, B row
     ("heuristic + PE-T 1+1 after fine-tuning over before", "2v2", "heuristic+pe-t",
      "heuristic+pe-t (before fine-tuning)"),
 ]
+# The paper's ablations: the long horizon, fine-tuning alone, and the three policy embeddings.
+COMPARISONS += [(name, setting, a, b) for setting in ("3v3", "2v1") for name, a, b in (
+    ("IL-Long over IL", "il-long", "il"),
+    ("IL-FT over IL", "il-ft", "il"),
+    ("IL-Long-FT over IL-Long", "il-long-ft", "il-long"),
+    ("PE-N over IL-Long", "pe-n", "il-long"),
+    ("PE-H over IL-Long", "pe-h", "il-long"),
+    ("PE-T over PE-N", "pe-t", "pe-n"),
+    ("PE-T over PE-H", "pe-t", "pe-h"),
+)]
 
 
 def write(path, rows):
@@ -144,6 +158,7 @@ def main():
         comparisons.append(dict(comparison=name, setting=setting, train_seeds=" ".join(both), diff=f"{100 * d:.1f}",
                                 ci95=f"{100 * h:.1f}", pairs=n, resolved="yes" if abs(d) > h else "no",
                                 sign_agrees="yes" if all(x * d > 0 for x in own) else "no",
+                                claim="yes" if abs(d) > h and len(own) > 1 and all(x * d > 0 for x in own) else "no",
                                 per_seed=" ".join(f"{100 * x:+.1f}" for x in own)))
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -154,7 +169,7 @@ def main():
         print(f"{r['setting']} {r['policy']:<36} {r['mean']:>5} ± {r['spread'] or '-':<4} seeds {r['train_seeds']}: {r['per_seed']}")
     for c in comparisons:
         print(f"{c['setting']} {c['comparison']:<50} {c['diff']:>6} ± {c['ci95']} ({c['pairs']} pairs) "
-              f"resolved={c['resolved']} sign_agrees={c['sign_agrees']} per seed {c['per_seed']}")
+              f"resolved={c['resolved']} sign_agrees={c['sign_agrees']} claim={c['claim']} per seed {c['per_seed']}")
 
 
 if __name__ == "__main__":

@@ -448,6 +448,7 @@ def test_seed_study_reads_a_seed_runs_folder_by_episode_tag(scratch):
     write("3v3_il-long_3x50.json", [True] * 2 + [False] * 6)
     write("3v3_il-long@43_3x50.json", [True] * 6 + [False] * 2)
     write("3v3_il-long.json", [True] * 8)
+    write("3v3_il-long-ft_3x50.json", [True] * 8)  # one training seed only (42)
     subprocess.run([sys.executable, SEED_STUDY, "--study", str(study), "--tag", "_3x50", "--out", str(out),
                     "--prefix", "t", "--seeds", "42 43"], capture_output=True, text=True, check=True)
     table = {r["policy"]: r for r in csv.DictReader(open(out / "t_table.csv"))}
@@ -455,3 +456,8 @@ def test_seed_study_reads_a_seed_runs_folder_by_episode_tag(scratch):
     comparisons = {r["comparison"]: r for r in csv.DictReader(open(out / "t_comparisons.csv"))}
     assert comparisons["IL-Long over the heuristic"]["pairs"] == "16"
     assert comparisons["IL-Long over the heuristic"]["sign_agrees"] == "yes"
+    assert comparisons["IL-Long over the heuristic"]["claim"] == "yes"  # +50 +- 25 on two seeds
+    # Resolved on its one seed (+75 +- 32), but one draw is not a claim.
+    fine_tuned = comparisons["IL-Long-FT over IL-Long"]
+    assert fine_tuned["train_seeds"] == "42" and fine_tuned["resolved"] == "yes" and fine_tuned["claim"] == "no"
+    assert table["il-long-ft"]["team"] == "3" and table["il-long-ft"]["train_seeds"] == "42"
