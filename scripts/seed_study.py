@@ -51,6 +51,9 @@ STUDY_ROWS = [
 # The pipeline's other methods, alone on the two settings the cpu profile plays.
 STUDY_ROWS += [(setting, method, setting[0], f"{setting}_{method}")
                for setting in ("3v3", "2v1") for method in ("il", "il-ft", "il-long-ft", "pe-n", "pe-h")]
+# The paper's mixes of IL-Long with another method: 2+1 and 1+2 on 3v3, 1+1 on 2v1.
+STUDY_ROWS += [(setting, f"il-long+{m}" + (" (1+2)" if team == "1+2" else ""), team, f"{setting}_il-long+{m}_{team}")
+               for m in ("il-long-ft", "pe-n", "pe-h") for setting, team in (("3v3", "2+1"), ("3v3", "1+2"), ("2v1", "1+1"))]
 
 
 def rows_of_study(study, tag=""):
@@ -103,6 +106,11 @@ COMPARISONS += [(name, setting, a, b) for setting in ("3v3", "2v1") for name, a,
     ("PE-T over PE-N", "pe-t", "pe-n"),
     ("PE-T over PE-H", "pe-t", "pe-h"),
 )]
+# Each partner beside IL-Long, against IL-Long alone.
+COMPARISONS += [(f"IL-Long + {label} {team} over IL-Long", setting, f"il-long+{m}" + (" (1+2)" if team == "1+2" else ""),
+                 "il-long")
+                for m, label in (("il-long-ft", "IL-Long-FT"), ("pe-n", "PE-N"), ("pe-h", "PE-H"))
+                for setting, team in (("3v3", "2+1"), ("3v3", "1+2"), ("2v1", "1+1"))]
 
 
 def write(path, rows):
