@@ -51,6 +51,8 @@ STUDY_ROWS = [
 # The pipeline's other methods, alone on the two settings the cpu profile plays.
 STUDY_ROWS += [(setting, method, setting[0], f"{setting}_{method}")
                for setting in ("3v3", "2v1") for method in ("il", "il-ft", "il-long-ft", "pe-n", "pe-h")]
+# IL-Long-FT fine-tuned on the paper's label (train.human_target=future) where the profile learns the clicks.
+STUDY_ROWS += [(setting, "il-long-ft (future)", setting[0], f"{setting}_il-long-ft-future") for setting in ("3v3", "2v1")]
 # The paper's mixes of IL-Long with another method: 2+1 and 1+2 on 3v3, 1+1 on 2v1.
 STUDY_ROWS += [(setting, f"il-long+{m}" + (" (1+2)" if team == "1+2" else ""), team, f"{setting}_il-long+{m}_{team}")
                for m in ("il-long-ft", "pe-n", "pe-h") for setting, team in (("3v3", "2+1"), ("3v3", "1+2"), ("2v1", "1+1"))]
@@ -101,6 +103,8 @@ COMPARISONS += [(name, setting, a, b) for setting in ("3v3", "2v1") for name, a,
     ("IL-Long over IL", "il-long", "il"),
     ("IL-FT over IL", "il-ft", "il"),
     ("IL-Long-FT over IL-Long", "il-long-ft", "il-long"),
+    ("IL-Long-FT on the paper's label over IL-Long", "il-long-ft (future)", "il-long"),
+    ("IL-Long-FT on the paper's label over IL-Long-FT on the clicks", "il-long-ft (future)", "il-long-ft"),
     ("PE-N over IL-Long", "pe-n", "il-long"),
     ("PE-H over IL-Long", "pe-h", "il-long"),
     ("PE-T over PE-N", "pe-t", "pe-n"),
