@@ -54,8 +54,16 @@ STUDY_ROWS += [(setting, method, setting[0], f"{setting}_{method}")
 # IL-Long-FT fine-tuned on the paper's label (train.human_target=future) where the profile learns the clicks.
 STUDY_ROWS += [(setting, "il-long-ft (future)", setting[0], f"{setting}_il-long-ft-future") for setting in ("3v3", "2v1")]
 # The paper's mixes of IL-Long with another method: 2+1 and 1+2 on 3v3, 1+1 on 2v1.
-STUDY_ROWS += [(setting, f"il-long+{m}" + (" (1+2)" if team == "1+2" else ""), team, f"{setting}_il-long+{m}_{team}")
-               for m in ("il-long-ft", "pe-n", "pe-h") for setting, team in (("3v3", "2+1"), ("3v3", "1+2"), ("2v1", "1+1"))]
+MIX_TEAMS = (("3v3", "2+1"), ("3v3", "1+2"), ("2v1", "1+1"))
+
+
+def mix_row(partner, team):
+    """A mix's policy name in the table: the 1+2 team is named apart from the 2+1 one."""
+    return f"il-long+{partner}" + (" (1+2)" if team == "1+2" else "")
+
+
+STUDY_ROWS += [(setting, mix_row(m, team), team, f"{setting}_il-long+{m}_{team}")
+               for m in ("il-long-ft", "pe-n", "pe-h") for setting, team in MIX_TEAMS]
 
 
 def rows_of_study(study, tag=""):
@@ -111,10 +119,9 @@ COMPARISONS += [(name, setting, a, b) for setting in ("3v3", "2v1") for name, a,
     ("PE-T over PE-H", "pe-t", "pe-h"),
 )]
 # Each partner beside IL-Long, against IL-Long alone.
-COMPARISONS += [(f"IL-Long + {label} {team} over IL-Long", setting, f"il-long+{m}" + (" (1+2)" if team == "1+2" else ""),
-                 "il-long")
+COMPARISONS += [(f"IL-Long + {label} {team} over IL-Long", setting, mix_row(m, team), "il-long")
                 for m, label in (("il-long-ft", "IL-Long-FT"), ("pe-n", "PE-N"), ("pe-h", "PE-H"))
-                for setting, team in (("3v3", "2+1"), ("3v3", "1+2"), ("2v1", "1+1"))]
+                for setting, team in MIX_TEAMS]
 
 
 def write(path, rows):
@@ -167,10 +174,11 @@ def main():
                 sys.exit(f"{pa(s)} and {pb(s)} are not the same episodes")
             pairs.append((xa, xb))
         (d, h, n, _, _), own = pooled(pairs)
+        resolved, agrees = abs(d) > h, all(x * d > 0 for x in own)
         comparisons.append(dict(comparison=name, setting=setting, train_seeds=" ".join(both), diff=f"{100 * d:.1f}",
-                                ci95=f"{100 * h:.1f}", pairs=n, resolved="yes" if abs(d) > h else "no",
-                                sign_agrees="yes" if all(x * d > 0 for x in own) else "no",
-                                claim="yes" if abs(d) > h and len(own) > 1 and all(x * d > 0 for x in own) else "no",
+                                ci95=f"{100 * h:.1f}", pairs=n, resolved="yes" if resolved else "no",
+                                sign_agrees="yes" if agrees else "no",
+                                claim="yes" if resolved and agrees and len(own) > 1 else "no",
                                 per_seed=" ".join(f"{100 * x:+.1f}" for x in own)))
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
