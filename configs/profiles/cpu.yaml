@@ -41,11 +41,12 @@
 # D_human comes from the planner operator (the expert stand-in for the paper's skilled
 # person), 30 episodes per setting, of which fine-tuning takes whole episodes up to the
 # paper's 40 minutes of guidance (its sessions end sooner than a heuristic team's games).
-# The amount stays the paper's: on the evaluation seeds over three training seeds
-# (results/cpu/guidance_curve.md) 10 minutes rise on every seed (3v3 +10.9 +- 3.7, 2v2
-# +9.9 +- 3.3) and 40 on two of three (+8.1, +10.8 pooled); 40 against 10 is +0.7, +0.9 and
-# -2.7 points on 2v1, 2v2, 3v3 (none resolved), so neither amount is better by
-# the rule; train.guidance_minutes=10 runs the shorter one.
+# The amount stays the paper's: at 32 x 32 (results/cpu/guidance_curve.md, three training
+# seeds) 10 minutes rose on every seed (3v3 +10.9 +- 3.7, 2v2 +9.9 +- 3.3) and 40 on two of
+# three, neither better than the other; at 48 x 48 (results/cpu/seeds48.md) no amount from
+# 10 to 160 minutes moves play by a claim (80 minutes +4.0 +- 4.3 on 2v2 and +4.9 +- 6.1 on
+# 3v3 over three seeds, 10 minutes -4.7 +- 6.1 on 3v3), so none is better by the rule;
+# train.guidance_minutes=10 runs the shorter one.
 # Arena, agents, timing, network, optimiser and fine-tuning's schedule are the paper's.
 observation:
   size: 48
