@@ -11,6 +11,10 @@ were the paper's target: future, seed 42). TAG, the results' name, is guidance_c
 guidance_seeds.csv beside it: where an amount ran on several training seeds, the pooled
 paired difference against 0 minutes and whether every seed's own difference has its sign
 (a rise is a claim only where the pooled interval excludes 0 and the signs agree).
+guidance_agreement.csv beside it: one row per fine-tuned amount with an `hns analyze guidance`
+report, what the head learned of the operator on the held-out guided steps: agreement (%) and
+error (m, against the report's label) before and after, and their paired change with its 95%
+interval clustered by episode (empty for reports from before that line).
 """
 import csv
 import json
@@ -24,6 +28,11 @@ from paired_diff import outcomes, paired, pooled  # noqa: E402
 FIELDS = ["operator", "finetune", "train_seed", "minutes", "policy", "team", "setting", "mean", "std",
           "diff_vs_0", "ci95_vs_0", "agreement"]
 TEAMS = [("2v1", "heuristic+pe-t", "1+1"), ("2v2", "heuristic+pe-t", "1+1"), ("3v3", "il-long+pe-t", "2+1")]
+
+
+AGREEMENT_FIELDS = ["operator", "finetune", "train_seed", "minutes", "label", "steps", "agreement_before",
+                    "agreement_after", "agreement_change", "agreement_ci95", "error_before_m", "error_after_m",
+                    "error_change_m", "error_ci95_m"]
 
 
 def agreement(report, side):
@@ -55,6 +64,34 @@ def curve_rows(res, op, finetune, seed, tag):
                              setting=s, mean=f"{100 * summary['success_mean']:.1f}",
                              std=f"{100 * summary['success_std']:.1f}", diff_vs_0=diff,
                              ci95_vs_0=half, agreement=agree))
+    return rows
+
+
+def report_row(text):
+    """One `hns analyze guidance` report's held-out figures (agreement in %, error in m)."""
+    def find(pattern):
+        m = re.search(pattern, text, re.M)
+        return m.groups() if m else None
+    row = {}
+    steps, label = find(r"^guidance: (\d+) human-controlled"), find(r"^labels: human_target=(\w+)")
+    row["steps"], row["label"] = steps[0] if steps else "", label[0] if label else ""
+    for side in ("before", "after"):
+        m = find(rf"^{side}: error_m=([0-9.]+) within_45deg_of_operator=([0-9.]+)")
+        row[f"error_{side}_m"], row[f"agreement_{side}"] = (f"{float(m[0]):.3f}", f"{100 * float(m[1]):.1f}") if m else ("", "")
+    m = find(r"^after_minus_before: within_45deg=([-+0-9.]+) ci95=([0-9.]+) error_m=([-+0-9.]+) ci95=([0-9.]+)")
+    row["agreement_change"], row["agreement_ci95"], row["error_change_m"], row["error_ci95_m"] = (
+        (f"{100 * float(m[0]):.1f}", f"{100 * float(m[1]):.1f}", f"{float(m[2]):.3f}", f"{float(m[3]):.3f}")
+        if m else ("", "", "", ""))
+    return row
+
+
+def agreement_rows(res, op, finetune, seed, tag):
+    """This curve's `analyze guidance` reports, one row per amount."""
+    rows = []
+    for report in res.glob(f"guidance_{tag}_*min_agreement.txt"):
+        minutes = report.name[len(f"guidance_{tag}_"):].split("min_")[0]
+        rows.append(dict(operator=op, finetune=finetune, train_seed=seed, minutes=minutes,
+                         **report_row(report.read_text())))
     return rows
 
 
@@ -107,9 +144,14 @@ def merge(path, fields, mine, new_rows, order):
 def main():
     res, dest, op, finetune, seed = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), *sys.argv[3:6]
     tag = sys.argv[6] if len(sys.argv) > 6 else tag_of(op, finetune, seed)  # older results' own names
-    rows = merge(dest, FIELDS, lambda r: (r["operator"], r["finetune"], r["train_seed"]) == (op, finetune, seed),
-                 curve_rows(res, op, finetune, seed, tag),
+
+    def mine(r):  # this curve's rows (this operator, fine-tuning and training seed)
+        return (r["operator"], r["finetune"], r["train_seed"]) == (op, finetune, seed)
+
+    rows = merge(dest, FIELDS, mine, curve_rows(res, op, finetune, seed, tag),
                  lambda r: (r["operator"], r["finetune"], r["train_seed"], r["setting"], float(r["minutes"])))
+    merge(dest.with_name("guidance_agreement.csv"), AGREEMENT_FIELDS, mine, agreement_rows(res, op, finetune, seed, tag),
+          lambda r: (r["operator"], r["finetune"], r["train_seed"], float(r["minutes"])))
     pooled = pooled_rows(res, rows, op, finetune)
     if pooled:
         merge(dest.with_name("guidance_seeds.csv"), list(pooled[0]),

@@ -374,6 +374,13 @@ def test_guidance_table_pairs_each_amount_against_zero_minutes(scratch):
     write("planner_waypoint@43", 40, [True] * 3 + [False] * 5)
     (res / "guidance_planner_waypoint_40min_agreement.txt").write_text(
         "before: error_m=3.0 within_45deg_of_operator=0.640\nafter: error_m=2.5 within_45deg_of_operator=0.700\n")
+    # Seed 43's report has the paired change (analyze guidance's after_minus_before line).
+    (res / "guidance_planner_waypoint@43_40min_agreement.txt").write_text(
+        "guidance: 100 human-controlled seeker-steps (of 400) in 3 episodes\n"
+        "labels: human_target=waypoint within_45deg_of_operator=1.000\n"
+        "before: error_m=14.0 within_45deg_of_operator=0.600 cos_operator=0.5\n"
+        "after: error_m=12.5 within_45deg_of_operator=0.650 cos_operator=0.6\n"
+        "after_minus_before: within_45deg=+0.050 ci95=0.040 error_m=-1.500 ci95=0.300 clusters=3 resolved=yes\n")
     dest = scratch / "guidance.csv"
     # A row from before the finetune column: kept, read as the paper's target on seed 42.
     dest.write_text("operator,minutes,policy,team,setting,mean,std\nplanner,0,heuristic+pe-t,1+1,2v1,90.0,5.7\n")
@@ -390,7 +397,15 @@ def test_guidance_table_pairs_each_amount_against_zero_minutes(scratch):
     assert len(old) == 1 and old[0]["finetune"] == "future" and old[0]["train_seed"] == "42"
     at40 = {r["train_seed"]: r for r in rows if r["setting"] == "2v2" and r["minutes"] == "40"}
     assert at40["42"]["diff_vs_0"] == "50.0" and at40["42"]["mean"] == "75.0" and at40["42"]["agreement"] == "70.0"
-    assert at40["43"]["diff_vs_0"] == "-12.5" and at40["43"]["agreement"] == ""
+    assert at40["43"]["diff_vs_0"] == "-12.5" and at40["43"]["agreement"] == "65.0"
+    # One agreement row per report: the paired change where the report has it, else empty.
+    agree = {r["train_seed"]: r for r in csv.DictReader(open(scratch / "guidance_agreement.csv"))}
+    assert sorted(agree) == ["42", "43"] and agree["42"]["minutes"] == "40"
+    assert agree["42"]["agreement_after"] == "70.0" and agree["42"]["agreement_change"] == ""
+    assert agree["42"]["error_before_m"] == "3.000" and agree["42"]["steps"] == ""
+    assert agree["43"]["agreement_change"] == "5.0" and agree["43"]["agreement_ci95"] == "4.0"
+    assert agree["43"]["error_change_m"] == "-1.500" and agree["43"]["error_ci95_m"] == "0.300"
+    assert agree["43"]["steps"] == "100" and agree["43"]["label"] == "waypoint"
     zero = [r for r in rows if r["train_seed"] == "42" and r["setting"] == "2v2" and r["minutes"] == "0"]
     assert zero[0]["agreement"] == "64.0" and zero[0]["diff_vs_0"] == "0.0"
     pooled = list(csv.DictReader(open(scratch / "guidance_seeds.csv")))
