@@ -37,14 +37,17 @@ AGREEMENT_FIELDS = ["operator", "finetune", "train_seed", "minutes", "label", "s
 
 def agreement(report, side):
     """The held-out within-45-degree agreement (%) of one side (before/after) of a report."""
-    m = re.search(rf"^{side}: .*within_45deg_of_operator=([0-9.]+)", report.read_text(), re.M)
-    return f"{100 * float(m.group(1)):.1f}" if m else ""
+    return report_row(report.read_text())[f"agreement_{side}"]
+
+
+def amount_of(path, tag):
+    """The minutes of guidance in a curve file's name (guidance_TAG_Mmin_...)."""
+    return path.name[len(f"guidance_{tag}_"):].split("min_")[0]
 
 
 def curve_rows(res, op, finetune, seed, tag):
     """This curve's rows: every amount evaluated so far (earlier calls' too)."""
-    found = sorted({p.name[len(f"guidance_{tag}_"):].split("min_")[0] for p in res.glob(f"guidance_{tag}_*min_*.json")},
-                   key=float)
+    found = sorted({amount_of(p, tag) for p in res.glob(f"guidance_{tag}_*min_*.json")}, key=float)
     reports = sorted(res.glob(f"guidance_{tag}_*min_agreement.txt"))
     rows = []
     for m in found:
@@ -87,12 +90,8 @@ def report_row(text):
 
 def agreement_rows(res, op, finetune, seed, tag):
     """This curve's `analyze guidance` reports, one row per amount."""
-    rows = []
-    for report in res.glob(f"guidance_{tag}_*min_agreement.txt"):
-        minutes = report.name[len(f"guidance_{tag}_"):].split("min_")[0]
-        rows.append(dict(operator=op, finetune=finetune, train_seed=seed, minutes=minutes,
-                         **report_row(report.read_text())))
-    return rows
+    return [dict(operator=op, finetune=finetune, train_seed=seed, minutes=amount_of(report, tag),
+                 **report_row(report.read_text())) for report in res.glob(f"guidance_{tag}_*min_agreement.txt")]
 
 
 def tag_of(op, finetune, seed):
