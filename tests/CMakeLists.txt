@@ -70,6 +70,12 @@ endif()
 # Every hns command the README and docs/ show parses as written.
 add_test(NAME doc_commands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/doc_commands_test.sh $<TARGET_FILE:hns> ${PROJECT_SOURCE_DIR})
 
+# Every relative link and #anchor in README.md, docs/ and results/ resolves.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME doc_links COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/doc_links_test.py ${PROJECT_SOURCE_DIR})
+endif()
+
 # cmake --install into a scratch prefix: the binary and the Python package work from there.
 if(HNS_WITH_PYTHON)
   set(HNS_INSTALL_TEST_PYTHON ${Python3_EXECUTABLE})
