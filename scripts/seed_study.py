@@ -53,6 +53,9 @@ STUDY_ROWS += [(setting, method, setting[0], f"{setting}_{method}")
                for setting in ("3v3", "2v1") for method in ("il", "il-ft", "il-long-ft", "pe-n", "pe-h")]
 # IL-Long-FT fine-tuned on the paper's label (train.human_target=future) where the profile learns the clicks.
 STUDY_ROWS += [(setting, "il-long-ft (future)", setting[0], f"{setting}_il-long-ft-future") for setting in ("3v3", "2v1")]
+# PE-T alone before its fine-tuning (its pe-t-head stage) and fine-tuned on the paper's label.
+STUDY_ROWS += [(setting, policy, setting[0], f"{setting}_{stem}") for setting in ("3v3", "2v1")
+               for policy, stem in (("pe-t (before fine-tuning)", "pe-t_before"), ("pe-t (future)", "pe-t-future"))]
 # The paper's mixes of IL-Long with another method: 2+1 and 1+2 on 3v3, 1+1 on 2v1.
 MIX_TEAMS = (("3v3", "2+1"), ("3v3", "1+2"), ("2v1", "1+1"))
 
@@ -113,6 +116,11 @@ COMPARISONS += [(name, setting, a, b) for setting in ("3v3", "2v1") for name, a,
     ("IL-Long-FT over IL-Long", "il-long-ft", "il-long"),
     ("IL-Long-FT on the paper's label over IL-Long", "il-long-ft (future)", "il-long"),
     ("IL-Long-FT on the paper's label over IL-Long-FT on the clicks", "il-long-ft (future)", "il-long-ft"),
+    ("PE-T before fine-tuning over IL-Long", "pe-t (before fine-tuning)", "il-long"),
+    ("PE-T on the paper's label over IL-Long", "pe-t (future)", "il-long"),
+    ("PE-T on the paper's label over PE-T on the clicks", "pe-t (future)", "pe-t"),
+    ("PE-T on the paper's label over before fine-tuning", "pe-t (future)", "pe-t (before fine-tuning)"),
+    ("PE-T on the clicks over before fine-tuning", "pe-t", "pe-t (before fine-tuning)"),
     ("PE-N over IL-Long", "pe-n", "il-long"),
     ("PE-H over IL-Long", "pe-h", "il-long"),
     ("PE-T over PE-N", "pe-t", "pe-n"),

@@ -464,6 +464,8 @@ def test_seed_study_reads_a_seed_runs_folder_by_episode_tag(scratch):
     write("3v3_il-long@43_3x50.json", [True] * 6 + [False] * 2)
     write("3v3_il-long.json", [True] * 8)
     write("3v3_il-long-ft_3x50.json", [True] * 8)  # one training seed only (42)
+    write("3v3_pe-t-future_3x50.json", [True] * 4 + [False] * 4)  # PE-T on the paper's label: +2 of 8 on each seed
+    write("3v3_pe-t-future@43_3x50.json", [True] * 8)
     subprocess.run([sys.executable, SEED_STUDY, "--study", str(study), "--tag", "_3x50", "--out", str(out),
                     "--prefix", "t", "--seeds", "42 43"], capture_output=True, text=True, check=True)
     table = {r["policy"]: r for r in csv.DictReader(open(out / "t_table.csv"))}
@@ -476,3 +478,7 @@ def test_seed_study_reads_a_seed_runs_folder_by_episode_tag(scratch):
     fine_tuned = comparisons["IL-Long-FT over IL-Long"]
     assert fine_tuned["train_seeds"] == "42" and fine_tuned["resolved"] == "yes" and fine_tuned["claim"] == "no"
     assert table["il-long-ft"]["team"] == "3" and table["il-long-ft"]["train_seeds"] == "42"
+    future = comparisons["PE-T on the paper's label over IL-Long"]
+    assert table["pe-t (future)"]["per_seed"] == "50.0 100.0"
+    assert future["diff"] == "25.0" and future["per_seed"] == "+25.0 +25.0" and future["sign_agrees"] == "yes"
+    assert "PE-T on the paper's label over PE-T on the clicks" not in comparisons  # no clicks row was played
