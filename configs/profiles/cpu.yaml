@@ -35,9 +35,10 @@
 # (collect.driver_size: the curve's 48 and 64 points trained on those datasets, and it is
 # the cheaper network to drive 300 games). Its run (results/cpu/seeds48.md, three training
 # seeds, 3 x 150): 3v3 IL-Long 66.2%, IL-Long + PE-T 2+1 70.3%, 2v1 IL-Long 92.8%; PE-T 47.1%,
-# below IL-Long on every seed: the clicks' fine-tuning (below) costs a team of PE-T 21.3 +- 6.5
-# points of 3v3 against the same PE-T before it (three seeds, evaluation seeds, so not a reason
-# to tune); before it or on the paper's label PE-T plays level with IL-Long. The studies in
+# below IL-Long on every seed: the clicks' fine-tuning (below) costs a team of PE-T 25.9 +- 3.7
+# points of 3v3 against the same PE-T before it (three seeds, 3 x 150 on evaluation seeds, so
+# not a reason to tune), the paper's label 5.8 +- 3.6; before it PE-T plays level with IL-Long
+# (-1.9 +- 3.7). The studies in
 # results/cpu before it ran at 32: --config configs/profiles/cpu-32px.yaml after this file
 # replays them.
 # D_human comes from the planner operator (the expert stand-in for the paper's skilled
