@@ -3,6 +3,7 @@
 every #anchor at a heading of that page (GitHub's heading slugs).
     python3 tests/cli/doc_links_test.py SOURCE_DIR
 """
+import functools
 import pathlib
 import re
 import sys
@@ -18,13 +19,22 @@ def slug(title):
     return title.replace(" ", "-")
 
 
-def anchors(page):
-    """The anchors of a page's headings, repeated titles numbered as GitHub does."""
-    seen, found, fenced = {}, set(), False
+def prose_lines(page):
+    """A page's lines outside fenced code blocks (a '#' there is a shell comment, not a heading)."""
+    fenced = False
     for line in page.read_text(encoding="utf-8").splitlines():
         if FENCE.match(line):
             fenced = not fenced
-        match = None if fenced else HEADING.match(line)
+        elif not fenced:
+            yield line
+
+
+@functools.lru_cache(maxsize=None)
+def anchors(page):
+    """The anchors of a page's headings, repeated titles numbered as GitHub does."""
+    seen, found = {}, set()
+    for line in prose_lines(page):
+        match = HEADING.match(line)
         if not match:
             continue
         base = slug(match.group(1))
@@ -36,12 +46,8 @@ def anchors(page):
 
 def broken_links(page, root):
     """The links of one page that do not resolve, as 'page: target (why)'."""
-    problems, fenced = [], False
-    for line in page.read_text(encoding="utf-8").splitlines():
-        if FENCE.match(line):
-            fenced = not fenced
-        if fenced:
-            continue
+    problems = []
+    for line in prose_lines(page):
         for target in LINK.findall(line):
             if re.match(r"^[a-z]+:", target):  # http:, https:, mailto:
                 continue
