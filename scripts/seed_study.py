@@ -48,6 +48,11 @@ STUDY_ROWS = [
     ("2v2", "heuristic+pe-t (before fine-tuning)", "1+1", "2v2_heuristic+pe-t_1+1_before"),
     ("2v2", "heuristic+pe-t", "1+1", "2v2_heuristic+pe-t_1+1"),
 ]
+# The guided team with its PE-T before fine-tuning and fine-tuned on the paper's label (runs/pe-t-future).
+GUIDED_TEAMS = (("3v3", "2+1"), ("2v1", "1+1"))
+STUDY_ROWS += [("2v1", "il-long+pe-t (before fine-tuning)", "1+1", "2v1_il-long+pe-t_1+1_before")]
+STUDY_ROWS += [(setting, "il-long+pe-t (future)", team, f"{setting}_il-long+pe-t-future_{team}")
+               for setting, team in GUIDED_TEAMS]
 # The pipeline's other methods, alone on the two settings the cpu profile plays.
 STUDY_ROWS += [(setting, method, setting[0], f"{setting}_{method}")
                for setting in ("3v3", "2v1") for method in ("il", "il-ft", "il-long-ft", "pe-n", "pe-h")]
@@ -104,11 +109,20 @@ COMPARISONS = [  # name, setting, A row, B row
     ("IL-Long over the heuristic", "2v1", "il-long", "heuristic"),
     ("PE-T over IL-Long", "2v1", "pe-t", "il-long"),
     ("IL-Long + PE-T 1+1 over IL-Long", "2v1", "il-long+pe-t", "il-long"),
+    ("IL-Long + PE-T 1+1 after fine-tuning over before", "2v1", "il-long+pe-t", "il-long+pe-t (before fine-tuning)"),
     ("heuristic + PE-T 1+1 after fine-tuning over before", "2v1", "heuristic+pe-t",
      "heuristic+pe-t (before fine-tuning)"),
     ("heuristic + PE-T 1+1 after fine-tuning over before", "2v2", "heuristic+pe-t",
      "heuristic+pe-t (before fine-tuning)"),
 ]
+# The guided team's PE-T before fine-tuning and on the paper's label.
+COMPARISONS += [(name.format(team=team), setting, a, b) for setting, team in GUIDED_TEAMS for name, a, b in (
+    ("IL-Long + PE-T {team}, PE-T before fine-tuning, over IL-Long", "il-long+pe-t (before fine-tuning)", "il-long"),
+    ("IL-Long + PE-T {team}, PE-T on the paper's label, over IL-Long", "il-long+pe-t (future)", "il-long"),
+    ("IL-Long + PE-T {team}, PE-T on the paper's label over on the clicks", "il-long+pe-t (future)", "il-long+pe-t"),
+    ("IL-Long + PE-T {team}, PE-T on the paper's label over before fine-tuning", "il-long+pe-t (future)",
+     "il-long+pe-t (before fine-tuning)"),
+)]
 # The paper's ablations: the long horizon, fine-tuning alone, and the three policy embeddings.
 COMPARISONS += [(name, setting, a, b) for setting in ("3v3", "2v1") for name, a, b in (
     ("IL-Long over IL", "il-long", "il"),

@@ -466,6 +466,8 @@ def test_seed_study_reads_a_seed_runs_folder_by_episode_tag(scratch):
     write("3v3_il-long-ft_3x50.json", [True] * 8)  # one training seed only (42)
     write("3v3_pe-t-future_3x50.json", [True] * 4 + [False] * 4)  # PE-T on the paper's label: +2 of 8 on each seed
     write("3v3_pe-t-future@43_3x50.json", [True] * 8)
+    write("3v3_il-long+pe-t-future_2+1_3x50.json", [True] * 3 + [False] * 5)  # the team: +1 of 8 on 42, -1 on 43
+    write("3v3_il-long+pe-t-future_2+1@43_3x50.json", [True] * 5 + [False] * 3)
     subprocess.run([sys.executable, SEED_STUDY, "--study", str(study), "--tag", "_3x50", "--out", str(out),
                     "--prefix", "t", "--seeds", "42 43"], capture_output=True, text=True, check=True)
     table = {r["policy"]: r for r in csv.DictReader(open(out / "t_table.csv"))}
@@ -482,3 +484,6 @@ def test_seed_study_reads_a_seed_runs_folder_by_episode_tag(scratch):
     assert table["pe-t (future)"]["per_seed"] == "50.0 100.0"
     assert future["diff"] == "25.0" and future["per_seed"] == "+25.0 +25.0" and future["sign_agrees"] == "yes"
     assert "PE-T on the paper's label over PE-T on the clicks" not in comparisons  # no clicks row was played
+    team = comparisons["IL-Long + PE-T 2+1, PE-T on the paper's label, over IL-Long"]
+    assert table["il-long+pe-t (future)"]["team"] == "2+1" and team["per_seed"] == "+12.5 -12.5"
+    assert team["sign_agrees"] == "no" and team["claim"] == "no"
