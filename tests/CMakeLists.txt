@@ -70,6 +70,9 @@ endif()
 # Every hns command the README and docs/ show parses as written.
 add_test(NAME doc_commands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/doc_commands_test.sh $<TARGET_FILE:hns> ${PROJECT_SOURCE_DIR})
 
+# scripts/seed_runs turns each named row into its hns eval (a stand-in hns records the calls).
+add_test(NAME seed_runs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/seed_runs_test.sh $<TARGET_FILE:hns> ${PROJECT_SOURCE_DIR})
+
 # Every relative link and #anchor in README.md, docs/ and results/ resolves.
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)

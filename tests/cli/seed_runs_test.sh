@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# scripts/seed_runs against a stand-in hns that records its calls: each row becomes the
+# `hns eval` it names (policies, team, seeds, the JSON's name), a seed other than 42 trains
+# its stages once, PE-T on the paper's label is fine-tuned from the seed's PE-T, a rerun
+# plays nothing it has played, and a bad row or --tuning stops with a status.
+#   bash tests/cli/seed_runs_test.sh HNS_BINARY SOURCE_DIR
+set -uo pipefail
+real_hns=$(realpath "$1")
+src=$(realpath "$2")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "seed_runs_test: FAIL: $*"; failures=$((failures + 1)); }
+
+# The stand-in: `config` is the real one (scripts/cfgval reads it); train and eval log their
+# arguments and write what the real ones would leave (a policy, a JSON).
+cat > "$work/hns" <<EOF
+#!/usr/bin/env bash
+[ "\$1" = config ] && exec "$real_hns" "\$@"
+echo "\$*" >> "$work/calls"
+out=; prev=
+for a in "\$@"; do [ "\$prev" = --out ] && out=\$a; prev=\$a; done
+case \$1 in
+  train) mkdir -p "\$out" && touch "\$out/policy.pt" "\$out/config.yaml" ;;
+  eval) echo '{"episodes": []}' > "\$out"; echo "row done" ;;
+esac
+EOF
+chmod +x "$work/hns"
+
+# A study folder as scripts/pipeline leaves it (the files need only exist).
+study=$work/study
+mkdir -p "$study/runs/il-long" "$study/runs/pe-t/stages/pe-t-head"
+touch "$study/d_heuristic.h5" "$study/d_aggregate_1.h5" "$study/d_human_2v1.h5" "$study/d_human_3v3.h5"
+touch "$study/runs/il-long/policy.pt" "$study/runs/pe-t/policy.pt"
+cd "$src" || exit 1
+runs() { HNS="$work/hns" bash scripts/seed_runs --profile cpu --out "$study" "$@" > "$work/log" 2>&1; }
+calls() { grep -c -- "$1" "$work/calls" 2>/dev/null || true; }
+
+# 1. Two training seeds, 3 x 50: the guided teams before fine-tuning and on the paper's label.
+runs --seeds "42 43" --episodes 50 \
+  --rows "3v3_heuristic 3v3_il-long+pe-t_2+1_before 2v1_il-long+pe-t_1+1_before 2v1_il-long+pe-t-future_1+1" ||
+  fail "seed_runs exited $? ($(tail -1 "$work/log"))"
+r=$study/runs
+[ "$(calls "^train .*--out $r/il-long@43 --method il-long train.seed=43")" = 1 ] || fail "il-long@43 not trained once"
+[ "$(calls "^train .*--out $r/pe-t@43 --method pe-t --human $study/d_human_2v1.h5,$study/d_human_3v3.h5 train.seed=43")" = 1 ] ||
+  fail "pe-t@43 not trained once on every D_human"
+[ "$(calls "^train .*--out $r/pe-t-future .*--from $r/pe-t train.seed=42 train.human_target=future")" = 1 ] ||
+  fail "pe-t-future (seed 42) not fine-tuned from runs/pe-t on the paper's label"
+[ "$(calls "^train .*--out $r/pe-t-future@43 .*--from $r/pe-t@43 train.seed=43")" = 1 ] || fail "pe-t-future@43 not trained"
+rows=$study/results/seeds
+[ "$(calls "^eval .*--setting 3v3 --policy heuristic ")" = 1 ] || fail "the heuristic row is played once, not per seed"
+[ "$(calls "^eval .*--setting 2v1 --policy il-long=$r/il-long@43,pe-t=$r/pe-t@43/stages/pe-t-head/best.pt --team 1+1 --episodes 50 --out $rows/2v1_il-long+pe-t_1+1_before@43_3x50.json")" = 1 ] ||
+  fail "2v1 before fine-tuning on seed 43: not the pe-t-head stage beside IL-Long, 1+1"
+[ "$(calls "^eval .*--setting 3v3 --policy il-long=$r/il-long,pe-t=$r/pe-t/stages/pe-t-head/best.pt --team 2+1 ")" = 1 ] ||
+  fail "3v3 before fine-tuning on seed 42: not 2+1"
+[ "$(calls "^eval .*--policy il-long=$r/il-long@43,pe-t-future=$r/pe-t-future@43 --team 1+1 .*2v1_il-long+pe-t-future_1+1@43_3x50.json")" = 1 ] ||
+  fail "the paper's-label team on seed 43"
+[ "$(calls '^eval ')" = 7 ] || fail "$(calls '^eval ') evaluations, not 7 (one heuristic, three rows on two seeds)"
+
+# 2. A rerun plays and trains nothing again.
+before=$(wc -l < "$work/calls")
+runs --seeds "42 43" --episodes 50 --rows "3v3_heuristic 2v1_il-long+pe-t_1+1_before 2v1_il-long+pe-t-future_1+1" ||
+  fail "the rerun exited $?"
+[ "$(wc -l < "$work/calls")" = "$before" ] || fail "a rerun called hns again"
+
+# 3. Tuning seeds: their own names, --first-seed and --seeds passed on.
+runs --seeds 42 --tuning 500:2 --rows "3v3_pe-t" || fail "--tuning exited $?"
+[ "$(calls "^eval .*--policy $r/pe-t --first-seed 500 --seeds 2 --episodes 150 --out $rows/3v3_pe-t_tune500_2x150.json")" = 1 ] ||
+  fail "--tuning 500:2: not played on seeds 500-501 under its own name"
+
+# 4. Bad input: one line, a status, nothing played.
+before=$(wc -l < "$work/calls")
+runs --seeds 42 --tuning 500 --rows "3v3_pe-t" && fail "--tuning 500 (no K) accepted"
+grep -q "expected FIRST:K" "$work/log" || fail "--tuning 500: no message naming the form"
+runs --seeds 42 --rows "3v3_pe-x" && fail "an unknown row accepted"
+grep -q "unknown row 3v3_pe-x" "$work/log" || fail "an unknown row: no message naming it"
+[ "$(wc -l < "$work/calls")" = "$before" ] || fail "bad input still called hns"
+
+[ "$failures" = 0 ] && echo "seed_runs_test: all passed"
+exit $((failures > 0))
