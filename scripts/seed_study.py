@@ -117,10 +117,10 @@ COMPARISONS = [  # name, setting, A row, B row
 ]
 # The guided team's PE-T before fine-tuning and on the paper's label.
 COMPARISONS += [(name.format(team=team), setting, a, b) for setting, team in GUIDED_TEAMS for name, a, b in (
-    ("IL-Long + PE-T {team}, PE-T before fine-tuning, over IL-Long", "il-long+pe-t (before fine-tuning)", "il-long"),
-    ("IL-Long + PE-T {team}, PE-T on the paper's label, over IL-Long", "il-long+pe-t (future)", "il-long"),
-    ("IL-Long + PE-T {team}, PE-T on the paper's label over on the clicks", "il-long+pe-t (future)", "il-long+pe-t"),
-    ("IL-Long + PE-T {team}, PE-T on the paper's label over before fine-tuning", "il-long+pe-t (future)",
+    ("IL-Long + PE-T {team} before fine-tuning over IL-Long", "il-long+pe-t (before fine-tuning)", "il-long"),
+    ("IL-Long + PE-T {team} on the paper's label over IL-Long", "il-long+pe-t (future)", "il-long"),
+    ("IL-Long + PE-T {team} on the paper's label over on the clicks", "il-long+pe-t (future)", "il-long+pe-t"),
+    ("IL-Long + PE-T {team} on the paper's label over before fine-tuning", "il-long+pe-t (future)",
      "il-long+pe-t (before fine-tuning)"),
 )]
 # The paper's ablations: the long horizon, fine-tuning alone, and the three policy embeddings.

@@ -484,6 +484,6 @@ def test_seed_study_reads_a_seed_runs_folder_by_episode_tag(scratch):
     assert table["pe-t (future)"]["per_seed"] == "50.0 100.0"
     assert future["diff"] == "25.0" and future["per_seed"] == "+25.0 +25.0" and future["sign_agrees"] == "yes"
     assert "PE-T on the paper's label over PE-T on the clicks" not in comparisons  # no clicks row was played
-    team = comparisons["IL-Long + PE-T 2+1, PE-T on the paper's label, over IL-Long"]
+    team = comparisons["IL-Long + PE-T 2+1 on the paper's label over IL-Long"]
     assert table["il-long+pe-t (future)"]["team"] == "2+1" and team["per_seed"] == "+12.5 -12.5"
     assert team["sign_agrees"] == "no" and team["claim"] == "no"
