@@ -38,7 +38,10 @@
 # below IL-Long on every seed: the clicks' fine-tuning (below) costs a team of PE-T 25.9 +- 3.7
 # points of 3v3 against the same PE-T before it (three seeds, 3 x 150 on evaluation seeds, so
 # not a reason to tune), the paper's label 5.8 +- 3.6; before it PE-T plays level with IL-Long
-# (-1.9 +- 3.7). The studies in
+# (-1.9 +- 3.7). On tuning seeds (the same draws, 2 x 150) the paper's label is the better one for a
+# team of PE-T (+16.2 +- 4.5 over the clicks), no matter for one PE-T beside two IL-Long (+0.4 +- 4.5),
+# and the worse one for one PE-T beside the heuristic (-4.6 +- 3.1 on 2v2): the clicks stay, chosen
+# for the guided team; train.human_target=future gives the paper's PE-T alone. The studies in
 # results/cpu before it ran at 32: --config configs/profiles/cpu-32px.yaml after this file
 # replays them.
 # D_human comes from the planner operator (the expert stand-in for the paper's skilled
