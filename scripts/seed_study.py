@@ -53,6 +53,8 @@ GUIDED_TEAMS = (("3v3", "2+1"), ("2v1", "1+1"))
 STUDY_ROWS += [("2v1", "il-long+pe-t (before fine-tuning)", "1+1", "2v1_il-long+pe-t_1+1_before")]
 STUDY_ROWS += [(setting, "il-long+pe-t (future)", team, f"{setting}_il-long+pe-t-future_{team}")
                for setting, team in GUIDED_TEAMS]
+STUDY_ROWS += [(setting, "heuristic+pe-t (future)", "1+1", f"{setting}_heuristic+pe-t-future_1+1")
+               for setting in ("2v1", "2v2")]
 # The pipeline's other methods, alone on the two settings the cpu profile plays.
 STUDY_ROWS += [(setting, method, setting[0], f"{setting}_{method}")
                for setting in ("3v3", "2v1") for method in ("il", "il-ft", "il-long-ft", "pe-n", "pe-h")]
@@ -122,6 +124,12 @@ COMPARISONS += [(name.format(team=team), setting, a, b) for setting, team in GUI
     ("IL-Long + PE-T {team} on the paper's label over on the clicks", "il-long+pe-t (future)", "il-long+pe-t"),
     ("IL-Long + PE-T {team} on the paper's label over before fine-tuning", "il-long+pe-t (future)",
      "il-long+pe-t (before fine-tuning)"),
+)]
+# One PE-T beside the heuristic, the paper's guidance experiment, on the paper's label.
+COMPARISONS += [(name, setting, a, b) for setting in ("2v1", "2v2") for name, a, b in (
+    ("heuristic + PE-T 1+1 on the paper's label over before fine-tuning", "heuristic+pe-t (future)",
+     "heuristic+pe-t (before fine-tuning)"),
+    ("heuristic + PE-T 1+1 on the paper's label over on the clicks", "heuristic+pe-t (future)", "heuristic+pe-t"),
 )]
 # The paper's ablations: the long horizon, fine-tuning alone, and the three policy embeddings.
 COMPARISONS += [(name, setting, a, b) for setting in ("3v3", "2v1") for name, a, b in (

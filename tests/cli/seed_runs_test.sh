@@ -64,9 +64,11 @@ runs --seeds "42 43" --episodes 50 --rows "3v3_heuristic 2v1_il-long+pe-t_1+1_be
 [ "$(wc -l < "$work/calls")" = "$before" ] || fail "a rerun called hns again"
 
 # 3. Tuning seeds: their own names, --first-seed and --seeds passed on.
-runs --seeds 42 --tuning 500:2 --rows "3v3_pe-t" || fail "--tuning exited $?"
+runs --seeds 42 --tuning 500:2 --rows "3v3_pe-t 2v2_heuristic+pe-t-future_1+1" || fail "--tuning exited $?"
 [ "$(calls "^eval .*--policy $r/pe-t --first-seed 500 --seeds 2 --episodes 150 --out $rows/3v3_pe-t_tune500_2x150.json")" = 1 ] ||
   fail "--tuning 500:2: not played on seeds 500-501 under its own name"
+[ "$(calls "^eval .*--setting 2v2 --policy heuristic,pe-t-future=$r/pe-t-future --team 1+1 --first-seed 500 ")" = 1 ] ||
+  fail "one PE-T on the paper's label beside the heuristic"
 
 # 4. Bad input: one line, a status, nothing played.
 before=$(wc -l < "$work/calls")
