@@ -76,6 +76,8 @@ runs --seeds 42 --tuning 500 --rows "3v3_pe-t" && fail "--tuning 500 (no K) acce
 grep -q "expected FIRST:K" "$work/log" || fail "--tuning 500: no message naming the form"
 runs --seeds 42 --rows "3v3_pe-x" && fail "an unknown row accepted"
 grep -q "unknown row 3v3_pe-x" "$work/log" || fail "an unknown row: no message naming it"
+runs --seeds 42 --rows "3v3_il-long_before" && fail "_before without a PE-T accepted"
+grep -q "unknown row 3v3_il-long_before" "$work/log" || fail "_before without a PE-T: no message naming it"
 [ "$(wc -l < "$work/calls")" = "$before" ] || fail "bad input still called hns"
 
 [ "$failures" = 0 ] && echo "seed_runs_test: all passed"
