@@ -36,25 +36,19 @@ STUDY_ROWS = [
     ("3v3", "heuristic", "3", "3v3_heuristic"),
     ("3v3", "il-long", "3", "3v3_il-long"),
     ("3v3", "pe-t", "3", "3v3_pe-t"),
-    ("3v3", "il-long+pe-t (before fine-tuning)", "2+1", "3v3_il-long+pe-t_2+1_before"),
-    ("3v3", "il-long+pe-t", "2+1", "3v3_il-long+pe-t_2+1"),
     ("3v3", "il-long+pe-t (1+2)", "1+2", "3v3_il-long+pe-t_1+2"),
     ("2v1", "heuristic", "2", "2v1_heuristic"),
     ("2v1", "il-long", "2", "2v1_il-long"),
     ("2v1", "pe-t", "2", "2v1_pe-t"),
-    ("2v1", "il-long+pe-t", "1+1", "2v1_il-long+pe-t_1+1"),
-    ("2v1", "heuristic+pe-t (before fine-tuning)", "1+1", "2v1_heuristic+pe-t_1+1_before"),
-    ("2v1", "heuristic+pe-t", "1+1", "2v1_heuristic+pe-t_1+1"),
-    ("2v2", "heuristic+pe-t (before fine-tuning)", "1+1", "2v2_heuristic+pe-t_1+1_before"),
-    ("2v2", "heuristic+pe-t", "1+1", "2v2_heuristic+pe-t_1+1"),
 ]
-# The guided team with its PE-T before fine-tuning and fine-tuned on the paper's label (runs/pe-t-future).
-GUIDED_TEAMS = (("3v3", "2+1"), ("2v1", "1+1"))
-STUDY_ROWS += [("2v1", "il-long+pe-t (before fine-tuning)", "1+1", "2v1_il-long+pe-t_1+1_before")]
-STUDY_ROWS += [(setting, "il-long+pe-t (future)", team, f"{setting}_il-long+pe-t-future_{team}")
-               for setting, team in GUIDED_TEAMS]
-STUDY_ROWS += [(setting, "heuristic+pe-t (future)", "1+1", f"{setting}_heuristic+pe-t-future_1+1")
-               for setting in ("2v1", "2v2")]
+# The guided teams: one PE-T beside IL-Long or the heuristic, before fine-tuning, on the profile's
+# label (the clicks) and on the paper's (runs/pe-t-future).
+GUIDED_TEAMS = (("3v3", "il-long", "2+1"), ("2v1", "il-long", "1+1"), ("2v1", "heuristic", "1+1"),
+                ("2v2", "heuristic", "1+1"))
+STUDY_ROWS += [(setting, f"{partner}+pe-t{policy}", team, f"{setting}_{partner}+{stem}")
+               for setting, partner, team in GUIDED_TEAMS
+               for policy, stem in ((" (before fine-tuning)", f"pe-t_{team}_before"), ("", f"pe-t_{team}"),
+                                    (" (future)", f"pe-t-future_{team}"))]
 # The pipeline's other methods, alone on the two settings the cpu profile plays.
 STUDY_ROWS += [(setting, method, setting[0], f"{setting}_{method}")
                for setting in ("3v3", "2v1") for method in ("il", "il-ft", "il-long-ft", "pe-n", "pe-h")]
@@ -105,32 +99,28 @@ def rows_of(curve, scale):
 COMPARISONS = [  # name, setting, A row, B row
     ("IL-Long over the heuristic", "3v3", "il-long", "heuristic"),
     ("PE-T over IL-Long", "3v3", "pe-t", "il-long"),
-    ("IL-Long + PE-T 2+1 over IL-Long", "3v3", "il-long+pe-t", "il-long"),
     ("IL-Long + PE-T 1+2 over IL-Long", "3v3", "il-long+pe-t (1+2)", "il-long"),
-    ("IL-Long + PE-T 2+1 after fine-tuning over before", "3v3", "il-long+pe-t", "il-long+pe-t (before fine-tuning)"),
     ("IL-Long over the heuristic", "2v1", "il-long", "heuristic"),
     ("PE-T over IL-Long", "2v1", "pe-t", "il-long"),
-    ("IL-Long + PE-T 1+1 over IL-Long", "2v1", "il-long+pe-t", "il-long"),
-    ("IL-Long + PE-T 1+1 after fine-tuning over before", "2v1", "il-long+pe-t", "il-long+pe-t (before fine-tuning)"),
-    ("heuristic + PE-T 1+1 after fine-tuning over before", "2v1", "heuristic+pe-t",
-     "heuristic+pe-t (before fine-tuning)"),
-    ("heuristic + PE-T 1+1 after fine-tuning over before", "2v2", "heuristic+pe-t",
-     "heuristic+pe-t (before fine-tuning)"),
 ]
-# The guided team's PE-T before fine-tuning and on the paper's label.
-COMPARISONS += [(name.format(team=team), setting, a, b) for setting, team in GUIDED_TEAMS for name, a, b in (
-    ("IL-Long + PE-T {team} before fine-tuning over IL-Long", "il-long+pe-t (before fine-tuning)", "il-long"),
-    ("IL-Long + PE-T {team} on the paper's label over IL-Long", "il-long+pe-t (future)", "il-long"),
-    ("IL-Long + PE-T {team} on the paper's label over on the clicks", "il-long+pe-t (future)", "il-long+pe-t"),
-    ("IL-Long + PE-T {team} on the paper's label over before fine-tuning", "il-long+pe-t (future)",
-     "il-long+pe-t (before fine-tuning)"),
-)]
-# One PE-T beside the heuristic, the paper's guidance experiment, on the paper's label.
-COMPARISONS += [(name, setting, a, b) for setting in ("2v1", "2v2") for name, a, b in (
-    ("heuristic + PE-T 1+1 on the paper's label over before fine-tuning", "heuristic+pe-t (future)",
-     "heuristic+pe-t (before fine-tuning)"),
-    ("heuristic + PE-T 1+1 on the paper's label over on the clicks", "heuristic+pe-t (future)", "heuristic+pe-t"),
-)]
+
+
+def guided_comparisons(setting, partner, team):
+    """A guided team's comparisons: fine-tuning against before, the paper's label against both, and,
+    beside IL-Long, each of the three against IL-Long alone."""
+    guided = f"{partner}+pe-t"
+    before, future = f"{guided} (before fine-tuning)", f"{guided} (future)"
+    pairs = [("after fine-tuning over before", guided, before),
+             ("on the paper's label over before fine-tuning", future, before),
+             ("on the paper's label over on the clicks", future, guided)]
+    if partner == "il-long":
+        pairs = [("over IL-Long", guided, "il-long"), ("before fine-tuning over IL-Long", before, "il-long"),
+                 ("on the paper's label over IL-Long", future, "il-long")] + pairs
+    label = {"il-long": "IL-Long", "heuristic": "heuristic"}[partner]
+    return [(f"{label} + PE-T {team} {what}", setting, a, b) for what, a, b in pairs]
+
+
+COMPARISONS += [c for guided_team in GUIDED_TEAMS for c in guided_comparisons(*guided_team)]
 # The paper's ablations: the long horizon, fine-tuning alone, and the three policy embeddings.
 COMPARISONS += [(name, setting, a, b) for setting in ("3v3", "2v1") for name, a, b in (
     ("IL-Long over IL", "il-long", "il"),
