@@ -40,7 +40,7 @@
 # not a reason to tune), the paper's label 5.8 +- 3.6; before it PE-T plays level with IL-Long
 # (-1.9 +- 3.7). On tuning seeds (the same draws, 2 x 150) the paper's label is the better one for a
 # team of PE-T (+16.2 +- 4.5 over the clicks), no matter for one PE-T beside two IL-Long (+0.4 +- 4.5),
-# and the worse one for one PE-T beside the heuristic (-4.6 +- 3.1 on 2v2): the clicks stay, chosen
+# and the worse one for one PE-T beside the heuristic (-3.9 +- 3.7 on 2v2, -3.3 +- 2.1 on 2v1): the clicks stay, chosen
 # for the guided team; train.human_target=future gives the paper's PE-T alone. The studies in
 # results/cpu before it ran at 32: --config configs/profiles/cpu-32px.yaml after this file
 # replays them.
