@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # scripts/seed_runs against a stand-in hns that records its calls: each row becomes the
 # `hns eval` it names (policies, team, seeds, the JSON's name), a seed other than 42 trains
-# its stages once, PE-T on the paper's label is fine-tuned from the seed's PE-T, a rerun
+# its stages once, PE-T on the paper's label is fine-tuned from the seed's PE-T, the other
+# methods train from the seed's finished stages, a rerun
 # plays nothing it has played, and a bad row or --tuning stops with a status.
 #   bash tests/cli/seed_runs_test.sh HNS_BINARY SOURCE_DIR
 set -uo pipefail
@@ -70,7 +71,19 @@ runs --seeds 42 --tuning 500:2 --rows "3v3_pe-t 2v2_heuristic+pe-t-future_1+1" |
 [ "$(calls "^eval .*--setting 2v2 --policy heuristic,pe-t-future=$r/pe-t-future --team 1+1 --first-seed 500 ")" = 1 ] ||
   fail "one PE-T on the paper's label beside the heuristic"
 
-# 4. Bad input: one line, a status, nothing played.
+# 4. The other methods on two seeds: each trained once per seed from that seed's stages (pe-n
+# first, then pe-h from IL-Long and pe-n's mates network), then played.
+runs --seeds "42 43" --rows "3v3_il-long+pe-h_2+1 3v3_pe-n 2v1_il-long-ft-future" || fail "other methods exited $?"
+[ "$(calls "^train .*--out $r/pe-n --method pe-n --human .* train.seed=42")" = 1 ] || fail "pe-n (seed 42) not trained once"
+[ "$(calls "^train .*--out $r/pe-h@43 --method pe-h --human .* --from $r/il-long@43,$r/pe-n@43 train.seed=43")" = 1 ] ||
+  fail "pe-h@43 not trained from il-long@43 and pe-n@43"
+[ "$(calls "^train .*--out $r/il-long-ft-future@43 --method il-long-ft --human .* --from $r/il-long@43 train.human_target=future train.seed=43")" = 1 ] ||
+  fail "il-long-ft-future@43 not fine-tuned from il-long@43 on the paper's label"
+[ "$(calls "^eval .*--policy il-long=$r/il-long@43,pe-h=$r/pe-h@43 --team 2+1 --episodes 150 --out $rows/3v3_il-long+pe-h_2+1@43.json")" = 1 ] ||
+  fail "the IL-Long + PE-H team on seed 43"
+[ "$(calls "^train .*--out $r/il --")" = 0 ] || fail "IL trained though no row names it"
+
+# 5. Bad input: one line, a status, nothing played.
 before=$(wc -l < "$work/calls")
 runs --seeds 42 --tuning 500 --rows "3v3_pe-t" && fail "--tuning 500 (no K) accepted"
 grep -q "expected FIRST:K" "$work/log" || fail "--tuning 500: no message naming the form"
