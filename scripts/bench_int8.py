@@ -56,7 +56,8 @@ def main():
     q = rate(int8, batches)
     with torch.no_grad():
         gap = (int8(batches[0]) - model(batches[0])).abs().max().item()
-    print(f"fp32_per_s={fp32:.1f}\nint8_per_s={q:.1f}\nint8_vs_fp32={q / fp32:.3f}\nint8_max_output_gap={gap:.4g}\nengine={a.engine}\nchannels_last={int(a.channels_last)}")
+    print(f"fp32_per_s={fp32:.1f}\nint8_per_s={q:.1f}\nint8_vs_fp32={q / fp32:.3f}\n"
+          f"int8_max_output_gap={gap:.4g}\nengine={a.engine}\nchannels_last={int(a.channels_last)}")
 
 
 if __name__ == "__main__":

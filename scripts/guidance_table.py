@@ -52,7 +52,8 @@ def curve_rows(res, op, finetune, seed, tag):
     rows = []
     for m in found:
         report = res / f"guidance_{tag}_{m}min_agreement.txt"
-        agree = agreement(report, "after") if report.exists() else (agreement(reports[0], "before") if reports and m == "0" else "")
+        before = agreement(reports[0], "before") if reports and m == "0" else ""
+        agree = agreement(report, "after") if report.exists() else before
         for s, policy, team in TEAMS:
             path, zero = res / f"guidance_{tag}_{m}min_{s}.json", res / f"guidance_{tag}_0min_{s}.json"
             if not path.exists():
@@ -80,7 +81,8 @@ def report_row(text):
     row["steps"], row["label"] = steps[0] if steps else "", label[0] if label else ""
     for side in ("before", "after"):
         m = find(rf"^{side}: error_m=([0-9.]+) within_45deg_of_operator=([0-9.]+)")
-        row[f"error_{side}_m"], row[f"agreement_{side}"] = (f"{float(m[0]):.3f}", f"{100 * float(m[1]):.1f}") if m else ("", "")
+        cells = (f"{float(m[0]):.3f}", f"{100 * float(m[1]):.1f}") if m else ("", "")
+        row[f"error_{side}_m"], row[f"agreement_{side}"] = cells
     m = find(r"^after_minus_before: within_45deg=([-+0-9.]+) ci95=([0-9.]+) error_m=([-+0-9.]+) ci95=([0-9.]+)")
     row["agreement_change"], row["agreement_ci95"], row["error_change_m"], row["error_ci95_m"] = (
         (f"{100 * float(m[0]):.1f}", f"{100 * float(m[1]):.1f}", f"{float(m[2]):.3f}", f"{float(m[3]):.3f}")
@@ -149,7 +151,8 @@ def main():
 
     rows = merge(dest, FIELDS, mine, curve_rows(res, op, finetune, seed, tag),
                  lambda r: (r["operator"], r["finetune"], r["train_seed"], r["setting"], float(r["minutes"])))
-    merge(dest.with_name("guidance_agreement.csv"), AGREEMENT_FIELDS, mine, agreement_rows(res, op, finetune, seed, tag),
+    merge(dest.with_name("guidance_agreement.csv"), AGREEMENT_FIELDS, mine,
+          agreement_rows(res, op, finetune, seed, tag),
           lambda r: (r["operator"], r["finetune"], r["train_seed"], float(r["minutes"])))
     pooled = pooled_rows(res, rows, op, finetune)
     if pooled:

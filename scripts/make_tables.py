@@ -50,20 +50,22 @@ for s in ["2v1", "2v2"]:
 curve = dest / "guidance.csv"
 if curve.exists():
     rows = list(csv.DictReader(open(curve)))
-    lines = ["| operator | fine-tuning | training seed | minutes | heuristic + PE-T, 2v1 (%) | heuristic + PE-T, 2v2 (%) "
+    lines = ["| operator | fine-tuning | training seed | minutes | heuristic + PE-T, 2v1 (%) "
+             "| heuristic + PE-T, 2v2 (%) "
              "| IL-Long + PE-T 2+1, 3v3 (%) | held-out agreement (%) |", "|---|---|---|---|---|---|---|---|"]
 
     def key(r):
         return r["operator"], r.get("finetune") or "future", r.get("train_seed") or "42", float(r["minutes"])
 
     def cell(r):
-        paired = f" ({float(r['diff_vs_0']):+.1f} ± {r['ci95_vs_0']})" if r.get("diff_vs_0") and float(r["minutes"]) else ""
+        has_pair = r.get("diff_vs_0") and float(r["minutes"])
+        paired = f" ({float(r['diff_vs_0']):+.1f} ± {r['ci95_vs_0']})" if has_pair else ""
         return f"{r['mean']} ± {r['std']}{paired}"
 
     for k in sorted({key(r) for r in rows}):
         cells = {r["setting"]: cell(r) for r in rows if key(r) == k}
         agree = next((r.get("agreement") for r in rows if key(r) == k and r.get("agreement")), "-")
-        lines.append(f"| {k[0]} | {k[1]} | {k[2]} | {k[3]:g} | " + " | ".join(cells.get(s, "-") for s in ["2v1", "2v2", "3v3"])
-                     + f" | {agree} |")
+        by_setting = " | ".join(cells.get(s, "-") for s in ["2v1", "2v2", "3v3"])
+        lines.append(f"| {k[0]} | {k[1]} | {k[2]} | {k[3]:g} | {by_setting} | {agree} |")
     (dest / "guidance.md").write_text("\n".join(lines) + "\n")
 print((dest / "table.md").read_text())

@@ -72,7 +72,8 @@ def main():
 
     sweep = []
     for level in LEVELS:
-        for label, name in (("heuristic", f"sweep{level}_heuristic"), ("il-long+pe-t 2+1", f"sweep{level}_il-long+pe-t_2+1"),
+        for label, name in (("heuristic", f"sweep{level}_heuristic"),
+                            ("il-long+pe-t 2+1", f"sweep{level}_il-long+pe-t_2+1"),
                             ("heuristic, seekers noisy only", f"sweep{level}_heuristic_seekers"),
                             ("heuristic, hiders noisy only", f"sweep{level}_heuristic_hiders")):
             r = load(results, name, "3v3", "p150")

@@ -57,7 +57,8 @@ def collect_points(out):
         lever, value, seed = parse(point)
         facts = run_facts(os.path.join(out, "runs", point))
         times = os.path.join(out, "times", point + ".train_s")
-        facts["minutes"] = sum(float(x) for x in open(times).read().split()) / 60 if os.path.exists(times) else float("nan")
+        seconds = sum(float(x) for x in open(times).read().split()) if os.path.exists(times) else float("nan")
+        facts["minutes"] = seconds / 60
         facts["outcomes"] = outcomes(os.path.join(out, "eval", name))[1]
         points.setdefault((lever, value), {})[seed] = facts
     return points

@@ -53,7 +53,8 @@ STUDY_ROWS += [(setting, f"{partner}+pe-t{policy}", team, f"{setting}_{partner}+
 STUDY_ROWS += [(setting, method, setting[0], f"{setting}_{method}")
                for setting in ("3v3", "2v1") for method in ("il", "il-ft", "il-long-ft", "pe-n", "pe-h")]
 # IL-Long-FT fine-tuned on the paper's label (train.human_target=future) where the profile learns the clicks.
-STUDY_ROWS += [(setting, "il-long-ft (future)", setting[0], f"{setting}_il-long-ft-future") for setting in ("3v3", "2v1")]
+STUDY_ROWS += [(setting, "il-long-ft (future)", setting[0], f"{setting}_il-long-ft-future")
+               for setting in ("3v3", "2v1")]
 # PE-T alone before its fine-tuning (its pe-t-head stage) and fine-tuned on the paper's label.
 STUDY_ROWS += [(setting, policy, setting[0], f"{setting}_{stem}") for setting in ("3v3", "2v1")
                for policy, stem in (("pe-t (before fine-tuning)", "pe-t_before"), ("pe-t (future)", "pe-t-future"))]
@@ -161,7 +162,8 @@ def main():
     ap.add_argument("--seeds", default="42 43 44")
     ap.add_argument("--study", help="a scripts/seed_runs folder (instead of --curve and --scale)")
     ap.add_argument("--tag", default="", help="with --study: the rows' episode tag, e.g. _3x50 (none: 3 x 150)")
-    ap.add_argument("--prefix", default="seeds", help="the output files' stem: PREFIX_table.csv, PREFIX_comparisons.csv")
+    ap.add_argument("--prefix", default="seeds",
+                    help="the output files' stem: PREFIX_table.csv, PREFIX_comparisons.csv")
     args = ap.parse_args()
     seeds = args.seeds.split()
     if args.study:
@@ -206,7 +208,8 @@ def main():
     if comparisons:
         write(out / f"{args.prefix}_comparisons.csv", comparisons)
     for r in table:
-        print(f"{r['setting']} {r['policy']:<36} {r['mean']:>5} ± {r['spread'] or '-':<4} seeds {r['train_seeds']}: {r['per_seed']}")
+        print(f"{r['setting']} {r['policy']:<36} {r['mean']:>5} ± {r['spread'] or '-':<4} "
+              f"seeds {r['train_seeds']}: {r['per_seed']}")
     for c in comparisons:
         print(f"{c['setting']} {c['comparison']:<50} {c['diff']:>6} ± {c['ci95']} ({c['pairs']} pairs) "
               f"resolved={c['resolved']} sign_agrees={c['sign_agrees']} claim={c['claim']} per seed {c['per_seed']}")
