@@ -82,6 +82,9 @@ runs --seeds "42 43" --rows "3v3_il-long+pe-h_2+1 3v3_pe-n 2v1_il-long-ft-future
 [ "$(calls "^eval .*--policy il-long=$r/il-long@43,pe-h=$r/pe-h@43 --team 2+1 --episodes 150 --out $rows/3v3_il-long+pe-h_2+1@43.json")" = 1 ] ||
   fail "the IL-Long + PE-H team on seed 43"
 [ "$(calls "^train .*--out $r/il --")" = 0 ] || fail "IL trained though no row names it"
+runs --seeds 43 --rows "3v3_pe-h-future" || fail "pe-h-future exited $?"
+[ "$(calls "^train .*--out $r/pe-h-future@43 --method pe-h --human .* --from $r/pe-h@43,$r/il-long@43,$r/pe-n@43 train.human_target=future train.seed=43")" = 1 ] ||
+  fail "pe-h-future@43 not fine-tuned from pe-h@43 on the paper's label"
 
 # 5. Bad input: one line, a status, nothing played.
 before=$(wc -l < "$work/calls")
