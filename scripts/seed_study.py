@@ -147,6 +147,12 @@ COMPARISONS += [(f"IL-Long + {label} {team} over IL-Long", setting, mix_row(m, t
                 for m, label in (("il-long-ft", "IL-Long-FT"), ("pe-n", "PE-N"), ("pe-h", "PE-H"))
                 for setting, team in MIX_TEAMS]
 
+# The paper's ranking of the embeddings beside IL-Long: PE-T's team against PE-N's and PE-H's.
+COMPARISONS += [(f"IL-Long + PE-T {team}{said} over IL-Long + {label} {team}", setting, f"il-long+pe-t{variant}",
+                 mix_row(m, team))
+                for m, label in (("pe-n", "PE-N"), ("pe-h", "PE-H")) for setting, team in MIX_TEAMS if team != "1+2"
+                for variant, said in (("", ""), (" (future)", ", PE-T on the paper's label"))]
+
 
 def write(path, rows):
     tmp = path.with_suffix(".csv.tmp")
