@@ -45,9 +45,9 @@ r=$study/runs
 [ "$(calls "^train .*--out $r/il-long@43 --method il-long train.seed=43")" = 1 ] || fail "il-long@43 not trained once"
 [ "$(calls "^train .*--out $r/pe-t@43 --method pe-t --human $study/d_human_2v1.h5,$study/d_human_3v3.h5 train.seed=43")" = 1 ] ||
   fail "pe-t@43 not trained once on every D_human"
-[ "$(calls "^train .*--out $r/pe-t-future .*--from $r/pe-t train.seed=42 train.human_target=future")" = 1 ] ||
+[ "$(calls "^train .*--out $r/pe-t-future .*--from $r/pe-t train.human_target=future train.seed=42")" = 1 ] ||
   fail "pe-t-future (seed 42) not fine-tuned from runs/pe-t on the paper's label"
-[ "$(calls "^train .*--out $r/pe-t-future@43 .*--from $r/pe-t@43 train.seed=43")" = 1 ] || fail "pe-t-future@43 not trained"
+[ "$(calls "^train .*--out $r/pe-t-future@43 .*--from $r/pe-t@43 train.human_target=future train.seed=43")" = 1 ] || fail "pe-t-future@43 not trained"
 rows=$study/results/seeds
 [ "$(calls "^eval .*--setting 3v3 --policy heuristic ")" = 1 ] || fail "the heuristic row is played once, not per seed"
 [ "$(calls "^eval .*--setting 2v1 --policy il-long=$r/il-long@43,pe-t=$r/pe-t@43/stages/pe-t-head/best.pt --team 1+1 --episodes 50 --out $rows/2v1_il-long+pe-t_1+1_before@43_3x50.json")" = 1 ] ||
