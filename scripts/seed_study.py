@@ -52,9 +52,10 @@ STUDY_ROWS += [(setting, f"{partner}+pe-t{policy}", team, f"{setting}_{partner}+
 # The pipeline's other methods, alone on the two settings the cpu profile plays.
 STUDY_ROWS += [(setting, method, setting[0], f"{setting}_{method}")
                for setting in ("3v3", "2v1") for method in ("il", "il-ft", "il-long-ft", "pe-n", "pe-h")]
-# IL-Long-FT and PE-H fine-tuned on the paper's label (train.human_target=future) where the profile learns the clicks.
+# IL-Long-FT, PE-N and PE-H fine-tuned on the paper's label (train.human_target=future) where the
+# profile learns the clicks.
 STUDY_ROWS += [(setting, f"{method} (future)", setting[0], f"{setting}_{method}-future")
-               for setting in ("3v3", "2v1") for method in ("il-long-ft", "pe-h")]
+               for setting in ("3v3", "2v1") for method in ("il-long-ft", "pe-n", "pe-h")]
 # PE-T alone before its fine-tuning (its pe-t-head stage) and fine-tuned on the paper's label.
 STUDY_ROWS += [(setting, policy, setting[0], f"{setting}_{stem}") for setting in ("3v3", "2v1")
                for policy, stem in (("pe-t (before fine-tuning)", "pe-t_before"), ("pe-t (future)", "pe-t-future"))]
@@ -138,6 +139,9 @@ COMPARISONS += [(name, setting, a, b) for setting in ("3v3", "2v1") for name, a,
     ("PE-H over IL-Long", "pe-h", "il-long"),
     ("PE-T over PE-N", "pe-t", "pe-n"),
     ("PE-T over PE-H", "pe-t", "pe-h"),
+    ("PE-N on the paper's label over IL-Long", "pe-n (future)", "il-long"),
+    ("PE-N on the paper's label over PE-N on the clicks", "pe-n (future)", "pe-n"),
+    ("PE-T over PE-N, each on the paper's label", "pe-t (future)", "pe-n (future)"),
     ("PE-H on the paper's label over IL-Long", "pe-h (future)", "il-long"),
     ("PE-H on the paper's label over PE-H on the clicks", "pe-h (future)", "pe-h"),
     ("PE-T over PE-H, each on the paper's label", "pe-t (future)", "pe-h (future)"),

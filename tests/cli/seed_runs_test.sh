@@ -85,6 +85,14 @@ runs --seeds "42 43" --rows "3v3_il-long+pe-h_2+1 3v3_pe-n 2v1_il-long-ft-future
 runs --seeds 43 --rows "3v3_pe-h-future" || fail "pe-h-future exited $?"
 [ "$(calls "^train .*--out $r/pe-h-future@43 --method pe-h --human .* --from $r/pe-h@43,$r/il-long@43,$r/pe-n@43 train.human_target=future train.seed=43")" = 1 ] ||
   fail "pe-h-future@43 not fine-tuned from pe-h@43 on the paper's label"
+# A row of PE-N on the paper's label alone still trains PE-N's head first, and fine-tunes that.
+runs --seeds 44 --rows "3v3_pe-n-future" || fail "pe-n-future exited $?"
+[ "$(calls "^train .*--out $r/pe-n@44 --method pe-n --human .* train.seed=44")" = 1 ] || fail "pe-n@44 not trained first"
+[ "$(calls "^train .*--out $r/pe-n-future@44 --method pe-n --human .* --from $r/pe-n@44 train.human_target=future train.seed=44")" = 1 ] ||
+  fail "pe-n-future@44 not fine-tuned from pe-n@44 on the paper's label"
+[ "$(calls "^train .*--out $r/pe-h@44 ")" = 0 ] || fail "pe-h@44 trained though no row names it"
+[ "$(calls "^eval .*--policy $r/pe-n-future@44 --episodes 150 --out $rows/3v3_pe-n-future@44.json")" = 1 ] ||
+  fail "PE-N on the paper's label not played on seed 44"
 
 # 5. Bad input: one line, a status, nothing played.
 before=$(wc -l < "$work/calls")
