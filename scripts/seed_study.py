@@ -125,6 +125,7 @@ def guided_comparisons(setting, partner, team):
 COMPARISONS += [c for guided_team in GUIDED_TEAMS for c in guided_comparisons(*guided_team)]
 # The paper's ablations: the long horizon, fine-tuning alone, and the three policy embeddings.
 COMPARISONS += [(name, setting, a, b) for setting in ("3v3", "2v1") for name, a, b in (
+    ("IL over the heuristic", "il", "heuristic"),
     ("IL-Long over IL", "il-long", "il"),
     ("IL-FT over IL", "il-ft", "il"),
     ("IL-Long-FT over IL-Long", "il-long-ft", "il-long"),
