@@ -77,8 +77,10 @@ runs --seeds "42 43" --rows "3v3_il-long+pe-h_2+1 3v3_pe-n 2v1_il-long-ft-future
 [ "$(calls "^train .*--out $r/pe-n --method pe-n --human .* train.seed=42")" = 1 ] || fail "pe-n (seed 42) not trained once"
 [ "$(calls "^train .*--out $r/pe-h@43 --method pe-h --human .* --from $r/il-long@43,$r/pe-n@43 train.seed=43")" = 1 ] ||
   fail "pe-h@43 not trained from il-long@43 and pe-n@43"
-[ "$(calls "^train .*--out $r/il-long-ft-future@43 --method il-long-ft --human .* --from $r/il-long@43 train.human_target=future train.seed=43")" = 1 ] ||
-  fail "il-long-ft-future@43 not fine-tuned from il-long@43 on the paper's label"
+[ "$(calls "^train .*--out $r/il-long-ft@43 --method il-long-ft --human .* --from $r/il-long@43 train.seed=43")" = 1 ] ||
+  fail "il-long-ft@43 not trained before its -future"
+[ "$(calls "^train .*--out $r/il-long-ft-future@43 --method il-long-ft --human .* --from $r/il-long-ft@43,$r/il-long@43 train.human_target=future train.seed=43")" = 1 ] ||
+  fail "il-long-ft-future@43 not fine-tuned from il-long-ft@43 on the paper's label"
 [ "$(calls "^eval .*--policy il-long=$r/il-long@43,pe-h=$r/pe-h@43 --team 2+1 --episodes 150 --out $rows/3v3_il-long+pe-h_2+1@43.json")" = 1 ] ||
   fail "the IL-Long + PE-H team on seed 43"
 [ "$(calls "^train .*--out $r/il --")" = 0 ] || fail "IL trained though no row names it"
@@ -100,6 +102,8 @@ runs --seeds 42 --tuning 500 --rows "3v3_pe-t" && fail "--tuning 500 (no K) acce
 grep -q "expected FIRST:K" "$work/log" || fail "--tuning 500: no message naming the form"
 runs --seeds 42 --rows "3v3_pe-x" && fail "an unknown row accepted"
 grep -q "unknown row 3v3_pe-x" "$work/log" || fail "an unknown row: no message naming it"
+runs --seeds 43 --rows "3v3_il-long 3v3_il-ft-future" && fail "an unknown -future row accepted"
+grep -q "unknown row 3v3_il-ft-future" "$work/log" || fail "an unknown -future row: no message naming it"
 runs --seeds 42 --rows "3v3_il-long_before" && fail "_before without a PE-T accepted"
 grep -q "unknown row 3v3_il-long_before" "$work/log" || fail "_before without a PE-T: no message naming it"
 [ "$(wc -l < "$work/calls")" = "$before" ] || fail "bad input still called hns"
