@@ -52,10 +52,10 @@ STUDY_ROWS += [(setting, f"{partner}+pe-t{policy}", team, f"{setting}_{partner}+
 # The pipeline's other methods, alone on the two settings the cpu profile plays.
 STUDY_ROWS += [(setting, method, setting[0], f"{setting}_{method}")
                for setting in ("3v3", "2v1") for method in ("il", "il-ft", "il-long-ft", "pe-n", "pe-h")]
-# IL-Long-FT, PE-N and PE-H fine-tuned on the paper's label (train.human_target=future) where the
-# profile learns the clicks.
+# IL-FT, IL-Long-FT, PE-N and PE-H fine-tuned on the paper's label (train.human_target=future)
+# where the profile learns the clicks.
 STUDY_ROWS += [(setting, f"{method} (future)", setting[0], f"{setting}_{method}-future")
-               for setting in ("3v3", "2v1") for method in ("il-long-ft", "pe-n", "pe-h")]
+               for setting in ("3v3", "2v1") for method in ("il-ft", "il-long-ft", "pe-n", "pe-h")]
 # PE-T alone before its fine-tuning (its pe-t-head stage) and fine-tuned on the paper's label.
 STUDY_ROWS += [(setting, policy, setting[0], f"{setting}_{stem}") for setting in ("3v3", "2v1")
                for policy, stem in (("pe-t (before fine-tuning)", "pe-t_before"), ("pe-t (future)", "pe-t-future"))]
@@ -128,6 +128,9 @@ COMPARISONS += [(name, setting, a, b) for setting in ("3v3", "2v1") for name, a,
     ("IL over the heuristic", "il", "heuristic"),
     ("IL-Long over IL", "il-long", "il"),
     ("IL-FT over IL", "il-ft", "il"),
+    ("IL-FT on the paper's label over IL", "il-ft (future)", "il"),
+    ("IL-FT on the paper's label over IL-FT on the clicks", "il-ft (future)", "il-ft"),
+    ("IL-Long over IL-FT on the paper's label", "il-long", "il-ft (future)"),
     ("IL-Long-FT over IL-Long", "il-long-ft", "il-long"),
     ("IL-Long-FT on the paper's label over IL-Long", "il-long-ft (future)", "il-long"),
     ("IL-Long-FT on the paper's label over IL-Long-FT on the clicks", "il-long-ft (future)", "il-long-ft"),

@@ -96,14 +96,32 @@ runs --seeds 44 --rows "3v3_pe-n-future" || fail "pe-n-future exited $?"
 [ "$(calls "^eval .*--policy $r/pe-n-future@44 --episodes 150 --out $rows/3v3_pe-n-future@44.json")" = 1 ] ||
   fail "PE-N on the paper's label not played on seed 44"
 
+# IL-FT on the paper's label on a new seed: IL, then IL-FT, then its fine-tuning again; IL-Long
+# and PE-T, which no row plays or starts from, are not trained.
+runs --seeds 45 --rows "2v1_il 3v3_il-ft-future" || fail "il-ft-future exited $?"
+[ "$(calls "^train .*--out $r/il@45 --method il train.seed=45")" = 1 ] || fail "il@45 not trained once"
+[ "$(calls "^train .*--out $r/il-ft@45 --method il-ft --human .* --from $r/il@45 train.seed=45")" = 1 ] ||
+  fail "il-ft@45 not trained from il@45 before its -future"
+[ "$(calls "^train .*--out $r/il-ft-future@45 --method il-ft --human .* --from $r/il-ft@45,$r/il@45 train.human_target=future train.seed=45")" = 1 ] ||
+  fail "il-ft-future@45 not fine-tuned from il-ft@45 on the paper's label"
+[ "$(calls "^train .*--out $r/\(il-long\|pe-t\)@45 ")" = 0 ] || fail "il-long@45 or pe-t@45 trained though no row needs them"
+[ "$(calls "^eval .*--setting 3v3 --policy $r/il-ft-future@45 --episodes 150 --out $rows/3v3_il-ft-future@45.json")" = 1 ] ||
+  fail "IL-FT on the paper's label not played on seed 45"
+# Seed 42's IL rows need no pipeline run of IL-Long or PE-T.
+rm "$study/runs/pe-t/policy.pt"
+runs --seeds 42 --rows "3v3_il" || fail "an IL row on seed 42 asked for runs/pe-t ($(tail -1 "$work/log"))"
+runs --seeds 42 --rows "3v3_pe-t-future" && fail "a PE-T row on seed 42 ran without runs/pe-t"
+grep -q "runs/pe-t is not trained" "$work/log" || fail "a PE-T row without runs/pe-t: no message naming it"
+touch "$study/runs/pe-t/policy.pt"
+
 # 5. Bad input: one line, a status, nothing played.
 before=$(wc -l < "$work/calls")
 runs --seeds 42 --tuning 500 --rows "3v3_pe-t" && fail "--tuning 500 (no K) accepted"
 grep -q "expected FIRST:K" "$work/log" || fail "--tuning 500: no message naming the form"
 runs --seeds 42 --rows "3v3_pe-x" && fail "an unknown row accepted"
 grep -q "unknown row 3v3_pe-x" "$work/log" || fail "an unknown row: no message naming it"
-runs --seeds 43 --rows "3v3_il-long 3v3_il-ft-future" && fail "an unknown -future row accepted"
-grep -q "unknown row 3v3_il-ft-future" "$work/log" || fail "an unknown -future row: no message naming it"
+runs --seeds 43 --rows "3v3_il-long 3v3_il-long-future" && fail "an unknown -future row accepted"
+grep -q "unknown row 3v3_il-long-future" "$work/log" || fail "an unknown -future row: no message naming it"
 runs --seeds 42 --rows "3v3_il-long_before" && fail "_before without a PE-T accepted"
 grep -q "unknown row 3v3_il-long_before" "$work/log" || fail "_before without a PE-T: no message naming it"
 [ "$(wc -l < "$work/calls")" = "$before" ] || fail "bad input still called hns"
