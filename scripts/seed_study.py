@@ -70,6 +70,8 @@ def mix_row(partner, team):
 
 STUDY_ROWS += [(setting, mix_row(m, team), team, f"{setting}_il-long+{m}_{team}")
                for m in ("il-long-ft", "pe-n", "pe-h") for setting, team in MIX_TEAMS]
+# IL-Long-FT on the paper's label beside IL-Long: is the mix's lead the clicks or the mix?
+STUDY_ROWS += [("3v3", "il-long+il-long-ft (future)", "2+1", "3v3_il-long+il-long-ft-future_2+1")]
 
 
 def rows_of_study(study, tag=""):
@@ -155,10 +157,18 @@ COMPARISONS += [(f"IL-Long + {label} {team} over IL-Long", setting, mix_row(m, t
                 for m, label in (("il-long-ft", "IL-Long-FT"), ("pe-n", "PE-N"), ("pe-h", "PE-H"))
                 for setting, team in MIX_TEAMS]
 
-# The paper's ranking of the embeddings beside IL-Long: PE-T's team against PE-N's and PE-H's.
+COMPARISONS += [
+    ("IL-Long + IL-Long-FT 2+1, IL-Long-FT on the paper's label, over IL-Long", "3v3",
+     "il-long+il-long-ft (future)", "il-long"),
+    ("IL-Long + IL-Long-FT 2+1, IL-Long-FT on the clicks over on the paper's label", "3v3",
+     "il-long+il-long-ft", "il-long+il-long-ft (future)"),
+]
+
+# The paper's ranking beside IL-Long: PE-T's team against PE-N's, PE-H's and IL-Long-FT's.
 COMPARISONS += [(f"IL-Long + PE-T {team}{said} over IL-Long + {label} {team}", setting, f"il-long+pe-t{variant}",
                  mix_row(m, team))
-                for m, label in (("pe-n", "PE-N"), ("pe-h", "PE-H")) for setting, team in MIX_TEAMS if team != "1+2"
+                for m, label in (("pe-n", "PE-N"), ("pe-h", "PE-H"), ("il-long-ft", "IL-Long-FT"))
+                for setting, team in MIX_TEAMS if team != "1+2"
                 for variant, said in (("", ""), (" (future)", ", PE-T on the paper's label"))]
 
 
