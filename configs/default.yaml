@@ -138,6 +138,7 @@ train:  # hns train (learning.md)
   device: cpu  # torch device
   threads: 0  # intra-op threads, 0 = all cores
   small_convs: dense  # training's convolutions on inputs of 2 x 2 pixels or less, on the CPU: dense (matrix products, faster; the same sums in another order) or kernels (oneDNN's, as builds before the option trained)
+  precision: fp32  # training's arithmetic: fp32, bf16 (mixed precision on the CPU: convolutions and matrix products in bfloat16, weights, optimiser state, BatchNorm statistics and the loss in fp32) or auto (bf16 where the CPU has avx512_bf16 or AMX, fp32 elsewhere)
   samples: auto  # D_heuristic's frame stacks: memory (rendered once and held; fastest where they fit), stream (rendered each epoch by worker threads into a shuffle buffer; memory set by buffer_samples), auto (memory when the estimate fits in 60% of the available memory)
   buffer_samples: 4096  # samples=stream: shuffle buffer size in samples (its memory: this x the stack's bytes)
   stream_workers: 1  # samples=stream: threads that read and render episodes

@@ -2,8 +2,10 @@
 frames exported by `hns export`, read with h5py in a Dataset, batched by a DataLoader.
 
 Prints samples/s of the whole data path + optimizer steps, and of the network alone
-(pre-built batches), as key=value lines.
+(pre-built batches), as key=value lines. --precision bf16 runs each forward pass under
+torch.autocast("cpu", dtype=torch.bfloat16), the loss in fp32 (PyTorch's CPU mixed precision).
 """
+import contextlib
 import argparse
 import time
 
@@ -86,6 +88,7 @@ def main():
     ap.add_argument("--batch", type=int, default=128)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--workers", type=int, default=0)
+    ap.add_argument("--precision", choices=["fp32", "bf16"], default="fp32")
     a = ap.parse_args()
     torch.set_num_threads(a.threads)
     torch.manual_seed(0)
@@ -94,6 +97,19 @@ def main():
     net = Policy()
     opt = torch.optim.Adam(net.parameters(), lr=1e-3)
     net.train()
+    def autocast():
+        if a.precision == "bf16":
+            return torch.autocast("cpu", dtype=torch.bfloat16)
+        return contextlib.nullcontext()
+
+    def step(x, y):
+        with autocast():
+            out = net(x)
+        loss = nn.functional.mse_loss(out.float(), y)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+
     it = iter(loader)
     next(it)  # warm-up: open the file, first allocations
     t0 = time.perf_counter()
@@ -101,20 +117,15 @@ def main():
     for _ in range(a.steps):
         x, y = next(it)
         batches.append((x, y))
-        loss = nn.functional.mse_loss(net(x), y)
-        opt.zero_grad()
-        loss.backward()
-        opt.step()
+        step(x, y)
     end_to_end = a.steps * a.batch / (time.perf_counter() - t0)
     t0 = time.perf_counter()
     for x, y in batches:
-        loss = nn.functional.mse_loss(net(x), y)
-        opt.zero_grad()
-        loss.backward()
-        opt.step()
+        step(x, y)
     network = a.steps * a.batch / (time.perf_counter() - t0)
-    print(f"pytorch_end_to_end_train_samples_per_s={end_to_end:.2f}")
-    print(f"pytorch_network_train_samples_per_s={network:.2f}")
+    key = "" if a.precision == "fp32" else a.precision + "_"
+    print(f"{key}pytorch_end_to_end_train_samples_per_s={end_to_end:.2f}")
+    print(f"{key}pytorch_network_train_samples_per_s={network:.2f}")
 
 
 if __name__ == "__main__":

@@ -91,11 +91,12 @@ struct TrainOptions {
 struct BenchTrainOptions {
   CommonOptions common;
   std::optional<std::string> data;
-  std::vector<long> sizes{156, 40};
+  std::vector<long> sizes{32, 48, 64};
   long steps = 5;
   long episodes = 4;
   std::optional<long> threads;
   std::string samples = "memory";
+  std::vector<std::string> precisions{"fp32", "bf16"};  // each size in each, in turn
 };
 
 struct BenchInferOptions {

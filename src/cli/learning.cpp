@@ -1,14 +1,17 @@
 // The commands and helpers that need LibTorch (built with HNS_WITH_TORCH; without
 // it, no_learning.cpp stands in): train, bench train and infer, the analyses, the
 // robomimic export, and what the other commands ask of the learning module.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include "hns/eval/collect.hpp"
 #include "hns/learn/analyze.hpp"
 #include "hns/learn/bench.hpp"
+#include "hns/learn/precision.hpp"
 #include "hns/learn/export.hpp"
 #include "hns/learn/gradcam.hpp"
 #include "hns/learn/policy.hpp"
@@ -143,6 +146,32 @@ int run_train(const TrainOptions& o) {
   });
 }
 
+namespace {
+
+// One size's figures in one arithmetic: fp32's keys as before the option, bf16's
+// the same keys with a bf16_ prefix.
+void print_bench_train(const TrainBenchResult& r, const std::string& precision, const std::string& samples) {
+  const std::string key = precision == "fp32" ? "" : precision + "_";
+  const long size = r.size;
+  std::printf(
+      "size %ld, %s: %ld samples drawn at %.0f/s; train %.1f samples/s (network + batching), %.1f "
+      "(network alone, prepared batches); inference %.1f samples/s\n",
+      size, precision.c_str(), r.samples, r.render_per_s(), r.train_per_s(), r.network_per_s(), r.infer_per_s());
+  const char* k = key.c_str();
+  std::printf(
+      "%strain_samples_per_s_%ld=%.2f\n%snetwork_train_samples_per_s_%ld=%.2f\n"
+      "%send_to_end_train_samples_per_s_%ld=%.2f\n%sinfer_samples_per_s_%ld=%.2f\n",
+      k, size, r.train_per_s(), k, size, r.network_per_s(), k, size, r.end_to_end_per_s(), k, size, r.infer_per_s());
+  if (samples == "stream")
+    std::printf(
+        "%sstream_train_samples_per_s_%ld=%.2f\n%sstream_vs_memory_train_%ld=%.3f\n%sstream_render_samples_per_s_%ld=%."
+        "2f\n",
+        k, size, r.stream_train_per_s(), k, size, r.stream_train_per_s() / r.train_per_s(), k, size,
+        r.stream_render_per_s());
+}
+
+}  // namespace
+
 int run_bench_train(const BenchTrainOptions& o) {
   return guarded([&]() -> int {
     std::vector<std::string> flags;
@@ -158,25 +187,24 @@ int run_bench_train(const BenchTrainOptions& o) {
       collect(c, data, false);
     }
     const int threads = resolve_jobs(cfg.train.threads);
-    std::printf("bench train: ResNet-18 (20-channel input), batch %d, %d threads, IL-Long target\n", cfg.train.batch,
-                threads);
+    std::printf("bench train: ResNet-18 (20-channel input), batch %d, %d threads, IL-Long target; this CPU %s bf16 "
+                "hardware\n",
+                cfg.train.batch, threads, cpu_has_bf16() ? "has" : "has no");
+    if (const std::string warning = bf16_emulation_warning("bf16");
+        !warning.empty() && std::count(o.precisions.begin(), o.precisions.end(), "bf16"))
+      std::fprintf(stderr, "hns: warning: %s\n", warning.c_str());
     for (long size : o.sizes) {
-      const TrainBenchResult r = bench_train(cfg, data, static_cast<int>(size), static_cast<int>(o.steps),
-                                             static_cast<int>(o.episodes), o.samples == "stream");
-      std::printf(
-          "size %ld: %ld samples drawn at %.0f/s; train %.1f samples/s (network + batching), %.1f "
-          "(network alone, prepared batches); inference %.1f samples/s\n",
-          size, r.samples, r.render_per_s(), r.train_per_s(), r.network_per_s(), r.infer_per_s());
-      std::printf(
-          "train_samples_per_s_%ld=%.2f\nnetwork_train_samples_per_s_%ld=%.2f\n"
-          "end_to_end_train_samples_per_s_%ld=%.2f\ninfer_samples_per_s_%ld=%.2f\n",
-          size, r.train_per_s(), size, r.network_per_s(), size, r.end_to_end_per_s(), size, r.infer_per_s());
-      if (o.samples == "stream")
-        std::printf(
-            "stream_train_samples_per_s_%ld=%.2f\nstream_vs_memory_train_%ld=%.3f\nstream_render_samples_per_s_%ld=%."
-            "2f\n",
-            size, r.stream_train_per_s(), size, r.stream_train_per_s() / r.train_per_s(), size,
-            r.stream_render_per_s());
+      std::map<std::string, TrainBenchResult> by_precision;
+      for (const std::string& precision : o.precisions)
+        by_precision[precision] = bench_train(cfg, data, static_cast<int>(size), static_cast<int>(o.steps),
+                                              static_cast<int>(o.episodes), o.samples == "stream", precision == "bf16");
+      for (const std::string& precision : o.precisions) print_bench_train(by_precision[precision], precision, o.samples);
+      if (by_precision.count("fp32") && by_precision.count("bf16")) {
+        const TrainBenchResult &fp32 = by_precision["fp32"], &bf16 = by_precision["bf16"];
+        std::printf("bf16_speedup_end_to_end_%ld=%.3f\nbf16_speedup_network_%ld=%.3f\nbf16_speedup_infer_%ld=%.3f\n", size,
+                    bf16.end_to_end_per_s() / fp32.end_to_end_per_s(), size,
+                    bf16.network_per_s() / fp32.network_per_s(), size, bf16.infer_per_s() / fp32.infer_per_s());
+      }
     }
     if (!o.data) fs::remove(data);
     return 0;

@@ -11,6 +11,7 @@
 #include "hns/learn/policy.hpp"
 #include "hns/learn/samples.hpp"
 #include "int8.hpp"
+#include "autocast.hpp"
 #include "stream.hpp"
 
 namespace hns {
@@ -64,13 +65,14 @@ void bench_stream(const Config& cfg, const std::string& data, int steps, int max
 }  // namespace
 
 TrainBenchResult bench_train(const Config& base, const std::string& data, int size, int steps, int max_episodes,
-                             bool stream) {
+                             bool stream, bool bf16) {
   using Clock = std::chrono::steady_clock;
   Config cfg = base;
   cfg.observation.size = size;
   set_torch_threads(cfg.train.threads);
   TrainBenchResult r;
   r.size = size;
+  r.bf16 = bf16;
 
   // Dataset on disk -> frame stacks in memory.
   const std::vector<EpisodeRecord> records = first_episodes(data, max_episodes);
@@ -96,8 +98,14 @@ TrainBenchResult bench_train(const Config& base, const std::string& data, int si
     }
     return std::make_pair(to_input(stacks, set.frames * 4, size, torch::kCPU, true), targets);
   };
+  // As hns train steps: the forward pass under train.precision, the loss in fp32.
   const auto train_step = [&](const torch::Tensor& x, const torch::Tensor& y) {
-    const torch::Tensor loss = torch::mse_loss(net->forward(x), y);
+    torch::Tensor out;
+    {
+      const TrainAutocast autocast(bf16);
+      out = as_fp32(net->forward(x));
+    }
+    const torch::Tensor loss = torch::mse_loss(out, y);
     optimizer.zero_grad();
     loss.backward();
     optimizer.step();
@@ -123,7 +131,11 @@ TrainBenchResult bench_train(const Config& base, const std::string& data, int si
   torch::NoGradGuard no_grad;
   net->eval();
   t0 = Clock::now();
-  for (int step = 0; step < steps; ++step) net->forward(fill(step).first);
+  for (int step = 0; step < steps; ++step) {
+    const torch::Tensor x = fill(step).first;
+    const TrainAutocast autocast(bf16);
+    net->forward(x);
+  }
   r.infer_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   r.inferred = static_cast<long>(steps) * batch;
   return r;

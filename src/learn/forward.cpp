@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "hns/util/progress.hpp"
+#include "autocast.hpp"
 
 namespace hns {
 
@@ -15,12 +16,12 @@ torch::Tensor gather_input(const SampleSet& set, const std::vector<size_t>& idx,
 }
 
 // `compute` (a frozen part of the network) for every sample of a set, once, in
-// eval mode and in batches.
+// eval mode and in batches (in the stage's arithmetic; kept in fp32).
 namespace {
 
 template <class Compute>
 torch::Tensor cache_per_sample(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
-                               bool channels_last, const char* what, Compute compute) {
+                               bool channels_last, bool bf16, const char* what, Compute compute) {
   torch::NoGradGuard no_grad;
   net->eval();
   std::vector<torch::Tensor> parts;
@@ -28,7 +29,9 @@ torch::Tensor cache_per_sample(PolicyNet& net, const SampleSet& set, const torch
   for (size_t start = 0; start < set.size_n(); start += batch) {
     std::vector<size_t> idx;
     for (size_t i = start; i < std::min(set.size_n(), start + batch); ++i) idx.push_back(i);
-    parts.push_back(compute(gather_input(set, idx, device, channels_last)));
+    const torch::Tensor x = gather_input(set, idx, device, channels_last);
+    const TrainAutocast autocast(bf16);
+    parts.push_back(as_fp32(compute(x)));
     progress.tick(static_cast<long>(idx.size()));
   }
   return torch::cat(parts, 0);
@@ -37,14 +40,14 @@ torch::Tensor cache_per_sample(PolicyNet& net, const SampleSet& set, const torch
 }  // namespace
 
 torch::Tensor cache_features(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
-                             bool channels_last) {
-  return cache_per_sample(net, set, device, batch, channels_last, "encode features",
+                             bool channels_last, bool bf16) {
+  return cache_per_sample(net, set, device, batch, channels_last, bf16, "encode features",
                           [&](const torch::Tensor& x) { return net->features(x); });
 }
 
 torch::Tensor cache_mate_predictions(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
-                                     bool channels_last) {
-  return cache_per_sample(net, set, device, batch, channels_last, "network A",
+                                     bool channels_last, bool bf16) {
+  return cache_per_sample(net, set, device, batch, channels_last, bf16, "network A",
                           [&](const torch::Tensor& x) { return net->mate_predictions(x); });
 }
 
@@ -58,11 +61,15 @@ torch::Tensor rows_of(const torch::Tensor& cache, const std::vector<size_t>& idx
 }  // namespace
 
 torch::Tensor Forward::operator()(const std::vector<size_t>& idx) {
-  if (features.defined()) return net->head_forward(rows_of(features, idx, device));
+  if (features.defined()) {
+    const TrainAutocast autocast(bf16);
+    return as_fp32(net->head_forward(rows_of(features, idx, device)));
+  }
   const torch::Tensor x = gather_input(*set, idx, device, channels_last);
+  const TrainAutocast autocast(bf16);
   if (mate_predictions.defined())
-    return net->head_forward(net->features_given(x, rows_of(mate_predictions, idx, device)));
-  return net->forward(x);
+    return as_fp32(net->head_forward(net->features_given(x, rows_of(mate_predictions, idx, device))));
+  return as_fp32(net->forward(x));
 }
 
 double mean_loss(Forward& f, const std::vector<size_t>& all, Target t, int batch, bool mask_padding,

@@ -20,12 +20,12 @@ torch::Tensor gather_input(const SampleSet& set, const std::vector<size_t>& idx,
 
 // The head's inputs for every sample of a set, computed once with the frozen encoders.
 torch::Tensor cache_features(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
-                             bool channels_last);
+                             bool channels_last, bool bf16 = false);
 
 // PE-N's frozen network A on every sample, once: it is in eval mode and frozen, so
 // its predictions are the same on every pass (a quarter of each step's work).
 torch::Tensor cache_mate_predictions(PolicyNet& net, const SampleSet& set, const torch::Device& device, int batch,
-                                     bool channels_last);
+                                     bool channels_last, bool bf16 = false);
 
 // A forward pass over some samples of one set: full network, cached features, or
 // (PE-N) the trained encoder beside network A's cached predictions.
@@ -36,6 +36,7 @@ struct Forward {
   torch::Device device;
   bool channels_last = false;
   torch::Tensor mate_predictions;  // defined in PE-N's full stage
+  bool bf16 = false;               // train.precision = bf16: the pass under CPU autocast, its output in fp32
   torch::Tensor operator()(const std::vector<size_t>& idx);
 };
 

@@ -111,16 +111,22 @@ using torch::autograd::variable_list;
 // dx = dy . M, dM = dy^T . x_flat, dW = dM summed back onto the taps. Written out
 // because autograd's own index_select backward, fed the transposed dM of the
 // product, took 29 ms a call in a PyTorch prototype against 1 ms for this sum.
+// Under CPU autocast (train.precision = bf16) both products run in bfloat16, as
+// autocast runs a convolution: x and M cast once, dW summed onto the taps in fp32.
 struct SmallConvFunction : torch::autograd::Function<SmallConvFunction> {
   static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& weight,
                                const DenseConv* d) {
     const int64_t batch = x.size(0);
-    const torch::Tensor matrix = gather_taps(weight, *d);
-    const torch::Tensor flat = x.permute({0, 2, 3, 1}).reshape({batch, -1});
+    const bool bf16 = at::autocast::is_cpu_enabled() && at::autocast::get_autocast_cpu_dtype() == at::kBFloat16;
+    const auto compute = bf16 ? at::kBFloat16 : x.scalar_type();
+    const torch::Tensor matrix = gather_taps(weight, *d).to(compute);
+    const torch::Tensor flat = x.permute({0, 2, 3, 1}).reshape({batch, -1}).to(compute);
     ctx->save_for_backward({flat, matrix, d->taps});
     ctx->saved_data["x_sizes"] = x.sizes().vec();
     ctx->saved_data["w_sizes"] = weight.sizes().vec();
     ctx->saved_data["gaps"] = d->gaps;
+    ctx->saved_data["x_type"] = static_cast<int64_t>(x.scalar_type());
+    ctx->saved_data["w_type"] = static_cast<int64_t>(weight.scalar_type());
     return torch::mm(flat, matrix.t()).view({batch, weight.size(0), d->out_h, d->out_w});
   }
 
@@ -129,12 +135,15 @@ struct SmallConvFunction : torch::autograd::Function<SmallConvFunction> {
     const torch::Tensor &flat = saved[0], &matrix = saved[1], &taps = saved[2];
     const std::vector<int64_t> xs = ctx->saved_data["x_sizes"].toIntVector(), ws = ctx->saved_data["w_sizes"].toIntVector();
     const bool gaps = ctx->saved_data["gaps"].toBool();
+    const auto x_type = static_cast<at::ScalarType>(ctx->saved_data["x_type"].toInt());
+    const auto w_type = static_cast<at::ScalarType>(ctx->saved_data["w_type"].toInt());
     const int64_t batch = xs[0], C = xs[1], O = ws[0], kernel_taps = ws[2] * ws[3];
-    const torch::Tensor dy = grads[0].reshape({batch, -1});  // columns (o, output pixel)
+    const torch::Tensor dy = grads[0].reshape({batch, -1}).to(matrix.scalar_type());  // columns (o, output pixel)
     torch::Tensor dx, dw;
-    if (ctx->needs_input_grad(0)) dx = torch::mm(dy, matrix).view({batch, xs[2], xs[3], C}).permute({0, 3, 1, 2});
+    if (ctx->needs_input_grad(0))
+      dx = torch::mm(dy, matrix).view({batch, xs[2], xs[3], C}).permute({0, 3, 1, 2}).to(x_type);
     if (ctx->needs_input_grad(1)) {
-      const torch::Tensor dm = torch::mm(dy.t(), flat).view({O, -1, C});
+      const torch::Tensor dm = torch::mm(dy.t(), flat).view({O, -1, C}).to(w_type);
       torch::Tensor by_tap = torch::zeros({O, kernel_taps + (gaps ? 1 : 0), C}, dm.options()).index_add_(1, taps, dm);
       if (gaps) by_tap = by_tap.narrow(1, 0, kernel_taps);
       dw = by_tap.reshape({O, ws[2], ws[3], C}).permute({0, 3, 1, 2});  // channels-last strides, as the weight
@@ -167,16 +176,20 @@ void DenseConv::plan_training(const nn::Conv2dImpl& conv, int64_t height, int64_
 
 bool DenseConv::fits(const torch::Tensor& x) const {
   return planned() && x.dim() == 4 && x.size(2) == in_h && x.size(3) == in_w && x.device() == taps.device() &&
-         !at::autocast::is_cpu_enabled() && !at::autocast::is_enabled();
+         !at::autocast::is_enabled();
 }
 
+// The prebuilt fp32 matrix of inference; an autocast pass (eval.precision = bf16)
+// takes oneDNN's kernels, as it did before training could run in bf16.
 bool DenseConv::usable(const nn::Conv2dImpl& conv, const torch::Tensor& x, bool training) const {
-  return matrix.defined() && !training && fits(x) && x.scalar_type() == torch::kFloat32 &&
-         static_cast<int64_t>(conv.weight._version()) == weight_version;
+  return matrix.defined() && !training && fits(x) && !at::autocast::is_cpu_enabled() &&
+         x.scalar_type() == torch::kFloat32 && static_cast<int64_t>(conv.weight._version()) == weight_version;
 }
 
+// Training's gathered matrix, also under CPU autocast (train.precision = bf16).
 bool DenseConv::trainable_for(const torch::Tensor& x) const {
-  return trainable && fits(x) && (x.scalar_type() == torch::kFloat32 || x.scalar_type() == torch::kFloat64);
+  const auto t = x.scalar_type();
+  return trainable && fits(x) && (t == torch::kFloat32 || t == torch::kFloat64 || t == torch::kBFloat16);
 }
 
 torch::Tensor DenseConv::apply(const torch::Tensor& x) const {

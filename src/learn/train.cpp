@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -22,6 +23,7 @@
 #include "forward.hpp"
 #include "methods.hpp"
 #include "net_modes.hpp"
+#include "autocast.hpp"
 #include "run_folder.hpp"
 #include "stage_reuse.hpp"
 #include "stream.hpp"
@@ -58,6 +60,8 @@ struct Context {
   int rank() const { return group ? group->rank() : 0; }
   int world() const { return group ? group->size() : 1; }
   int channels() const { return cfg.observation.frames * 4; }
+  // train.precision as resolved for this run (auto: by this CPU; kept on resume).
+  bool bf16 = false;
 };
 
 CheckpointMeta meta_for(const Context& c, const StageDef& s) {
@@ -493,6 +497,27 @@ std::string samples_mode(Context& c, const EpisodeCatalog& catalog) {
   return mode;
 }
 
+// train.precision for this run folder: auto resolved by this CPU, and the choice
+// kept in precision.txt so a resumed run (on another machine, too) trains in the
+// arithmetic it began with. Returns whether the run trains in bf16.
+bool training_precision(Context& c) {
+  const std::string kept_path = c.run.path("precision.txt");
+  std::string precision = resolve_precision(c.cfg.train.precision);
+  if (const auto kept = read_file(kept_path); kept && c.request.resume && c.cfg.train.precision == "auto")
+    precision = kept->substr(0, kept->find('\n'));
+  if (precision == "bf16" && !c.device.is_cpu())
+    throw TrainError("train.precision=bf16 trains on the cpu (CPU autocast); use fp32 with train.device=cuda");
+  if (precision == "bf16" && c.group)
+    throw TrainError("train.precision=bf16: a distributed run trains in fp32 (train.precision=fp32)");
+  if (const std::string warning = bf16_emulation_warning(precision); !warning.empty() && c.run.writer())
+    std::fprintf(stderr, "hns: warning: %s\n", warning.c_str());
+  c.run.log("precision: " + precision + " (train.precision=" + c.cfg.train.precision + "; this CPU " +
+            (cpu_has_bf16() ? "has" : "has no") + " bf16 hardware)",
+            true);
+  if (c.run.writer()) write_file_atomically(kept_path, precision + "\n");
+  return precision == "bf16";
+}
+
 // Opens D_heuristic: returns true for the in-memory path (the caller loads it);
 // streams its training and validation episodes otherwise.
 bool open_heuristic_samples(Context& c) {
@@ -528,14 +553,15 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   const bool streamed = !finetune && c.stream_train;
   const SampleSet& set = finetune ? c.human : c.heuristic;
   if (streamed ? c.stream_train->samples() == 0 : set.size_n() == 0) throw TrainError("stage " + s.name + ": no samples");
-  Forward forward{net, &set, {}, c.device, c.channels_last()};
+  Forward forward{net, &set, {}, c.device, c.channels_last(), {}, c.bf16};
   const StagePools pools = streamed ? StagePools{} : stage_pools(c, s, set);
   StageProgress st = resume_stage(c, s, net);
   CheckpointMeta meta = meta_for(c, s);
   if (!streamed && !trains_encoder(c.cfg.train, s))
-    forward.features = cache_features(net, set, c.device, c.cfg.train.batch, c.channels_last());
+    forward.features = cache_features(net, set, c.device, c.cfg.train.batch, c.channels_last(), c.bf16);
   if (!streamed && s.mode == Mode::Full && net->kind == NetKind::PeN)
-    forward.mate_predictions = cache_mate_predictions(net, set, c.device, c.cfg.train.batch, c.channels_last());
+    forward.mate_predictions =
+        cache_mate_predictions(net, set, c.device, c.cfg.train.batch, c.channels_last(), c.bf16);
 
   const int epochs = finetune ? c.cfg.train.finetune_epochs : c.cfg.train.epochs;
   const uint64_t stage_seed = derive_seed(static_cast<uint64_t>(c.cfg.train.seed), std::hash<std::string>{}(s.name));
@@ -616,6 +642,7 @@ std::string train(const TrainRequest& r) {
             RunFolder(r.out, writer), {}, {}, {}, {}, StageId::IlLong, group.get()};
   if (group) c.run.log("distributed: " + std::to_string(group->size()) + " ranks over c10d/Gloo, master " +
                        r.dist.master_addr + ":" + std::to_string(r.dist.master_port));
+  c.bf16 = training_precision(c);
   const std::vector<StageId> stages = stages_of(c.method, !r.human.empty());
   // What is still to train, as this rank sees the folders (ranks that do not share
   // the writer's filesystem load the data in any case).

@@ -14,6 +14,7 @@
 #include <set>
 #include <tuple>
 
+#include "../../src/learn/autocast.hpp"
 #include "../../src/learn/checkpoint.hpp"
 #include "../../src/learn/int8.hpp"
 #include "../../src/learn/loss.hpp"
@@ -311,6 +312,61 @@ TEST(Network, DenseTrainingMatchesTheKernelsGradientsAndFollowsTheWeights) {
   PolicyNet at40(NetKind::Single, 20, 2);
   EXPECT_EQ(at40->prepare_small_training(40), 3);
   EXPECT_EQ(at40->prepare_small_training(128), 0);
+}
+
+// train.precision = bf16: the forward pass under CPU autocast (the dense small
+// convolutions cast as oneDNN's are), weights and their gradients in fp32, the
+// result near fp32's; the autocast scope restores the thread's state.
+TEST(Network, Bf16TrainingStepsNearFp32WithFp32WeightsAndGradients) {
+  torch::manual_seed(21);
+  PolicyNet fp32(NetKind::Single, 20, 2), bf16(NetKind::Single, 20, 2), kernels(NetKind::Single, 20, 2);
+  copy_parameters(*bf16, *fp32);
+  copy_parameters(*kernels, *fp32);
+  for (PolicyNet* n : {&fp32, &bf16, &kernels}) {
+    to_channels_last(**n);
+    (*n)->train();
+  }
+  EXPECT_EQ(bf16->prepare_small_training(32), 8);
+  const torch::Tensor x = torch::rand({16, 20, 32, 32}).contiguous(torch::MemoryFormat::ChannelsLast);
+  const torch::Tensor target = torch::randn({16, 2});
+  const torch::Tensor y32 = fp32->forward(x);
+  torch::Tensor y16, yk;
+  {
+    const TrainAutocast autocast(true);
+    EXPECT_TRUE(at::autocast::is_cpu_enabled());
+    y16 = bf16->forward(x);
+    yk = kernels->forward(x);
+  }
+  EXPECT_FALSE(at::autocast::is_cpu_enabled());
+  EXPECT_EQ(y16.scalar_type(), torch::kBFloat16);
+  // The dense path in bf16 against oneDNN's bf16 kernels, and both against fp32.
+  const double scale = y32.abs().max().item<double>();
+  EXPECT_LT((as_fp32(y16) - as_fp32(yk)).abs().max().item<double>() / scale, 0.1);
+  EXPECT_LT((as_fp32(y16) - y32).abs().max().item<double>() / scale, 0.1);
+  EXPECT_FALSE(torch::equal(as_fp32(y16), y32));
+  torch::mse_loss(y32, target).backward();
+  torch::mse_loss(as_fp32(y16), target).backward();
+  torch::mse_loss(as_fp32(yk), target).backward();
+  const auto p32 = fp32->named_parameters(), p16 = bf16->named_parameters(), pk = kernels->named_parameters();
+  auto cosine = [](const torch::Tensor& a, const torch::Tensor& b) {
+    return (a.flatten().dot(b.flatten()) / (a.norm() * b.norm() + 1e-30)).item<double>();
+  };
+  double dense_sum = 0, kernels_sum = 0;
+  for (const auto& item : p32) {
+    const torch::Tensor &g32 = item.value().grad(), &g16 = p16[item.key()].grad(), &gk = pk[item.key()].grad();
+    ASSERT_TRUE(g16.defined()) << item.key();
+    EXPECT_EQ(p16[item.key()].scalar_type(), torch::kFloat32) << item.key();
+    EXPECT_EQ(g16.scalar_type(), torch::kFloat32) << item.key();
+    // fp32's direction, as near it as oneDNN's bf16 kernels come (bf16 keeps about 3
+    // significant digits per product; this untrained network's gradients are small).
+    const double dense = cosine(g16, g32), direct = cosine(gk, g32);
+    EXPECT_GT(dense, 0.75) << item.key();
+    EXPECT_GT(dense, direct - 0.02) << item.key();
+    dense_sum += dense;
+    kernels_sum += direct;
+  }
+  EXPECT_GT(dense_sum / p32.size(), 0.85);
+  EXPECT_NEAR(dense_sum, kernels_sum, 0.01 * p32.size());
 }
 
 TEST(Network, LossFallsWhenOverfittingATinyBatch) {
@@ -621,6 +677,44 @@ double batchnorm_gap(const std::string& checkpoint, const SampleSet& set) {
   net->train();
   const torch::Tensor batch_stats = net->forward(x);
   return (acting - batch_stats).abs().mean().item<double>() / (batch_stats.abs().mean().item<double>() + 1e-9);
+}
+
+// train.precision: bf16 trains the same bytes twice (same config, seed and threads),
+// other bytes than fp32, says so in the run folder; auto follows the CPU.
+TEST(Training, Bf16IsDeterministicAndRecordedInTheRun) {
+  Config cfg;
+  cfg.sim.time.episode_seconds = 10;
+  cfg.observation.size = 32;
+  cfg.collect.settings = "2v1";
+  cfg.collect.episodes = 2;
+  cfg.train.epochs = 1;
+  cfg.train.batch = 16;
+  cfg.train.subset = 0.5;
+  cfg.train.bn_recalibrate = 2;
+  cfg.train.threads = 2;
+  cfg.train.method = "il-long";
+  const std::string data = scratch("bf16_h.h5");
+  collect(cfg, data, false);
+  auto trained = [&](const std::string& name, const std::string& precision) {
+    TrainRequest req;
+    req.cfg = cfg;
+    req.cfg.train.precision = precision;
+    req.heuristic = {data};
+    req.out = scratch(name);
+    train(req);
+    return req.out;
+  };
+  const std::string a = trained("bf16_a", "bf16"), b = trained("bf16_b", "bf16"), f = trained("bf16_f", "fp32");
+  EXPECT_EQ(read_file(a + "/policy.pt"), read_file(b + "/policy.pt"));
+  EXPECT_NE(read_file(a + "/policy.pt"), read_file(f + "/policy.pt"));
+  EXPECT_EQ(read_file(a + "/precision.txt").value_or(""), "bf16\n");
+  EXPECT_EQ(read_file(f + "/precision.txt").value_or(""), "fp32\n");
+  EXPECT_NE(read_file(a + "/log.txt").value_or("").find("precision: bf16"), std::string::npos);
+  EXPECT_EQ(resolve_precision("auto"), cpu_has_bf16() ? "bf16" : "fp32");
+  EXPECT_EQ(resolve_precision("fp32"), "fp32");
+  // The weights stay fp32 whatever the arithmetic.
+  PolicyNet net = load_checkpoint(a + "/policy.pt");
+  for (const auto& p : net->parameters()) EXPECT_EQ(p.scalar_type(), torch::kFloat32);
 }
 
 TEST(Training, BatchNormStatisticsMatchTheTrainedWeights) {

@@ -390,6 +390,11 @@ struct TrainConfig {
   // faster steps at 40 x 40, ~2x at 32 x 32 here) or oneDNN's kernels (builds
   // before the option). CUDA training always runs the kernels.
   std::string small_convs = "dense";
+  // Training's arithmetic: fp32 (the paper's), bf16 mixed precision on the CPU
+  // (convolutions and matrix products in bfloat16, weights, optimiser state,
+  // BatchNorm statistics and the loss in fp32), or auto: bf16 where the CPU has
+  // bf16 hardware (avx512_bf16 or AMX), fp32 elsewhere.
+  std::string precision = "fp32";
   // D_heuristic's frame stacks held in memory, or streamed from the datasets through
   // a shuffle buffer (memory bounded by the buffer); auto: memory when it fits.
   std::string samples = "auto";
@@ -442,6 +447,10 @@ struct TrainConfig {
     v.choice("small_convs", small_convs, {"dense", "kernels"},
              "training's convolutions on inputs of 2 x 2 pixels or less, on the CPU: dense (matrix products, faster; the "
              "same sums in another order) or kernels (oneDNN's, as builds before the option trained)");
+    v.choice("precision", precision, {"fp32", "bf16", "auto"},
+             "training's arithmetic: fp32, bf16 (mixed precision on the CPU: convolutions and matrix products in "
+             "bfloat16, weights, optimiser state, BatchNorm statistics and the loss in fp32) or auto (bf16 where the "
+             "CPU has avx512_bf16 or AMX, fp32 elsewhere)");
     v.choice("samples", samples, {"auto", "memory", "stream"},
              "D_heuristic's frame stacks: memory (rendered once and held; fastest where they fit), stream (rendered each "
              "epoch by worker threads into a shuffle buffer; memory set by buffer_samples), auto (memory when the "

@@ -10,6 +10,7 @@ namespace hns {
 
 struct TrainBenchResult {
   int size = 0;
+  bool bf16 = false;           // train.precision = bf16: the steps under CPU autocast
   long samples = 0;            // samples rendered into the cache
   double render_seconds = 0;   // dataset -> frame stacks
   long trained = 0;            // samples through optimizer steps
@@ -32,7 +33,7 @@ struct TrainBenchResult {
 };
 
 TrainBenchResult bench_train(const Config& cfg, const std::string& data, int size, int steps, int max_episodes,
-                             bool stream = false);
+                             bool stream = false, bool bf16 = false);
 
 // `hns bench infer`: a trained policy acting on a dataset's frame stacks, in fp32,
 // bf16 and int8 (eval.precision), and how far from fp32's each puts its targets.

@@ -1,0 +1,30 @@
+#pragma once
+// train.precision = bf16 inside the learning module: the autocast scope of a pass.
+#include <torch/torch.h>
+
+#include "hns/learn/precision.hpp"
+
+namespace hns {
+// CPU autocast to bfloat16 for the scope of one forward pass (training or
+// validation), restoring the thread's previous state. Autocast caches the bf16
+// copy of each trained weight; the cache is cleared as the outermost scope ends,
+// since the optimiser changes the weights in place before the next pass.
+class TrainAutocast {
+ public:
+  explicit TrainAutocast(bool on);
+  ~TrainAutocast();
+  TrainAutocast(const TrainAutocast&) = delete;
+  TrainAutocast& operator=(const TrainAutocast&) = delete;
+
+ private:
+  bool on_;
+  bool was_enabled_ = false;
+  at::ScalarType was_dtype_ = at::kBFloat16;
+};
+
+// A network output as the loss reads it: fp32 whatever the arithmetic.
+inline torch::Tensor as_fp32(const torch::Tensor& t) {
+  return t.scalar_type() == torch::kFloat32 ? t : t.to(torch::kFloat32);
+}
+
+}  // namespace hns

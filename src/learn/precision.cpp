@@ -1,0 +1,44 @@
+#include "autocast.hpp"
+
+#include <ATen/autocast_mode.h>
+
+namespace hns {
+
+bool cpu_has_bf16() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512bf16") || __builtin_cpu_supports("amx-bf16");
+#else
+  return false;
+#endif
+}
+
+std::string resolve_precision(const std::string& precision) {
+  if (precision == "auto") return cpu_has_bf16() ? "bf16" : "fp32";
+  return precision;
+}
+
+std::string bf16_emulation_warning(const std::string& resolved) {
+  if (resolved != "bf16" || cpu_has_bf16()) return "";
+  return "train.precision=bf16 on a CPU without avx512_bf16 or AMX: oneDNN emulates bf16, several times slower "
+         "than fp32 (docs/speed.md; train.precision=auto picks fp32 here)";
+}
+
+TrainAutocast::TrainAutocast(bool on) : on_(on) {
+  if (!on_) return;
+  was_enabled_ = at::autocast::is_cpu_enabled();
+  was_dtype_ = at::autocast::get_autocast_cpu_dtype();
+  at::autocast::set_cpu_enabled(true);
+  at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
+  at::autocast::increment_nesting();
+}
+
+TrainAutocast::~TrainAutocast() {
+  if (!on_) return;
+  // The cached bf16 weights belong to this pass: the next one sees updated weights.
+  if (at::autocast::decrement_nesting() == 0) at::autocast::clear_cache();
+  at::autocast::set_cpu_enabled(was_enabled_);
+  at::autocast::set_autocast_cpu_dtype(was_dtype_);
+}
+
+}  // namespace hns
