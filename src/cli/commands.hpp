@@ -96,7 +96,7 @@ struct BenchTrainOptions {
   long episodes = 4;
   std::optional<long> threads;
   std::string samples = "memory";
-  std::vector<std::string> precisions{"fp32", "bf16"};  // each size in each, in turn
+  std::string precisions = "fp32,bf16";  // a comma list: each size in each, in turn
 };
 
 struct BenchInferOptions {

@@ -162,6 +162,11 @@ void print_bench_train(const TrainBenchResult& r, const std::string& precision, 
       "%strain_samples_per_s_%ld=%.2f\n%snetwork_train_samples_per_s_%ld=%.2f\n"
       "%send_to_end_train_samples_per_s_%ld=%.2f\n%sinfer_samples_per_s_%ld=%.2f\n",
       k, size, r.train_per_s(), k, size, r.network_per_s(), k, size, r.end_to_end_per_s(), k, size, r.infer_per_s());
+  // The end-to-end pass's profile: its warm steps' rate (batch assembly included),
+  // what batch assembly takes of a warm step, and the first two steps' extra time.
+  std::printf("%swarm_train_samples_per_s_%ld=%.2f\n%swarm_fill_share_%ld=%.4f\n%scold_start_extra_s_%ld=%.3f\n", k,
+              size, r.warm_per_s(), k, size, r.warm_fill_seconds() / r.warm_step_seconds(), k, size,
+              r.cold_extra_seconds());
   if (samples == "stream")
     std::printf(
         "%sstream_train_samples_per_s_%ld=%.2f\n%sstream_vs_memory_train_%ld=%.3f\n%sstream_render_samples_per_s_%ld=%."
@@ -186,19 +191,25 @@ int run_bench_train(const BenchTrainOptions& o) {
       c.collect.episodes = static_cast<int>(o.episodes);
       collect(c, data, false);
     }
+    std::vector<std::string> precisions;
+    for (const std::string& p : split_list(o.precisions)) {
+      if (p != "fp32" && p != "bf16") return fail("--precisions: '" + p + "' is not fp32 or bf16");
+      precisions.push_back(p);
+    }
+    if (precisions.empty()) return fail("--precisions: give fp32, bf16 or fp32,bf16");
     const int threads = resolve_jobs(cfg.train.threads);
     std::printf("bench train: ResNet-18 (20-channel input), batch %d, %d threads, IL-Long target; this CPU %s bf16 "
                 "hardware\n",
                 cfg.train.batch, threads, cpu_has_bf16() ? "has" : "has no");
     if (const std::string warning = bf16_emulation_warning("bf16");
-        !warning.empty() && std::count(o.precisions.begin(), o.precisions.end(), "bf16"))
+        !warning.empty() && std::count(precisions.begin(), precisions.end(), "bf16"))
       std::fprintf(stderr, "hns: warning: %s\n", warning.c_str());
     for (long size : o.sizes) {
       std::map<std::string, TrainBenchResult> by_precision;
-      for (const std::string& precision : o.precisions)
+      for (const std::string& precision : precisions)
         by_precision[precision] = bench_train(cfg, data, static_cast<int>(size), static_cast<int>(o.steps),
                                               static_cast<int>(o.episodes), o.samples == "stream", precision == "bf16");
-      for (const std::string& precision : o.precisions) print_bench_train(by_precision[precision], precision, o.samples);
+      for (const std::string& precision : precisions) print_bench_train(by_precision[precision], precision, o.samples);
       if (by_precision.count("fp32") && by_precision.count("bf16")) {
         const TrainBenchResult &fp32 = by_precision["fp32"], &bf16 = by_precision["bf16"];
         std::printf("bf16_speedup_end_to_end_%ld=%.3f\nbf16_speedup_network_%ld=%.3f\nbf16_speedup_infer_%ld=%.3f\n", size,

@@ -208,9 +208,7 @@ std::vector<Command> command_table() {
                          "and the stream's render rate alone")
                 ->check(CLI::IsMember({"memory", "stream"}));
             b.add_option("--precisions", o.precisions,
-                         "training arithmetic to measure, in turn at each size (train.precision): fp32, bf16")
-                ->delimiter(',')
-                ->check(CLI::IsMember({"fp32", "bf16"}));
+                         "training arithmetic to measure, in turn at each size (train.precision): fp32, bf16 or fp32,bf16");
           },
           run_bench_train),
       command<BenchInferOptions>(

@@ -1,6 +1,8 @@
 #include "hns/learn/bench.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <thread>
@@ -64,6 +66,31 @@ void bench_stream(const Config& cfg, const std::string& data, int steps, int max
 
 }  // namespace
 
+namespace {
+
+double median_from(std::vector<double> v, size_t first) {
+  if (v.size() <= first) return std::nan("");
+  v.erase(v.begin(), v.begin() + static_cast<long>(first));
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::vector<double> step_totals(const TrainBenchResult& r) {
+  std::vector<double> t(r.step_seconds.size());
+  for (size_t i = 0; i < t.size(); ++i) t[i] = r.fill_seconds[i] + r.step_seconds[i];
+  return t;
+}
+
+}  // namespace
+
+double TrainBenchResult::warm_step_seconds() const { return median_from(step_totals(*this), 2); }
+double TrainBenchResult::warm_fill_seconds() const { return median_from(fill_seconds, 2); }
+double TrainBenchResult::cold_extra_seconds() const {
+  const std::vector<double> t = step_totals(*this);
+  return t.size() < 3 ? std::nan("") : t[0] + t[1] - 2 * warm_step_seconds();
+}
+
 TrainBenchResult bench_train(const Config& base, const std::string& data, int size, int steps, int max_episodes,
                              bool stream, bool bf16) {
   using Clock = std::chrono::steady_clock;
@@ -115,8 +142,13 @@ TrainBenchResult bench_train(const Config& base, const std::string& data, int si
   std::vector<std::pair<torch::Tensor, torch::Tensor>> batches;
   t0 = Clock::now();
   for (int step = 0; step < steps; ++step) {
+    // Each step's two parts timed: batch assembly, then forward + backward + update.
+    const auto s0 = Clock::now();
     batches.push_back(fill(step));
+    const auto s1 = Clock::now();
     train_step(batches.back().first, batches.back().second);
+    r.fill_seconds.push_back(std::chrono::duration<double>(s1 - s0).count());
+    r.step_seconds.push_back(std::chrono::duration<double>(Clock::now() - s1).count());
   }
   r.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   r.trained = static_cast<long>(steps) * batch;

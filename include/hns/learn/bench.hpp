@@ -30,6 +30,15 @@ struct TrainBenchResult {
   double stream_render_per_s() const { return stream_rendered / stream_render_seconds; }
   // Every trained sample also had to be drawn once.
   double end_to_end_per_s() const { return trained / (train_seconds + trained / render_per_s()); }
+  // The end-to-end pass step by step: batch assembly (fill) and the optimizer step.
+  // A step is "warm" from the third on: the first two build oneDNN's primitives,
+  // Adam's state and the first buffers (page faults).
+  std::vector<double> fill_seconds, step_seconds;
+  double warm_step_seconds() const;  // median of the warm steps' fill + step
+  double warm_fill_seconds() const;  // median of the warm steps' fill
+  double cold_extra_seconds() const;  // what the first two steps took beyond two warm ones
+  long batch() const { return step_seconds.empty() ? 0 : trained / static_cast<long>(step_seconds.size()); }
+  double warm_per_s() const { return batch() / warm_step_seconds(); }
 };
 
 TrainBenchResult bench_train(const Config& cfg, const std::string& data, int size, int steps, int max_episodes,
