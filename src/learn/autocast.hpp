@@ -2,6 +2,10 @@
 // train.precision = bf16 inside the learning module: the autocast scope of a pass.
 #include <torch/torch.h>
 
+#include <optional>
+#include <string>
+
+#include "hns/learn/errors.hpp"
 #include "hns/learn/precision.hpp"
 
 namespace hns {
@@ -21,6 +25,12 @@ class TrainAutocast {
   bool was_enabled_ = false;
   at::ScalarType was_dtype_ = at::kBFloat16;
 };
+
+// train.precision for a run: `configured` resolved by this CPU, unless the run is
+// resumed with auto and `kept` holds its first choice; bf16 needs the CPU and one
+// process (TrainError otherwise).
+std::string run_precision(const std::string& configured, const std::optional<std::string>& kept, bool cpu_device,
+                          bool distributed);
 
 // A network output as the loss reads it: fp32 whatever the arithmetic.
 inline torch::Tensor as_fp32(const torch::Tensor& t) {

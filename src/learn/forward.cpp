@@ -1,6 +1,8 @@
 #include "forward.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <numeric>
 
 #include "hns/util/progress.hpp"
@@ -95,6 +97,39 @@ double mean_loss(Forward& f, const std::vector<size_t>& all, Target t, int batch
     count = sums[1].item<double>();
   }
   return sum / std::max(1.0, count);
+}
+
+std::vector<double> slot_errors(Forward& f, const std::vector<size_t>& pool, Target t, int batch) {
+  const int pairs = target_dim(t) / 2, first_pair = t == Target::Mates ? 1 : 0;
+  std::vector<double> sums(pairs, 0.0), counts(pairs, 0.0);
+  torch::NoGradGuard no_grad;
+  f.net->eval();
+  for (size_t s = 0; s < pool.size(); s += batch) {
+    const std::vector<size_t> idx(pool.begin() + s, pool.begin() + std::min(pool.size(), s + batch));
+    const torch::Tensor gap = (f(idx).to(torch::kCPU) - gather_targets(*f.set, idx, t)).view({-1, pairs, 2});
+    const torch::Tensor dist = gap.norm(2, 2).contiguous();
+    const float* d = dist.data_ptr<float>();
+    for (size_t i = 0; i < idx.size(); ++i)
+      for (int j = 0; j < pairs; ++j)
+        if (f.set->targets[idx[i]].present[first_pair + j]) sums[j] += d[i * pairs + j], counts[j] += 1;
+  }
+  for (int j = 0; j < pairs; ++j) sums[j] = counts[j] > 0 ? sums[j] / counts[j] : std::nan("");
+  return sums;
+}
+
+std::string slot_error_line(Forward& f, const std::vector<size_t>& pool, const StageDef& s, const TrainConfig& t,
+                            int epoch) {
+  static const char* names[] = {"own", "teammate 1", "teammate 2", "teammate 3"};
+  const std::vector<double> errors = slot_errors(f, pool, s.target, t.batch);
+  std::string line = "stage " + s.name + " epoch " + std::to_string(epoch) +
+                     " validation error by slot (m, train.team_frame=" + t.team_frame + "):";
+  const size_t first = s.target == Target::Mates ? 1 : 0;
+  char part[48];
+  for (size_t j = 0; j < errors.size(); ++j) {
+    std::snprintf(part, sizeof part, " %s %.2f", names[first + j], errors[j]);
+    line += part;
+  }
+  return line;
 }
 
 std::vector<size_t> all_of(const SampleSet& batch) {

@@ -10,6 +10,7 @@
 #include "hns/learn/model.hpp"
 #include "hns/learn/samples.hpp"
 #include "loss.hpp"
+#include "methods.hpp"
 #include "stream.hpp"
 
 namespace hns {
@@ -44,6 +45,15 @@ struct Forward {
 // sample and the sums are all-reduced.
 double mean_loss(Forward& f, const std::vector<size_t>& all, Target t, int batch, bool mask_padding,
                  ProcessGroup* group);
+
+// The mean distance (m) between predicted and target positions, pair by pair, over a
+// pool (the team targets: own, nearest teammate, ...; the teammates' for Mates),
+// counting the real seekers' pairs only.
+std::vector<double> slot_errors(Forward& f, const std::vector<size_t>& pool, Target t, int batch);
+
+// slot_errors of a stage's epoch as one log line.
+std::string slot_error_line(Forward& f, const std::vector<size_t>& pool, const StageDef& s, const TrainConfig& t,
+                            int epoch);
 
 // Sample indices 0..n-1: every sample of a streamed batch.
 std::vector<size_t> all_of(const SampleSet& batch);

@@ -24,6 +24,17 @@ std::string bf16_emulation_warning(const std::string& resolved) {
          "than fp32 (docs/speed.md; train.precision=auto picks fp32 here)";
 }
 
+std::string run_precision(const std::string& configured, const std::optional<std::string>& kept, bool cpu_device,
+                          bool distributed) {
+  std::string precision = resolve_precision(configured);
+  if (kept && configured == "auto") precision = kept->substr(0, kept->find('\n'));
+  if (precision == "bf16" && !cpu_device)
+    throw TrainError("train.precision=bf16 trains on the cpu (CPU autocast); use fp32 with train.device=cuda");
+  if (precision == "bf16" && distributed)
+    throw TrainError("train.precision=bf16: a distributed run trains in fp32 (train.precision=fp32)");
+  return precision;
+}
+
 TrainAutocast::TrainAutocast(bool on) : on_(on) {
   if (!on_) return;
   was_enabled_ = at::autocast::is_cpu_enabled();

@@ -60,13 +60,17 @@ SampleTargets make_targets(const EpisodeRecord& r, int t, int s, const TrainConf
     out.team[2 * k + 1] = present ? float(p.y()) : pad;
     out.present[k] = present ? 1 : 0;
   }
-  // Relative targets: offsets from where the seeker is now; padding stays the sentinel.
+  // Relative targets: offsets from where the seeker is now (train.team_frame = own:
+  // each teammate's from where that teammate is now); padding stays the sentinel.
   if (cfg.targets == "relative") {
-    const Vec2 now = r.seeker_pose(t, s).position;
-    const auto shift = [&](float* xy) { xy[0] -= float(now.x()), xy[1] -= float(now.y()); };
-    shift(out.own_il), shift(out.own_long);
+    const auto shift = [&](float* xy, int j) {
+      const Vec2 now = r.seeker_pose(t, j).position;
+      xy[0] -= float(now.x()), xy[1] -= float(now.y());
+    };
+    shift(out.own_il, s), shift(out.own_long, s);
+    const bool own_frame = cfg.team_frame == "own";
     for (int k = 0; k < 4; ++k)
-      if (out.present[k]) shift(out.team + 2 * k);
+      if (out.present[k]) shift(out.team + 2 * k, own_frame ? order[k] : s);
   }
   // Direction targets (the paper's robots): the unit vector from each seeker's
   // position now to its future one; (0, 0) for one that does not move.

@@ -497,23 +497,17 @@ std::string samples_mode(Context& c, const EpisodeCatalog& catalog) {
   return mode;
 }
 
-// train.precision for this run folder: auto resolved by this CPU, and the choice
-// kept in precision.txt so a resumed run (on another machine, too) trains in the
-// arithmetic it began with. Returns whether the run trains in bf16.
+// train.precision for this run folder, kept in precision.txt so a resumed run (on
+// another machine, too) trains in the arithmetic it began with. Returns whether bf16.
 bool training_precision(Context& c) {
   const std::string kept_path = c.run.path("precision.txt");
-  std::string precision = resolve_precision(c.cfg.train.precision);
-  if (const auto kept = read_file(kept_path); kept && c.request.resume && c.cfg.train.precision == "auto")
-    precision = kept->substr(0, kept->find('\n'));
-  if (precision == "bf16" && !c.device.is_cpu())
-    throw TrainError("train.precision=bf16 trains on the cpu (CPU autocast); use fp32 with train.device=cuda");
-  if (precision == "bf16" && c.group)
-    throw TrainError("train.precision=bf16: a distributed run trains in fp32 (train.precision=fp32)");
+  const std::string precision =
+      run_precision(c.cfg.train.precision, c.request.resume ? read_file(kept_path) : std::nullopt, c.device.is_cpu(),
+                    c.group != nullptr);
   if (const std::string warning = bf16_emulation_warning(precision); !warning.empty() && c.run.writer())
     std::fprintf(stderr, "hns: warning: %s\n", warning.c_str());
   c.run.log("precision: " + precision + " (train.precision=" + c.cfg.train.precision + "; this CPU " +
-            (cpu_has_bf16() ? "has" : "has no") + " bf16 hardware)",
-            true);
+                (cpu_has_bf16() ? "has" : "has no") + " bf16 hardware)", true);
   if (c.run.writer()) write_file_atomically(kept_path, precision + "\n");
   return precision == "bf16";
 }
@@ -580,6 +574,9 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
     const double train_loss = steps.loss_sum / std::max<long>(1, train_samples);
     const double val = streamed ? streamed_validation_loss(c, s, forward, train_loss)
                                 : validation_loss(c, s, forward, pools, train_loss);
+    // A team stage's error slot by slot: the seeker's own move against its teammates'.
+    if (!streamed && !c.group && !pools.val_a.empty() && (s.target == Target::Team || s.target == Target::Mates))
+      c.run.log(slot_error_line(forward, pools.val_a, s, c.cfg.train, epoch), true);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     record_epoch(c, s, net, meta, st, epoch, epochs, train_loss, val, steps.seen / seconds, comm0, steps.steps);
   }
@@ -606,6 +603,9 @@ void check_train_request(const TrainRequest& r) {
     throw TrainError("method " + method +
                      " fine-tunes on D_human: give --human, or --no-finetune for its D_heuristic stages only");
   if (r.no_finetune && !r.human.empty()) throw TrainError("--no-finetune and --human: give one of them");
+  if (r.cfg.train.team_frame == "own" && r.cfg.train.targets != "relative")
+    throw TrainError("train.team_frame=own measures teammates' moves from their own positions: it needs "
+                     "train.targets=relative (not " + r.cfg.train.targets + ")");
 }
 
 std::string train(const TrainRequest& r) {

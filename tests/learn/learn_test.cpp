@@ -81,6 +81,15 @@ TEST(Targets, RelativeTargetsAreOffsetsFromNowAndKeepThePadding) {
   EXPECT_EQ(t.present[2], 1);
   EXPECT_EQ(t.present[3], 0);
   for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(t.mates[k], t.team[k + 2]);
+  // train.team_frame = own: each teammate's entry is its own move, on the seeker's scale.
+  cfg.team_frame = "own";
+  const SampleTargets own = make_targets(r, 3, 1, cfg);
+  EXPECT_FLOAT_EQ(own.team[0], 2 * 5);  // the seeker's own pair as before
+  EXPECT_FLOAT_EQ(own.team[2], 1 * 5);  // seeker 0: 1 m per step, from x 3 to 8
+  EXPECT_FLOAT_EQ(own.team[3], 0);
+  EXPECT_FLOAT_EQ(own.team[4], 3 * 5);  // seeker 2: 3 m per step
+  EXPECT_FLOAT_EQ(own.team[6], -30);
+  for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(own.mates[k], own.team[k + 2]);
 }
 
 // The paper's robots: the unit direction to the position horizon_long ahead, acted

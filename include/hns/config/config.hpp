@@ -375,6 +375,11 @@ struct TrainConfig {
   double direction_step = 0.5;  // m, targets = direction: waypoint distance along it
   bool mask_padding = true;    // leave absent seekers' padded pairs out of the loss
   double team_own_weight = 1.0;  // weight of the seeker's own pair in the team loss (paper: 1)
+  // Where the teammates' team targets are measured from (targets = relative): the
+  // seeker's own position now (reference, the paper's shared frame: a teammate's
+  // entry is tens of metres, the seeker's own a few), or each teammate's own
+  // position now (own: every entry a seeker's move, on one scale).
+  std::string team_frame = "reference";
   // PE-T's and PE-H's new head: on frozen encoders (paper) or training them too.
   std::string head_encoders = "frozen";
   int bn_recalibrate = 50;     // batches; after each epoch BatchNorm statistics are re-estimated (0: off)
@@ -430,6 +435,10 @@ struct TrainConfig {
     v.flag("mask_padding", mask_padding, "leave absent seekers' padded pairs out of the team losses");
     v.number("team_own_weight", team_own_weight, 0.0, 1000.0,
              "weight of the seeker's own pair in PE-T's team loss (1: the paper's plain MSE)");
+    v.choice("team_frame", team_frame, {"reference", "own"},
+             "targets=relative: the teammates' team targets (PE-T's team stage, PE-N's and PE-H's teammate network) "
+             "as offsets from the seeker's position now (reference, the paper's) or each teammate's move from its own "
+             "position now (own: every entry on one scale)");
     v.choice("head_encoders", head_encoders, {"frozen", "trained"},
              "PE-T/PE-H head stage: encoders frozen (paper) or trained with the new head from their pretrained weights");
     v.number("bn_recalibrate", bn_recalibrate, 0, 100000,
