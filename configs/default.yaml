@@ -130,6 +130,7 @@ train:  # hns train (learning.md)
   mask_padding: true  # leave absent seekers' padded pairs out of the team losses
   team_own_weight: 1  # weight of the seeker's own pair in PE-T's team loss (1: the paper's plain MSE)
   team_frame: reference  # targets=relative: the teammates' team targets (PE-T's team stage, PE-N's and PE-H's teammate network) as offsets from the seeker's position now (reference, the paper's) or each teammate's move from its own position now (own: every entry on one scale)
+  pet_head: features  # PE-T's acting head reads the encoder's features (features, the paper's) or those and the team head's predictions of the teammates' moves from the team stage's frozen network (team, as PE-N's head reads its network A)
   head_encoders: frozen  # PE-T/PE-H head stage: encoders frozen (paper) or trained with the new head from their pretrained weights
   bn_recalibrate: 50  # training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)
   lr_schedule: constant  # learning rate over a stage: constant (paper) or cosine to 0

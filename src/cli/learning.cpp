@@ -182,6 +182,13 @@ int run_bench_train(const BenchTrainOptions& o) {
     std::vector<std::string> flags;
     if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
     const Config cfg = resolve(o.common, flags);
+    // Checked before a dataset is collected: a bad list costs nothing.
+    std::vector<std::string> precisions;
+    for (const std::string& p : split_list(o.precisions)) {
+      if (p != "fp32" && p != "bf16") return fail("--precisions: '" + p + "' is not fp32 or bf16");
+      precisions.push_back(p);
+    }
+    if (precisions.empty()) return fail("--precisions: give fp32, bf16 or fp32,bf16");
     std::string data = o.data.value_or("");
     if (data.empty()) {
       // A small fresh dataset: 3v3 heuristic episodes.
@@ -191,12 +198,6 @@ int run_bench_train(const BenchTrainOptions& o) {
       c.collect.episodes = static_cast<int>(o.episodes);
       collect(c, data, false);
     }
-    std::vector<std::string> precisions;
-    for (const std::string& p : split_list(o.precisions)) {
-      if (p != "fp32" && p != "bf16") return fail("--precisions: '" + p + "' is not fp32 or bf16");
-      precisions.push_back(p);
-    }
-    if (precisions.empty()) return fail("--precisions: give fp32, bf16 or fp32,bf16");
     const int threads = resolve_jobs(cfg.train.threads);
     std::printf("bench train: ResNet-18 (20-channel input), batch %d, %d threads, IL-Long target; this CPU %s bf16 "
                 "hardware\n",

@@ -53,6 +53,10 @@ StageDef stage_def(StageId id, const MethodDef& method, const TrainConfig& t) {
     s.kind = method.kind;
     s.target = method.own_target;
   }
+  // train.pet_head = team: PE-T acts through PE-N's network, its network A the team
+  // stage's encoder and head (pe-t-head and its fine-tuning).
+  const bool pet = id == StageId::PeTHead || (id == StageId::FineTune && method.name == "pe-t");
+  if (pet && t.pet_head == "team") s.kind = NetKind::PeN;
   return s;
 }
 

@@ -1,5 +1,7 @@
 #include "net_modes.hpp"
 
+#include "checkpoint.hpp"
+
 namespace hns {
 
 // The encoders a full stage trains: PE-H's second encoder too, unless frozen
@@ -58,6 +60,21 @@ void unfreeze_for_finetune(EncoderImpl& encoder, const std::string& part) {
     for (auto& p : encoder.parameters()) p.set_requires_grad(true);
   else if (part == "layer4")
     for (auto& p : encoder.layer4->parameters()) p.set_requires_grad(true);
+}
+
+// train.pet_head = team: PE-N's network A made of the team stage's network, frozen:
+// its encoder, and its head's rows for the teammates' pairs (the team target's 2..7).
+void use_team_as_network_a(PolicyNetImpl& net, PolicyNetImpl& team) {
+  torch::NoGradGuard no_grad;
+  copy_parameters(*net.mates_encoder, *team.encoder);
+  net.mates_head->fc1->weight.copy_(team.head->fc1->weight);
+  net.mates_head->fc1->bias.copy_(team.head->fc1->bias);
+  net.mates_head->fc2->weight.copy_(team.head->fc2->weight);
+  net.mates_head->fc2->bias.copy_(team.head->fc2->bias);
+  net.mates_head->fc3->weight.copy_(team.head->fc3->weight.narrow(0, 2, 6));
+  net.mates_head->fc3->bias.copy_(team.head->fc3->bias.narrow(0, 2, 6));
+  for (auto& p : net.mates_encoder->parameters()) p.set_requires_grad(false);
+  for (auto& p : net.mates_head->parameters()) p.set_requires_grad(false);
 }
 
 }  // namespace hns

@@ -10,6 +10,7 @@
 #include "checkpoint.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/learn/errors.hpp"
+#include "hns/learn/precision.hpp"
 #include "hns/learn/samples.hpp"
 #include "int8.hpp"
 
@@ -148,7 +149,7 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   // Without avx512_bf16 (or AMX) oneDNN emulates bf16: 23x slower than fp32 on an
   // AVX2-only EPYC (hns bench infer). Said once; the choice stays the user's (results differ).
   static bool warned = false;
-  if (impl->bf16 && !warned && !__builtin_cpu_supports("avx512bf16")) {
+  if (impl->bf16 && !warned && !cpu_has_bf16()) {
     warned = true;
     std::fprintf(stderr,
                  "hns: warning: eval.precision=bf16 on a CPU without avx512_bf16 is emulated and much slower "

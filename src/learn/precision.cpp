@@ -26,7 +26,8 @@ std::string bf16_emulation_warning(const std::string& resolved) {
 
 std::string run_precision(const std::string& configured, const std::optional<std::string>& kept, bool cpu_device,
                           bool distributed) {
-  std::string precision = resolve_precision(configured);
+  // auto is bf16 only where bf16 can run: on this CPU, in one process.
+  std::string precision = configured == "auto" && (!cpu_device || distributed) ? "fp32" : resolve_precision(configured);
   if (kept && configured == "auto") precision = kept->substr(0, kept->find('\n'));
   if (precision == "bf16" && !cpu_device)
     throw TrainError("train.precision=bf16 trains on the cpu (CPU autocast); use fp32 with train.device=cuda");

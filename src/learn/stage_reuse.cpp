@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "hns/config/compare.hpp"
+#include "hns/learn/precision.hpp"
 #include "hns/util/files.hpp"
 
 namespace fs = std::filesystem;
@@ -14,10 +15,14 @@ namespace hns {
 // change. Every other key (epochs, subset, head_encoders, observation, ...) must match.
 namespace {
 
-std::vector<std::string> stage_free_keys() {
+std::vector<std::string> stage_free_keys(StageId stage) {
   std::vector<std::string> keys = resume_free_keys();
   keys.insert(keys.end(), {"train.method", "train.finetune_epochs", "train.finetune_lr", "train.human_target", "train.finetune_encoder", "train.human_share", "train.guidance_fraction", "train.guidance_minutes",
                            "collect.", "eval.", "guide."});
+  // What PE-T's acting head reads shapes pe-t-head (and fine-tuning) only; the
+  // teammates' targets' frame does not shape the stages that never read them.
+  if (stage != StageId::PeTHead) keys.push_back("train.pet_head");
+  if (stage == StageId::Il || stage == StageId::IlLong) keys.push_back("train.team_frame");
   return keys;
 }
 
@@ -54,7 +59,11 @@ std::optional<std::string> finished_elsewhere(const TrainRequest& r, StageId sta
     const std::string dir = run + "/stages/" + stage_name(stage);
     if (!fs::exists(dir + "/done")) continue;
     const std::string stored = read_file(run + "/config.yaml").value_or("");
-    if (first_config_difference(stored, config, finetune ? resume_free_keys() : stage_free_keys())) continue;
+    if (first_config_difference(stored, config, finetune ? resume_free_keys() : stage_free_keys(stage))) continue;
+    // The arithmetic it trained in (train.precision=auto resolves by the machine).
+    if (const auto kept = read_file(run + "/precision.txt");
+        kept && kept->substr(0, kept->find('\n')) != resolve_precision(r.cfg.train.precision))
+      continue;
     const std::optional<std::string> inputs = read_file(dir + "/inputs.txt");
     if (inputs ? *inputs != stage_inputs(r, stage) : finetune) continue;
     return dir;

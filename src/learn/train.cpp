@@ -104,6 +104,7 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
   };
   if (s.id == StageId::PeTHead) {
     copy_parameters(*net->encoder, *need(StageId::Team)->encoder);
+    if (net->kind == NetKind::PeN) use_team_as_network_a(*net, *need(StageId::Team));
     if (s.mode == Mode::Head) net->freeze_encoders();
   } else if (s.id == StageId::PeN) {
     copy_parameters(*net->mates_encoder, *need(StageId::Mates)->encoder);
@@ -603,6 +604,7 @@ void check_train_request(const TrainRequest& r) {
     throw TrainError("method " + method +
                      " fine-tunes on D_human: give --human, or --no-finetune for its D_heuristic stages only");
   if (r.no_finetune && !r.human.empty()) throw TrainError("--no-finetune and --human: give one of them");
+  run_precision(r.cfg.train.precision, std::nullopt, r.cfg.train.device == "cpu", r.dist.active());  // throws
   if (r.cfg.train.team_frame == "own" && r.cfg.train.targets != "relative")
     throw TrainError("train.team_frame=own measures teammates' moves from their own positions: it needs "
                      "train.targets=relative (not " + r.cfg.train.targets + ")");

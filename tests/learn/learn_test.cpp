@@ -817,6 +817,29 @@ TEST(Training, PeTHeadKeepsOrTrainsTheTeamEncoder) {
   EXPECT_NE(word, "from");
   PolicyNet moved = load_checkpoint(trained.out + "/stages/pe-t-head/best.pt");
   EXPECT_FALSE(same_encoder(team, moved));
+
+  // train.pet_head=team: the team stage is reused; the acting network is PE-N's, its
+  // frozen network A the team network (its head's teammate rows), so it reads what
+  // the team head predicts of the teammates.
+  TrainRequest aware = frozen;
+  aware.cfg.train.pet_head = "team";
+  aware.from = {frozen.out};
+  aware.out = scratch("run_head_team");
+  train(aware);
+  std::ifstream team_note(aware.out + "/stages/team/done");
+  team_note >> word;
+  EXPECT_EQ(word, "from");
+  PolicyNet acting = load_checkpoint(aware.out + "/policy.pt");
+  ASSERT_EQ(acting->kind, NetKind::PeN);
+  EXPECT_TRUE(same_encoder(team, acting));  // head_encoders frozen, as the paper's
+  auto a = acting->mates_encoder->named_parameters(), t = team->encoder->named_parameters();
+  for (const auto& p : t) EXPECT_TRUE(torch::equal(p.value(), a[p.key()])) << p.key();
+  torch::NoGradGuard no_grad;
+  acting->eval();
+  team->eval();
+  const torch::Tensor x = torch::rand({4, 20, 32, 32});
+  EXPECT_TRUE(torch::allclose(acting->mate_predictions(x), team->forward(x).slice(1, 2, 8), 1e-5, 1e-5));
+  EXPECT_EQ(acting->forward(x).size(1), 2);
 }
 
 }  // namespace

@@ -380,6 +380,10 @@ struct TrainConfig {
   // entry is tens of metres, the seeker's own a few), or each teammate's own
   // position now (own: every entry a seeker's move, on one scale).
   std::string team_frame = "reference";
+  // What PE-T's acting head reads (beyond the paper): the encoder's features
+  // (features, the paper's), or those and the team head's predictions of the
+  // teammates' moves, as PE-N's head reads its network A's (team).
+  std::string pet_head = "features";
   // PE-T's and PE-H's new head: on frozen encoders (paper) or training them too.
   std::string head_encoders = "frozen";
   int bn_recalibrate = 50;     // batches; after each epoch BatchNorm statistics are re-estimated (0: off)
@@ -439,6 +443,10 @@ struct TrainConfig {
              "targets=relative: the teammates' team targets (PE-T's team stage, PE-N's and PE-H's teammate network) "
              "as offsets from the seeker's position now (reference, the paper's) or each teammate's move from its own "
              "position now (own: every entry on one scale)");
+    v.choice("pet_head", pet_head, {"features", "team"},
+             "PE-T's acting head reads the encoder's features (features, the paper's) or those and the team head's "
+             "predictions of the teammates' moves from the team stage's frozen network (team, as PE-N's head reads "
+             "its network A)");
     v.choice("head_encoders", head_encoders, {"frozen", "trained"},
              "PE-T/PE-H head stage: encoders frozen (paper) or trained with the new head from their pretrained weights");
     v.number("bn_recalibrate", bn_recalibrate, 0, 100000,

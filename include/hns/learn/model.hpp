@@ -48,7 +48,7 @@ struct DenseConv {
   void build(const torch::nn::Conv2dImpl& conv, int64_t height, int64_t width);
   void plan_training(const torch::nn::Conv2dImpl& conv, int64_t height, int64_t width);
   bool planned() const { return taps.defined(); }
-  // x is what the plan was made for: 4-d, its size, its device, no autocast.
+  // x is what the plan was made for: 4-d, its size, its device, no CUDA autocast.
   bool fits(const torch::Tensor& x) const;
   bool usable(const torch::nn::Conv2dImpl& conv, const torch::Tensor& x, bool training) const;
   bool trainable_for(const torch::Tensor& x) const;
