@@ -46,6 +46,13 @@ void prefer_passive_workers(int argc, char** argv) {
     setenv("OPENBLAS_THREAD_TIMEOUT", "4", 1);
     changed = true;
   }
+  // glibc's heap on transparent huge pages (madvise mode, as Debian sets it):
+  // every first touch of a training step's buffers was a 4 KiB page fault, in the
+  // cold steps and wherever a step outgrew the memory freed before it.
+  if (!std::getenv("GLIBC_TUNABLES")) {
+    setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
+    changed = true;
+  }
   if (changed) execv("/proc/self/exe", argv);
   // Not re-executed (no /proc): run on with the libraries' defaults.
 }

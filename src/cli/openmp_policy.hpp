@@ -13,12 +13,17 @@
 // from the OpenMP threads and the simulator. With OPENBLAS_THREAD_TIMEOUT=4 its
 // worker sleeps at once: `hns eval --setting 3v3 --episodes 20` of IL-Long took
 // 23-24 s instead of 32-33 s, the same JSON.
-// How threads wait changes nothing that is computed. Both libraries read their
-// variables once, as they load, before main (and libc's start-up resets the
-// environment a pre-main hook could set), so a LibTorch command without them
-// starts itself again with OMP_WAIT_POLICY=PASSIVE and OPENBLAS_THREAD_TIMEOUT=4
+// glibc's malloc asks for transparent huge pages for its heap (GLIBC_TUNABLES=
+// glibc.malloc.hugetlb=1, glibc 2.35 and later; older ones ignore it): a step's
+// fresh buffers fault in 2 MiB at a time instead of 4 KiB (`scripts/bench_pytorch
+// 40 8 2`, end to end: fp32 337 -> 384 samples/s, bf16 426 -> 485; docs/speed.md).
+// How threads wait, and where memory lies, change nothing that is computed. Both
+// libraries and glibc read their variables once, as they load, before main (and
+// libc's start-up resets the environment a pre-main hook could set), so a LibTorch
+// command without them starts itself again with OMP_WAIT_POLICY=PASSIVE,
+// OPENBLAS_THREAD_TIMEOUT=4 and GLIBC_TUNABLES=glibc.malloc.hugetlb=1
 // (about a second of start-up, on commands that run for minutes). A user's own
-// OMP_WAIT_POLICY, GOMP_SPINCOUNT or OPENBLAS_THREAD_TIMEOUT is kept.
+// OMP_WAIT_POLICY, GOMP_SPINCOUNT, OPENBLAS_THREAD_TIMEOUT or GLIBC_TUNABLES is kept.
 
 namespace hns::cli {
 
