@@ -53,6 +53,8 @@
 # 10 to 160 minutes moves play by a claim (80 minutes +4.0 +- 4.3 on 2v2 and +4.9 +- 6.1 on
 # 3v3 over three seeds, 10 minutes -4.7 +- 6.1 on 3v3), so none is better by the rule;
 # train.guidance_minutes=10 runs the shorter one.
+# Training stays in fp32: train.precision=auto (bf16 here, 1.6x an epoch) plays level for IL-Long
+# but PE-T leans worse (-6.9 +- 4.4 over three seeds, signs disagree; results/cpu/precision.md).
 # Arena, agents, timing, network, optimiser and fine-tuning's schedule are the paper's.
 observation:
   size: 48

@@ -252,9 +252,11 @@ void print_run_info(const std::string& dir) {
   apply_yaml(cfg, read_file(dir + "/config.yaml").value_or(""), dir + "/config.yaml");
   std::printf("run: %s (method %s)\n", dir.c_str(), cfg.train.method.c_str());
   // The arithmetic it trained in (train.precision as resolved on the machine that began it).
-  if (const auto precision = read_file(dir + "/precision.txt"))
-    std::printf("  precision: %s (train.precision=%s)\n", precision->substr(0, precision->find('\n')).c_str(),
-                cfg.train.precision.c_str());
+  // A run from before train.precision trained in fp32 (its config gives the default).
+  const auto precision = read_file(dir + "/precision.txt");
+  std::printf("  precision: %s (train.precision=%s)\n",
+              precision ? precision->substr(0, precision->find('\n')).c_str() : cfg.train.precision.c_str(),
+              cfg.train.precision.c_str());
   // Epochs logged per stage, from metrics.csv.
   std::map<std::string, int> epochs;
   std::ifstream metrics(dir + "/metrics.csv");

@@ -508,7 +508,7 @@ bool training_precision(Context& c) {
   if (const std::string warning = bf16_emulation_warning(precision); !warning.empty() && c.run.writer())
     std::fprintf(stderr, "hns: warning: %s\n", warning.c_str());
   c.run.log("precision: " + precision + " (train.precision=" + c.cfg.train.precision + "; this CPU " +
-                (cpu_has_bf16() ? "has" : "has no") + " bf16 hardware)", true);
+                (cpu_has_bf16() ? "has" : "has no") + " bf16 hardware)");
   if (c.run.writer()) write_file_atomically(kept_path, precision + "\n");
   return precision == "bf16";
 }
