@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "autocast.hpp"
 #include "checkpoint.hpp"
 #include "hns/data/dataset.hpp"
 #include "hns/learn/errors.hpp"
@@ -27,34 +28,6 @@ struct LearnedPolicy::Impl {
 };
 
 namespace {
-
-// CPU autocast to bfloat16 for one forward pass, restoring the thread's previous state.
-class CpuBf16Autocast {
- public:
-  explicit CpuBf16Autocast(bool on) : on_(on) {
-    if (!on_) return;
-    was_enabled_ = at::autocast::is_cpu_enabled();
-    was_dtype_ = at::autocast::get_autocast_cpu_dtype();
-    at::autocast::set_cpu_enabled(true);
-    at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
-  }
-  ~CpuBf16Autocast() {
-    if (!on_) return;
-    at::autocast::set_cpu_enabled(was_enabled_);
-    at::autocast::set_autocast_cpu_dtype(was_dtype_);
-    // The bf16 copies of the weights stay cached (autocast keys them by the fp32
-    // weight, which they keep alive) until the policy goes: casting 11 M weights
-    // again on every batch was a fifth of a learned team's evaluation. Same
-    // casts, same results.
-  }
-  CpuBf16Autocast(const CpuBf16Autocast&) = delete;
-  CpuBf16Autocast& operator=(const CpuBf16Autocast&) = delete;
-
- private:
-  bool on_;
-  bool was_enabled_ = false;
-  at::ScalarType was_dtype_ = at::kBFloat16;
-};
 
 namespace fs = std::filesystem;
 
@@ -191,7 +164,7 @@ std::vector<Vec2> LearnedPolicy::predict(const uint8_t* stacks, const std::vecto
     out = net.head_forward(features);
   } else {
     const torch::Tensor input = to_input(stacks, n, m.channels, m.size, impl_->device, true);
-    CpuBf16Autocast autocast(impl_->bf16);
+    const CpuBf16Autocast autocast(impl_->bf16, CpuBf16Autocast::WeightCache::Keep);
     out = net.forward(input);
   }
   out = out.to(torch::kCPU, torch::kFloat32).contiguous();

@@ -36,19 +36,18 @@ std::string run_precision(const std::string& configured, const std::optional<std
   return precision;
 }
 
-TrainAutocast::TrainAutocast(bool on) : on_(on) {
+CpuBf16Autocast::CpuBf16Autocast(bool on, WeightCache cache) : on_(on), cache_(cache) {
   if (!on_) return;
   was_enabled_ = at::autocast::is_cpu_enabled();
   was_dtype_ = at::autocast::get_autocast_cpu_dtype();
   at::autocast::set_cpu_enabled(true);
   at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
-  at::autocast::increment_nesting();
+  if (cache_ == WeightCache::Drop) at::autocast::increment_nesting();
 }
 
-TrainAutocast::~TrainAutocast() {
+CpuBf16Autocast::~CpuBf16Autocast() {
   if (!on_) return;
-  // The cached bf16 weights belong to this pass: the next one sees updated weights.
-  if (at::autocast::decrement_nesting() == 0) at::autocast::clear_cache();
+  if (cache_ == WeightCache::Drop && at::autocast::decrement_nesting() == 0) at::autocast::clear_cache();
   at::autocast::set_cpu_enabled(was_enabled_);
   at::autocast::set_autocast_cpu_dtype(was_dtype_);
 }
