@@ -3,7 +3,7 @@
 #             sim <- data, render                (render: observations, nothing above sim/data)
 #   policy, data, render <- eval                 (the episode runner; no LibTorch)
 #   policy, data, render <- learn                (LearnedPolicy; no eval)
-#   policy, data, render <- replay;  eval <- env, guide;  everything <- cli
+#   policy, data, render <- replay;  eval <- env, guide;  guide <- serve;  everything <- cli
 function(hns_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
   add_library(hns_${name} STATIC ${M_SOURCES})
@@ -21,6 +21,7 @@ add_subdirectory(render)
 add_subdirectory(replay)
 add_subdirectory(env)
 add_subdirectory(guide)
+add_subdirectory(serve)
 if(HNS_WITH_TORCH)
   add_subdirectory(learn)
 endif()

@@ -12,8 +12,9 @@ add_executable(hns_tests
   render/render_test.cpp
   guide/guide_test.cpp
   util/files_test.cpp
+  serve/serve_test.cpp
 )
-target_link_libraries(hns_tests PRIVATE hns_guide GTest::gtest GTest::gtest_main ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
+target_link_libraries(hns_tests PRIVATE hns_guide hns_serve GTest::gtest GTest::gtest_main ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(hns_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 add_dependencies(hns_tests hns)
 target_compile_definitions(hns_tests PRIVATE HNS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HNS_BINARY="$<TARGET_FILE:hns>")
@@ -60,6 +61,12 @@ endif()
 add_test(NAME layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME guide_window_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide/window_test.sh $<TARGET_FILE:hns>)
 set_tests_properties(guide_window_xvfb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)
+# The browser page (hns guide --serve) in headless Chromium, two participants at once.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME guide_browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/guide/browser_test.py $<TARGET_FILE:hns>)
+  set_tests_properties(guide_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
 
 # Every writer on a full disk (a tmpfs in a private mount namespace; skipped where none can be had).
 if(HNS_WITH_TORCH)

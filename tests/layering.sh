@@ -17,6 +17,7 @@ declare -A allowed=(
   [env]="config sim policy data render eval env util"
   [learn]="config sim policy data render learn util"
   [guide]="config sim policy data render eval guide util"
+  [serve]="config sim policy data render eval guide serve util"
 )
 status=0
 for module in "${!allowed[@]}"; do

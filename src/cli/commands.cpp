@@ -25,6 +25,7 @@
 #include "hns/replay/views.hpp"
 #include "hns/guide/record.hpp"
 #include "hns/guide/operator.hpp"
+#include "hns/serve/serve.hpp"
 #include "outputs.hpp"
 #include "support.hpp"
 
@@ -72,6 +73,36 @@ int run_collect(const CollectOptions& o) {
   });
 }
 
+namespace {
+// Marks a folder `hns guide --serve` made (its participants' files).
+constexpr const char* kServeMarker = ".hns-guide-serve";
+
+// `hns guide --serve`: the folder checked and marked, the resolved config beside the
+// participants' files, then the server until SIGINT/SIGTERM.
+int serve_study(const Config& cfg, const GuideOptions& o, const std::vector<std::string>& inputs,
+                const DeciderFactory& teammates) {
+  ServeOptions options;
+  std::tie(options.host, options.port) = parse_serve_address(*o.serve);
+  options.out_dir = o.out;
+  options.practice = static_cast<int>(o.practice);
+  options.minutes = o.minutes;
+  options.max_participants = static_cast<int>(o.max_participants);
+  options.overwrite = o.common.overwrite;
+  check_folder_output(o.out, kServeMarker, inputs);
+  const bool ours = std::filesystem::exists(std::filesystem::path(o.out) / kServeMarker);
+  if (ours && !o.resume && !o.common.overwrite)
+    return fail("--out " + o.out + ": a served study's folder already: --resume continues its participants' files, "
+                "--overwrite replaces each as its participant joins");
+  std::filesystem::create_directories(o.out);
+  OutputLock lock((std::filesystem::path(o.out) / "server").string());
+  write_file_atomically((std::filesystem::path(o.out) / kServeMarker).string(), "hns guide --serve\n");
+  write_file_atomically((std::filesystem::path(o.out) / "config.yaml").string(), to_yaml(cfg));
+  const int participants = serve_guidance(cfg, options, teammates);
+  std::printf("guide: served %d participants -> %s\n", participants, o.out.c_str());
+  return 0;
+}
+}  // namespace
+
 int run_guide(const GuideOptions& o) {
   return guarded([&]() -> int {
     std::vector<std::string> flags;
@@ -81,7 +112,13 @@ int run_guide(const GuideOptions& o) {
     if (o.op) flags.push_back("guide.operator=" + *o.op);
     if (o.time_scale) flags.push_back("guide.time_scale=" + std::to_string(*o.time_scale));
     const Config cfg = resolve(o.common, flags);
-    if (cfg.guide.operator_kind == "human") {
+    if (o.serve && o.replay) return fail("--serve and --replay: one at a time");
+    if ((o.serve || o.replay) && cfg.guide.operator_kind != "human")
+      return fail(std::string(o.serve ? "--serve" : "--replay") + " is a person's session: guide.operator must be human");
+    if (!o.serve && (o.practice != 0 || o.minutes != 0)) return fail("--practice and --minutes need --serve");
+    if (o.practice < 0 || o.practice > 1000 || o.minutes < 0 || o.max_participants < 1)
+      return fail("--practice must be 0-1000, --minutes at least 0, --max-participants at least 1");
+    if (cfg.guide.operator_kind == "human" && !o.serve && !o.replay) {
       const std::string problem = display_problem();
       if (!problem.empty()) return fail(problem);
     }
@@ -89,11 +126,14 @@ int run_guide(const GuideOptions& o) {
     if (o.policy && *o.policy != "heuristic") {
       teammates = policy_teammates(cfg, parse_team(*o.policy, "", cfg.guide.setting, policy_loader(cfg)));
     }
-    check_file_output(o.out, spec_inputs(o.common, o.policy.value_or("")), o.common.overwrite, o.resume);
+    std::vector<std::string> inputs = spec_inputs(o.common, o.policy.value_or(""));
+    if (o.replay) inputs.push_back(*o.replay);
+    if (o.serve) return serve_study(cfg, o, inputs, teammates);
+    check_file_output(o.out, inputs, o.common.overwrite, o.resume);
     check_writable(o.out);
     OutputLock lock(o.out);
     DatasetTarget target(o.out, o.common.overwrite, o.resume);
-    const GuideSummary s = record_guidance(cfg, target.path(), target.resume(), teammates);
+    const GuideSummary s = record_guidance(cfg, target.path(), target.resume(), teammates, o.replay.value_or(""));
     target.commit();
     write_file_atomically(o.out + ".config.yaml", to_yaml(cfg));
     std::printf("guide: wrote %d episodes (%d kept from before), %d successful, %d interventions, %.0f s under human "
@@ -307,6 +347,21 @@ int run_info(const InfoOptions& o) {
     const auto header = checkpoint_header(o.path);
     if (!header) return fail(o.path + ": not an hns dataset (checkpoints need a build with LibTorch)");
     std::printf("checkpoint: %s\n  %s\n", o.path.c_str(), header->c_str());
+    return 0;
+  });
+}
+
+int run_bench_serve(const BenchServeOptions& o) {
+  return guarded([&]() -> int {
+    Config cfg = resolve(o.common, {});
+    cfg.guide.setting = setting_option(o.setting);
+    if (o.seconds <= 0 || o.sessions.empty()) return fail("--seconds must be positive and --sessions not empty");
+    std::vector<int> sessions;
+    for (long n : o.sessions) {
+      if (n < 1 || n > 64) return fail("--sessions: " + std::to_string(n) + " is not 1-64");
+      sessions.push_back(static_cast<int>(n));
+    }
+    bench_serve(cfg, sessions, o.seconds);
     return 0;
   });
 }

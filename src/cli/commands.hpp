@@ -24,9 +24,12 @@ struct CollectOptions {
 
 struct GuideOptions {
   CommonOptions common;
-  std::optional<std::string> setting, op, policy;
+  std::optional<std::string> setting, op, policy, serve, replay;
   std::optional<long> episodes, seed;
   std::optional<double> time_scale;
+  long practice = 0;
+  double minutes = 0;
+  long max_participants = 32;
   std::string out;
   bool resume = false;
 };
@@ -99,6 +102,13 @@ struct BenchTrainOptions {
   std::string precisions = "fp32,bf16";  // a comma list: each size in each, in turn
 };
 
+struct BenchServeOptions {
+  CommonOptions common;
+  std::vector<long> sessions{1, 8};
+  double seconds = 10;
+  std::string setting = "3v3";
+};
+
 struct BenchInferOptions {
   CommonOptions common;
   std::string policy, data;
@@ -145,6 +155,7 @@ int run_guide(const GuideOptions& o);
 int run_train(const TrainOptions& o);
 int run_bench_train(const BenchTrainOptions& o);
 int run_bench_infer(const BenchInferOptions& o);
+int run_bench_serve(const BenchServeOptions& o);
 int run_replay(const ReplayCliOptions& o);
 int run_export(const ExportOptions& o);
 int run_bench_render(const BenchRenderOptions& o);

@@ -137,8 +137,18 @@ std::vector<Command> command_table() {
             g.add_option("--operator", o.op, "human (the window), scripted or planner (headless)");
             g.add_option("--policy", o.policy, "the other seekers' policy: heuristic (default) or a run folder");
             g.add_option("--time-scale", o.time_scale, "window speed, 1 = real time");
-            g.add_option("--out", o.out, "output .h5")->required();
-            g.add_flag("--resume", o.resume, "complete an interrupted recording");
+            g.add_option("--out", o.out, "output .h5 (--serve: a folder, one file per participant)")->required();
+            g.add_flag("--resume", o.resume, "complete an interrupted recording (--serve: participants continue their files)");
+            g.add_option("--serve", o.serve,
+                         "[HOST:]PORT: serve the session to web browsers instead of the window (HOST 127.0.0.1 unless "
+                         "given; one session per participant)");
+            g.add_option("--practice", o.practice, "--serve: practice episodes before the timed block (a separate file)");
+            g.add_option("--minutes", o.minutes,
+                         "--serve: the timed block's length in minutes of play (0: --episodes episodes; the paper 40)");
+            g.add_option("--max-participants", o.max_participants, "--serve: participants one server takes");
+            g.add_option("--replay", o.replay,
+                         "a D_human file of a person's sessions: play its episodes again with their recorded keys and "
+                         "clicks (the same bytes out)");
           },
           run_guide),
       command<TrainOptions>(
@@ -221,6 +231,15 @@ std::vector<Command> command_table() {
             b.add_option("--threads", o.threads, "torch intra-op threads (0 = all cores)");
           },
           run_bench_infer),
+      command<BenchServeOptions>(
+          "bench", "serve", "hns guide --serve on localhost: input-to-effect latency and frame rate, 1 and 8 sessions",
+          kStandard,
+          [](CLI::App& b, BenchServeOptions& o) {
+            b.add_option("--sessions", o.sessions, "concurrent participants, a run for each")->delimiter(',');
+            b.add_option("--seconds", o.seconds, "seconds of each run");
+            b.add_option("--setting", o.setting, "NvM");
+          },
+          run_bench_serve),
       command<ReplayCliOptions>(
           "", "replay", "render a recorded episode as an mp4 or PNG frames", kStandard | kOverwrite,
           [](CLI::App& r, ReplayCliOptions& o) {

@@ -57,6 +57,8 @@ H5::PredType pred_type<float>() { return H5::PredType::NATIVE_FLOAT; }
 template <>
 H5::PredType pred_type<uint8_t>() { return H5::PredType::NATIVE_UINT8; }
 template <>
+H5::PredType pred_type<int32_t>() { return H5::PredType::NATIVE_INT32; }
+template <>
 H5::PredType pred_type<int64_t>() { return H5::PredType::NATIVE_INT64; }
 template <>
 H5::PredType pred_type<uint64_t>() { return H5::PredType::NATIVE_UINT64; }
@@ -384,6 +386,11 @@ void DatasetWriter::write(const EpisodeRecord& r, const std::vector<uint8_t>* ob
     write_attr<double>(g, "human_seconds", r.human_seconds);
     write_attr<double>(g, "wall_minutes", r.wall_minutes);
     if (r.truncated) write_attr<uint8_t>(g, "truncated", 1);  // absent: a whole episode
+    // A person's inputs and, from the page, who and when (absent for the headless operators).
+    if (!r.operator_inputs.empty())
+      write_array(g, "operator_inputs", r.operator_inputs, {r.operator_inputs.size() / 5, 5});
+    if (!r.participant.empty()) write_string_attr(g, "participant", r.participant);
+    if (r.session_minutes >= 0) write_attr<double>(g, "session_minutes", r.session_minutes);
     if (observations) {
       H5::Group obs = create_group(g, g.getId(), "obs");
       const hsize_t px = static_cast<hsize_t>(size);
@@ -493,6 +500,8 @@ EpisodeRecord DatasetReader::read(const std::string& name) const {
     r.human_seconds = read_attr<double>(g, "human_seconds");
     r.wall_minutes = read_attr<double>(g, "wall_minutes");
     r.truncated = g.attrExists("truncated") && read_attr<uint8_t>(g, "truncated") != 0;
+    if (g.attrExists("participant")) r.participant = read_string_attr(g, "participant");
+    if (g.attrExists("session_minutes")) r.session_minutes = read_attr<double>(g, "session_minutes");
     const size_t T = r.num_steps, S = r.seekers(), H = r.hiders();
     r.seekers_pose = read_array<float>(g, "seekers_pose", (T + 1) * S * 3);
     r.hiders_pose = read_array<float>(g, "hiders_pose", (T + 1) * H * 3);
@@ -504,6 +513,11 @@ EpisodeRecord DatasetReader::read(const std::string& name) const {
       const auto K = static_cast<size_t>(hs.getSpace().getSimpleExtentNpoints());
       for (int64_t h : read_array<int64_t>(g, "rollout_horizons", K)) r.rollout_horizons.push_back(static_cast<int>(h));
       r.rollout = read_array<float>(g, "rollout", T * S * K * 2);
+    }
+    if (g.nameExists("operator_inputs")) {
+      const auto n = static_cast<size_t>(g.openDataSet("operator_inputs").getSpace().getSimpleExtentNpoints());
+      if (n % 5 != 0) throw DatasetError("dataset 'operator_inputs' has " + std::to_string(n) + " values, not rows of 5");
+      r.operator_inputs = read_array<int32_t>(g, "operator_inputs", n);
     }
     H5::DataSet obs = g.openDataSet("obstacles");
     const auto points = static_cast<size_t>(obs.getSpace().getSimpleExtentNpoints());

@@ -7,6 +7,7 @@
 #include "hns/data/dataset.hpp"
 #include "hns/eval/collect.hpp"
 #include "hns/eval/runner.hpp"
+#include "hns/guide/controls.hpp"
 #include "hns/guide/operator.hpp"
 #include "hns/guide/window.hpp"
 #include "hns/util/progress.hpp"
@@ -26,26 +27,10 @@ namespace {
 std::atomic<bool> stop_flag{false};
 extern "C" void on_stop_signal(int) { stop_flag.store(true); }
 
-// SIGINT/SIGTERM stop the session like q while it runs; the old handlers come back after.
-struct StopSignals {
-  struct sigaction old_int {
-  }, old_term{};
-  StopSignals() {
-    stop_flag.store(false);
-    struct sigaction a {};
-    a.sa_handler = on_stop_signal;
-    sigemptyset(&a.sa_mask);
-    sigaction(SIGINT, &a, &old_int);
-    sigaction(SIGTERM, &a, &old_term);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
-};
+}  // namespace
 
 // Guidance bookkeeping of a finished episode.
-void add_guidance(EpisodeRecord& r, int interventions, double time_scale, double dt_decision) {
+void add_guidance_stats(EpisodeRecord& r, int interventions, double time_scale, double dt_decision) {
   r.interventions = interventions;
   size_t human_steps = 0;
   for (int t = 0; t < r.num_steps; ++t) {
@@ -59,7 +44,25 @@ void add_guidance(EpisodeRecord& r, int interventions, double time_scale, double
   r.wall_minutes = r.num_steps * dt_decision / time_scale / 60.0;
 }
 
-}  // namespace
+struct GuideStopSignals::Saved {
+  struct sigaction old_int {
+  }, old_term{};
+};
+
+// SIGINT/SIGTERM stop the session like q while it runs; the old handlers come back after.
+GuideStopSignals::GuideStopSignals() : saved_(std::make_unique<Saved>()) {
+  stop_flag.store(false);
+  struct sigaction a {};
+  a.sa_handler = on_stop_signal;
+  sigemptyset(&a.sa_mask);
+  sigaction(SIGINT, &a, &saved_->old_int);
+  sigaction(SIGTERM, &a, &saved_->old_term);
+}
+
+GuideStopSignals::~GuideStopSignals() {
+  sigaction(SIGINT, &saved_->old_int, nullptr);
+  sigaction(SIGTERM, &saved_->old_term, nullptr);
+}
 
 void request_guide_stop() { stop_flag.store(true); }
 bool guide_stop_requested() { return stop_flag.load(); }
@@ -92,11 +95,12 @@ struct SessionWriter {
   GuideSummary& summary;
   Progress& progress;
   double time_scale, dt_decision;
+  bool replaying = false;  // a replayed session goes on past its truncated episodes
   bool add(EpisodeRecord& record, int interventions) {
     if (summary.stopped) return false;
-    summary.stopped = record.truncated;
+    summary.stopped = record.truncated && !replaying;
     if (record.truncated && record.num_steps == 0) return false;
-    add_guidance(record, interventions, time_scale, dt_decision);
+    add_guidance_stats(record, interventions, time_scale, dt_decision);
     writer.write(record);
     ++summary.written;
     summary.successes += record.success;
@@ -137,20 +141,62 @@ void record_in_window(const Config& cfg, const std::vector<EpisodeJob>& jobs, co
     const bool stopped = !window.run_episode(episode, guide, mates.get());
     EpisodeRecord record = episode.finish();
     record.truncated = stopped;
+    record.operator_inputs = window.take_inputs();
     if (!session.add(record, guide.interventions())) break;
+  }
+}
+
+// A person's recorded session played again: every episode of `source` with its
+// keys and clicks at the decision steps they acted at, through the window's input
+// path, up to where it ended (a stop, a lost connection); what the window or the
+// page wrote is written again, byte for byte.
+void record_replayed(const Config& cfg, const std::string& source, const DeciderFactory& teammates,
+                     SessionWriter& session) {
+  const DatasetReader reader(source);
+  const double extent = cfg.sim.arena.half_size + cfg.sim.arena.wall_thickness;
+  for (const std::string& name : reader.episodes()) {
+    if (session.writer.has(name)) continue;  // --resume: kept from before
+    const EpisodeRecord original = reader.read(name);
+    if (!(original.setting == cfg.guide.setting))
+      throw std::invalid_argument(source + ": episode " + name + " is " + original.setting.name() + ", guide.setting " +
+                                  cfg.guide.setting.name());
+    Episode episode(cfg.sim, original.setting, original.seed, original.index);
+    std::unique_ptr<Decider> mates = teammates ? teammates(episode) : nullptr;
+    GuideSession guide(episode);
+    GuideControls controls(cfg.observation.size * cfg.guide.view_scale, extent);
+    const std::vector<TimedInput> inputs = inputs_of_rows(original.operator_inputs);
+    size_t next = 0;
+    bool stopped = false;
+    while (!episode.done() && !stopped) {
+      episode.begin_decision_step();
+      for (; next < inputs.size() && inputs[next].step == episode.decision_step() && !stopped; ++next)
+        stopped = !controls.apply(guide, inputs[next].input, episode.decision_step());
+      // Where the session was cut (a stop key, a lost connection, a signal).
+      if (original.truncated && episode.decision_step() == original.num_steps) stopped = true;
+      if (stopped) break;
+      if (mates) mates->decide(episode);
+      episode.run_decision_step();
+    }
+    EpisodeRecord record = episode.finish();
+    record.truncated = stopped;
+    record.operator_inputs = controls.take_log();
+    record.participant = original.participant;
+    record.session_minutes = original.session_minutes;
+    session.add(record, guide.interventions());
   }
 }
 
 }  // namespace
 
-GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume, const DeciderFactory& teammates) {
+GuideSummary record_guidance(const Config& cfg, const std::string& out, bool resume, const DeciderFactory& teammates,
+                             const std::string& replay) {
   const Setting setting = cfg.guide.setting;
   const bool headless = headless_operator(cfg.guide.operator_kind);
   const std::string config_yaml = to_yaml(cfg);
   DatasetWriter writer = resume ? DatasetWriter::resume(out, config_yaml) : DatasetWriter::create(out, config_yaml);
   const double dt_decision = cfg.sim.time.decision_every / static_cast<double>(cfg.sim.time.physics_hz);
   GuideSummary summary;
-  const StopSignals signals;
+  const GuideStopSignals signals;
   Progress progress("guide " + setting.name(), cfg.guide.episodes);
   // The episodes still to record (a resumed file keeps those it has).
   const uint64_t run_seed = setting_run_seed(cfg.guide.seed, setting);
@@ -164,7 +210,10 @@ GuideSummary record_guidance(const Config& cfg, const std::string& out, bool res
     }
   }
   SessionWriter session{writer, summary, progress, headless ? 1.0 : cfg.guide.time_scale, dt_decision};
-  if (headless)
+  if (!replay.empty()) {
+    session.replaying = true;
+    record_replayed(cfg, replay, teammates, session);
+  } else if (headless)
     record_headless(cfg, jobs, teammates, session);
   else if (!jobs.empty())
     record_in_window(cfg, jobs, teammates, session);

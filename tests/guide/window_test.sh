@@ -41,5 +41,18 @@ p = ep["seekers_pose"][:, 0, :2]
 d0, d1 = np.linalg.norm(p[human[0]] - w), np.linalg.norm(p[human[-1] + 1] - w)
 assert d1 < d0 - 1.0, f"seeker did not move toward the click: {d0:.1f} -> {d1:.1f} m"
 assert ep.attrs["interventions"] >= 1
+assert len(ep["operator_inputs"]) >= 3, "the window did not record its inputs"
 print(f"window test: {len(human)} human steps, distance to click {d0:.1f} -> {d1:.1f} m")
+PY
+# The recorded keys and clicks replayed (no window) write the same episode, byte for byte.
+"$hns" guide --replay "$tmp/g.h5" --setting 2v1 --out "$tmp/r.h5" sim.time.episode_seconds=10 >/dev/null
+/usr/bin/python3 - "$tmp/g.h5" "$tmp/r.h5" <<'PY'
+import sys, h5py, numpy as np
+a, b = (h5py.File(p)["episodes"] for p in sys.argv[1:])
+assert sorted(a) == sorted(b)
+for ep in a:
+    assert dict(a[ep].attrs) == dict(b[ep].attrs), "replayed attributes differ"
+    for key in a[ep]:
+        assert np.array_equal(a[ep][key][:], b[ep][key][:], equal_nan=True), f"replayed {key} differs"
+print("window test: the replayed inputs wrote the same episode")
 PY

@@ -21,6 +21,8 @@ class GuideWindow {
   // the operator does not control. Returns false when the operator quit (the
   // episode is then unfinished and not saved).
   bool run_episode(Episode& episode, GuideSession& session, Decider* teammates = nullptr);
+  // The keys and clicks of the episode just run (EpisodeRecord::operator_inputs).
+  std::vector<int32_t> take_inputs();
 
  private:
   struct Impl;

@@ -6,6 +6,7 @@
 // Works with: Episode (hns/eval) which fills it, hns/data which stores it, and the
 // renderer which replays it.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "hns/sim/map.hpp"
@@ -36,6 +37,14 @@ struct EpisodeRecord {
   int interventions = 0;
   double human_seconds = 0.0;
   double wall_minutes = 0.0;
+  // A person's sessions (the window and the browser page): every key and click and
+  // the decision step it acted at, [n, 5] step, kind (0 key, 1 left click, 2 right
+  // click), key, x, y (view pixels); `hns guide --operator replay` replays them.
+  std::vector<int32_t> operator_inputs;
+  // The browser page's sessions only (absent elsewhere): who guided, and the
+  // session's wall-clock minutes when this episode ended (breaks excluded).
+  std::string participant;
+  double session_minutes = -1.0;
   // The session stopped mid-episode (q/Esc, window closed, SIGINT/SIGTERM): the steps
   // up to then are kept; success is as it stood.
   bool truncated = false;

@@ -1,0 +1,14 @@
+# The browser page of hns guide (serve.hpp). transport.cpp alone includes websocketpp,
+# which does not build as C++20: it is its own C++17 library.
+add_library(hns_serve_transport STATIC transport.cpp)
+set_target_properties(hns_serve_transport PROPERTIES CXX_STANDARD 17)
+target_compile_definitions(hns_serve_transport PRIVATE ASIO_STANDALONE)
+target_link_libraries(hns_serve_transport PUBLIC Threads::Threads)
+
+# The page ships inside the binary: no build step, no CDN.
+file(READ page.html HNS_PAGE_HTML)
+configure_file(page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/page.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS page.html)
+
+hns_module(serve SOURCES participant.cpp server.cpp bench.cpp ${CMAKE_CURRENT_BINARY_DIR}/page.cpp
+  DEPS hns_guide hns_serve_transport nlohmann_json::nlohmann_json opencv_imgcodecs)

@@ -1,0 +1,221 @@
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <thread>
+
+#include "guide_server.hpp"
+#include "hns/guide/controls.hpp"
+#include "hns/guide/record.hpp"
+#include "hns/serve/serve.hpp"
+#include "participant.hpp"
+#include "transport.hpp"
+
+namespace hns::serve {
+
+const char* page_html();
+
+namespace {
+
+// The query of "/path?a=1&b=2" as a map; the path in `path`. Only the characters
+// tokens and ids use are taken: anything else leaves the value empty.
+std::map<std::string, std::string> parse_query(const std::string& resource, std::string& path) {
+  const size_t q = resource.find('?');
+  path = resource.substr(0, q);
+  std::map<std::string, std::string> out;
+  if (q == std::string::npos) return out;
+  std::string rest = resource.substr(q + 1);
+  size_t start = 0;
+  while (start <= rest.size()) {
+    const size_t amp = std::min(rest.find('&', start), rest.size());
+    const std::string pair = rest.substr(start, amp - start);
+    const size_t eq = pair.find('=');
+    if (eq != std::string::npos) {
+      const std::string value = pair.substr(eq + 1);
+      out[pair.substr(0, eq)] = valid_participant(value) ? value : "";
+    }
+    start = amp + 1;
+  }
+  return out;
+}
+
+// A random access token: 128 bits of the kernel's randomness, hex (a secret, not a
+// result: it never enters a file).
+std::string random_token() {
+  std::ifstream urandom("/dev/urandom", std::ios::binary);
+  unsigned char bytes[16];
+  if (!urandom.read(reinterpret_cast<char*>(bytes), sizeof bytes))
+    throw std::runtime_error("--serve: cannot read /dev/urandom for the access token (give one with --token)");
+  std::string hex;
+  char two[3];
+  for (unsigned char b : bytes) {
+    std::snprintf(two, sizeof two, "%02x", b);
+    hex += two;
+  }
+  return hex;
+}
+
+// The page, with the legend and the view's size filled in.
+std::string page(const Config& cfg) {
+  nlohmann::json config{{"view", cfg.observation.size * cfg.guide.view_scale},
+                        {"display_scale", std::max(1, 480 / (cfg.observation.size * cfg.guide.view_scale))},
+                        {"legend", nlohmann::json::array()}};
+  for (const auto& [keys, what] : guide_legend()) config["legend"].push_back({keys, what});
+  std::string html = page_html();
+  const std::string marker = "/*HNS_CONFIG*/{}";
+  html.replace(html.find(marker), marker.size(), config.dump());
+  return html;
+}
+
+class ConnectionOutbox : public Outbox {
+ public:
+  ConnectionOutbox(Transport& transport, ConnectionId id) : transport_(transport), id_(id) {}
+  void text(const std::string& json) override { transport_.send_text(id_, json); }
+  bool frame(const std::string& png) override { return transport_.send_binary(id_, png); }
+
+ private:
+  Transport& transport_;
+  ConnectionId id_;
+};
+
+}  // namespace
+
+// The participants of one server and the connection each is on.
+struct GuideServer::Impl {
+  Config cfg;
+  ServeOptions options;
+  DeciderFactory teammates;
+  std::string token;
+  std::unique_ptr<Transport> transport;
+  std::map<std::string, std::unique_ptr<ParticipantSession>> participants;
+  std::map<ConnectionId, std::string> connected;  // connection -> participant
+
+  HttpReply http(const std::string& resource) const {
+    std::string path;
+    auto query = parse_query(resource, path);
+    if (path != "/" && path != "/index.html") return {404, "text/plain", "not found\n"};
+    if (query["token"] != token)
+      return {403, "text/plain", "a participant link carries the access token (?token=...)\n"};
+    return {200, "text/html; charset=utf-8", page(cfg)};
+  }
+
+  std::string refuse(const std::string& resource) const {
+    std::string path;
+    auto query = parse_query(resource, path);
+    if (path != "/ws") return "not found";
+    if (query["token"] != token) return "wrong access token";
+    const std::string id = query["participant"];
+    if (id.empty()) return "a participant id is 1-40 letters, digits, '_' or '-'";
+    for (const auto& [connection, who] : connected)
+      if (who == id) return "participant " + id + " is connected elsewhere";
+    if (!participants.count(id) && static_cast<int>(participants.size()) >= options.max_participants)
+      return "this server takes at most " + std::to_string(options.max_participants) + " participants";
+    return "";
+  }
+
+  void open(ConnectionId connection, const std::string& resource) {
+    std::string path;
+    const std::string id = parse_query(resource, path)["participant"];
+    auto& session = participants[id];
+    if (!session) {
+      Protocol protocol{options.out_dir, options.practice, options.minutes, options.overwrite};
+      session = std::make_unique<ParticipantSession>(cfg, protocol, id, teammates);
+      if (!options.quiet) {
+        std::printf("guide: participant %s joined\n", id.c_str());
+        std::fflush(stdout);
+      }
+    }
+    connected[connection] = id;
+    session->attach(std::make_shared<ConnectionOutbox>(*transport, connection));
+  }
+
+  void close(ConnectionId connection) {
+    auto it = connected.find(connection);
+    if (it == connected.end()) return;
+    participants.at(it->second)->detach();
+    connected.erase(it);
+  }
+
+  void message(ConnectionId connection, const std::string& text) {
+    auto it = connected.find(connection);
+    if (it != connected.end()) participants.at(it->second)->receive(text);
+  }
+};
+
+GuideServer::GuideServer(const Config& cfg, const ServeOptions& options, DeciderFactory teammates)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.cfg = cfg;
+  m.options = options;
+  m.teammates = std::move(teammates);
+  m.token = options.token.empty() ? random_token() : options.token;
+  TransportHandlers handlers;
+  handlers.http = [&m](const std::string& r) { return m.http(r); };
+  handlers.refuse = [&m](const std::string& r) { return m.refuse(r); };
+  handlers.open = [&m](ConnectionId c, const std::string& r) { m.open(c, r); };
+  handlers.close = [&m](ConnectionId c) { m.close(c); };
+  handlers.message = [&m](ConnectionId c, const std::string& t) { m.message(c, t); };
+  m.transport = std::make_unique<Transport>(handlers);
+}
+
+GuideServer::~GuideServer() { finish(); }
+
+int GuideServer::listen() { return impl_->transport->listen(impl_->options.host, impl_->options.port); }
+const std::string& GuideServer::token() const { return impl_->token; }
+void GuideServer::run() { impl_->transport->run(); }
+void GuideServer::stop() { impl_->transport->stop(); }
+
+std::map<std::string, SessionStats> GuideServer::finish() {
+  std::map<std::string, SessionStats> stats;
+  for (auto& [id, session] : impl_->participants) {
+    session->stop();
+    stats[id] = session->stats();
+    if (!session->failure().empty()) stats[id].failure = session->failure();
+  }
+  return stats;
+}
+
+}  // namespace hns::serve
+
+namespace hns {
+
+using serve::GuideServer;
+
+std::pair<std::string, int> parse_serve_address(const std::string& text) {
+  const size_t colon = text.rfind(':');
+  const std::string host = colon == std::string::npos ? "127.0.0.1" : text.substr(0, colon);
+  const std::string port = colon == std::string::npos ? text : text.substr(colon + 1);
+  char* end = nullptr;
+  const long p = std::strtol(port.c_str(), &end, 10);
+  if (port.empty() || *end != '\0' || p < 0 || p > 65535 || host.empty())
+    throw std::invalid_argument("--serve: '" + text + "' is not [HOST:]PORT (a port 0-65535)");
+  return {host, static_cast<int>(p)};
+}
+
+int serve_guidance(const Config& cfg, const ServeOptions& options, const DeciderFactory& teammates) {
+  const GuideStopSignals signals;
+  GuideServer server(cfg, options, teammates);
+  const int port = server.listen();
+  std::printf("guide: serving http://%s:%d/?token=%s (a participant's link adds &participant=ID) -> %s\n",
+              options.host.c_str(), port, server.token().c_str(), options.out_dir.c_str());
+  std::fflush(stdout);
+  // SIGINT/SIGTERM (request_guide_stop) end the server; its sessions keep what they played.
+  std::atomic<bool> done{false};
+  std::thread watcher([&] {
+    while (!done.load() && !guide_stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    server.stop();
+  });
+  server.run();
+  done.store(true);
+  watcher.join();
+  const auto stats = server.finish();
+  for (const auto& [id, s] : stats)
+    std::printf("guide: participant %s: %d episodes, %.1f minutes%s%s\n", id.c_str(), s.episodes, s.minutes,
+                s.failure.empty() ? "" : ", stopped by an error: ", s.failure.c_str());
+  return static_cast<int>(stats.size());
+}
+
+}  // namespace hns
