@@ -241,7 +241,7 @@ std::vector<std::pair<size_t, std::string>> select_episodes(const std::vector<st
       episodes.emplace_back(d, name);
     }
   if (available + 1e-9 < selection.minutes)
-    throw std::runtime_error("train.guidance_minutes=" + std::to_string(selection.minutes) + ": D_human holds " +
+    throw std::invalid_argument("train.guidance_minutes=" + std::to_string(selection.minutes) + ": D_human holds " +
                              std::to_string(available) + " min of guidance only");
   return episodes;
 }

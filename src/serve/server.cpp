@@ -163,7 +163,14 @@ GuideServer::GuideServer(const Config& cfg, const ServeOptions& options, Decider
 
 GuideServer::~GuideServer() { finish(); }
 
-int GuideServer::listen() { return impl_->transport->listen(impl_->options.host, impl_->options.port); }
+// An address that cannot be bound (in use, not this machine's) is the user's to fix: bad input.
+int GuideServer::listen() {
+  try {
+    return impl_->transport->listen(impl_->options.host, impl_->options.port);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  }
+}
 const std::string& GuideServer::token() const { return impl_->token; }
 void GuideServer::run() { impl_->transport->run(); }
 void GuideServer::stop() { impl_->transport->stop(); }

@@ -226,4 +226,7 @@ for name, path in (("alice", os.path.join(study, "alice.h5")), ("bob", os.path.j
         for key in src[ep]:
             assert np.array_equal(src[ep][key][:], dst[ep][key][:], equal_nan=True), f"{name} {ep}/{key} differs"
 print(f"browser test: alice {steps} human steps, waypoint {world(96, 96)}, two files, replays identical")
-shutil.rmtree(tmp, ignore_errors=True)
+if os.environ.get("HNS_KEEP_SCRATCH"):
+    print(f"browser test: kept {tmp}")
+else:
+    shutil.rmtree(tmp, ignore_errors=True)
