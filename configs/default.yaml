@@ -165,5 +165,6 @@ guide:  # hns guide and its headless operators
   planner_flank: 6  # m, planner: candidates beside a hider's escape line (0: none)
   planner_margin: 0.05  # planner: score gain a click must bring over doing nothing
   planner_distance_weight: 0.5  # planner: score cost of a free hider's distance to its nearest seeker (per 20 m)
+  planner_view: full  # planner: plans on the world as it is (full, the paper's operator sees the whole arena) or as the seekers have seen it (team: a hider in a seeker's view square now is where it is, else where last seen, unseen ones unknown; beyond the paper)
 run:  # execution
   jobs: 0  # worker threads, 0 = all cores

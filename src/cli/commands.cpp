@@ -167,7 +167,7 @@ int run_eval(const EvalOptions& o) {
       return fail(e.what());
     }
     if (!shard.whole() && !o.out) return fail("--shard: give --out for the part (hns merge joins the parts)");
-    DeciderFactory guided = o.op ? operator_factory(cfg.guide) : DeciderFactory{};
+    DeciderFactory guided = o.op ? operator_factory(cfg.guide, cfg.observation) : DeciderFactory{};
     // The oracle drives every seeker through the learned-control path: heuristic team only.
     if (o.oracle) {
       if (cfg.eval.policy != "heuristic" || !cfg.eval.team.empty()) return fail("--oracle drives every seeker: leave out --policy/--team");

@@ -35,7 +35,26 @@ Vec2 escape_direction(const World& w, int h, const std::vector<std::vector<Vec2>
 
 }  // namespace
 
-PlannerOperator::PlannerOperator(Episode& episode, const GuideConfig& cfg) : cfg_(cfg), session_(episode) {}
+PlannerOperator::PlannerOperator(Episode& episode, const GuideConfig& cfg, const ObservationConfig& view)
+    : cfg_(cfg), view_(view), team_view_(cfg.planner_view == "team"), session_(episode) {}
+
+// planner_view team: every hider a seeker sees now (in its view square, and in its
+// sight with reveal: line_of_sight) is remembered where it is.
+void PlannerOperator::remember_hiders(const World& world) {
+  last_seen_.resize(world.hiders().size());
+  const bool sight = view_.reveal == "line_of_sight";
+  for (size_t h = 0; h < world.hiders().size(); ++h) {
+    const Agent& hider = world.hiders()[h];
+    if (!hider.alive) continue;
+    for (const Agent& s : world.seekers()) {
+      const Vec2 d = hider.pose.position - s.pose.position;
+      if (std::abs(d.x()) > view_.view_half || std::abs(d.y()) > view_.view_half) continue;
+      if (sight && !world.scene().visible(s.pose.position, hider.pose.position)) continue;
+      last_seen_[h] = hider.pose.position;
+      break;
+    }
+  }
+}
 
 // What the present looks like to the operator: the view of reaction_delay ago,
 // played forward with the controls it knows (its own click; the rest by heuristic).
@@ -47,7 +66,8 @@ std::unique_ptr<World> PlannerOperator::predict_present(const Episode& episode, 
     if (it->step <= now - delay) then_it = it;
   const Seen& then = *then_it;
   const size_t back = static_cast<size_t>(now - then.step);
-  std::unique_ptr<World> world = then.world->clone(next_dice(episode.world()));
+  std::unique_ptr<World> world =
+      team_view_ ? then.world->clone_known(next_dice(episode.world()), then.known) : then.world->clone(next_dice(episode.world()));
   team = then.team;
   team.release_all();
   if (controlled_ >= 0 && session_.human_controlled(controlled_))
@@ -158,8 +178,9 @@ void PlannerOperator::decide(Episode& episode) {
   // A view is kept only when a plan a reaction delay later may look back to it (the
   // first one always: plans early on start from it): cloning the world every step
   // would cost a Box2D world per decision step for views never used.
+  if (team_view_) remember_hiders(world);
   if (seen_.empty() || may_plan(world.time() + delay * dt_decision))
-    seen_.push_back({step, world.clone(next_dice(world)), episode.team()});
+    seen_.push_back({step, world.clone(next_dice(world)), episode.team(), last_seen_});
   // Views older than the one a plan now would use are not needed again.
   while (seen_.size() > 1 && seen_[1].step <= step - delay) seen_.pop_front();
   if (controlled_ >= 0 && !session_.human_controlled(controlled_)) controlled_ = -1;  // it arrived

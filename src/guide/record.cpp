@@ -73,8 +73,8 @@ namespace {
 // decision step; it keeps its session's intervention count in `interventions`.
 class GuidedDecider : public Decider {
  public:
-  GuidedDecider(Episode& episode, const GuideConfig& cfg, std::unique_ptr<Decider> mates, int& interventions)
-      : op_(make_operator(episode, cfg)), mates_(std::move(mates)), interventions_(interventions) {}
+  GuidedDecider(Episode& episode, const Config& cfg, std::unique_ptr<Decider> mates, int& interventions)
+      : op_(make_operator(episode, cfg.guide, cfg.observation)), mates_(std::move(mates)), interventions_(interventions) {}
   void decide(Episode& episode) override {
     op_->decide(episode);
     if (mates_) mates_->decide(episode);
@@ -122,7 +122,7 @@ void record_headless(const Config& cfg, const std::vector<EpisodeJob>& jobs, con
   size_t started = 0;  // one at a time: episodes start in job order
   EpisodeExtras extras;
   extras.decider = [&](Episode& episode) -> std::unique_ptr<Decider> {
-    return std::make_unique<GuidedDecider>(episode, cfg.guide, teammates ? teammates(episode) : nullptr,
+    return std::make_unique<GuidedDecider>(episode, cfg, teammates ? teammates(episode) : nullptr,
                                            interventions.at(started++));
   };
   extras.stop = guide_stop_requested;

@@ -118,6 +118,27 @@ std::unique_ptr<World> World::clone() const {
   return copy;
 }
 
+std::unique_ptr<World> World::clone_known(uint64_t noise_seed, const std::vector<std::optional<Vec2>>& known) const {
+  std::unique_ptr<World> copy = clone(noise_seed);
+  for (size_t h = 0; h < copy->hiders_.size(); ++h) {
+    Agent& a = copy->hiders_[h];
+    if (!a.alive) continue;
+    b2Body* body = copy->hider_bodies_[h];
+    if (h < known.size() && known[h]) {
+      if ((*known[h] - a.pose.position).norm() > 1e-9) {
+        a.pose.position = *known[h];
+        body->SetTransform(to_b2(a.pose.position), body->GetAngle());
+        body->SetLinearVelocity(b2Vec2(0, 0));
+      }
+    } else {
+      a.alive = false;  // unknown: not in the game the clone plays
+      body->SetEnabled(false);
+    }
+    if (copy->pose_noise_) copy->seen_hiders_[h] = a;
+  }
+  return copy;
+}
+
 std::unique_ptr<World> World::clone(uint64_t noise_seed) const {
   std::unique_ptr<World> copy = clone();
   if (pose_noise_) copy->sensor_.reseed(derive_seed(noise_seed, kPoseNoiseStream));

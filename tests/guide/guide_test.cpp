@@ -177,3 +177,36 @@ TEST(GuideSession, LeftClickThenArrivalThenOwnPolicy) {
 
 }  // namespace
 }  // namespace hns
+
+namespace hns {
+namespace {
+
+// Clicks of a planner over the first 2 s of a scene where the only hider is far
+// from both seekers (outside every view square), and where one that is near.
+int planner_clicks(const std::string& view, const Vec2& hider, double view_half = 14.5) {
+  SimConfig sim;
+  const MapLayout map = make_layout({}, sim);
+  Episode episode(sim, map, {{{-20, -20}, 0}, {{-17, -20}, 0}}, {{hider, 0}});
+  GuideConfig cfg = with_operator("planner");
+  cfg.planner_view = view;
+  ObservationConfig obs;
+  obs.view_half = view_half;
+  PlannerOperator op(episode, cfg, obs);
+  for (int t = 0; t < 10 && !episode.done(); ++t) {  // 2 s: the seekers are still far from it
+    episode.begin_decision_step();
+    op.decide(episode);
+    episode.run_decision_step();
+  }
+  return op.session().interventions();
+}
+
+TEST(PlannerOperator, TheTeamViewKnowsOnlyTheHidersTheSeekersHaveSeen) {
+  // The full view sends a seeker after the far hider; the team view knows of none.
+  EXPECT_GT(planner_clicks("full", {20, 20}), 0);
+  EXPECT_EQ(planner_clicks("team", {20, 20}), 0);
+  // A view square that covers the arena: the team view is the full view.
+  EXPECT_EQ(planner_clicks("team", {20, 20}, 60), planner_clicks("full", {20, 20}));
+}
+
+}  // namespace
+}  // namespace hns

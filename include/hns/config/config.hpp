@@ -507,6 +507,7 @@ struct GuideConfig {
   double planner_flank = 6.0;       // m, planner: points beside a hider's escape line (0: none)
   double planner_margin = 0.05;     // planner: score gain a click must bring over doing nothing
   double planner_distance_weight = 0.5;  // planner: cost of a free hider's distance to the nearest seeker
+  std::string planner_view = "full";     // planner: plans on the world (full) or on what the seekers have seen (team)
   template <class V>
   void visit(V& v) {
     v.choice("operator", operator_kind, {"human", "scripted", "planner"},
@@ -527,6 +528,10 @@ struct GuideConfig {
     v.number("planner_margin", planner_margin, 0.0, 100.0, "planner: score gain a click must bring over doing nothing");
     v.number("planner_distance_weight", planner_distance_weight, 0.0, 100.0,
              "planner: score cost of a free hider's distance to its nearest seeker (per 20 m)");
+    v.choice("planner_view", planner_view, {"full", "team"},
+             "planner: plans on the world as it is (full, the paper's operator sees the whole arena) or as the seekers "
+             "have seen it (team: a hider in a seeker's view square now is where it is, else where last seen, unseen "
+             "ones unknown; beyond the paper)");
   }
 };
 

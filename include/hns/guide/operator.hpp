@@ -20,10 +20,11 @@ class Operator : public Decider {
 };
 
 // The operator guide.operator names (scripted or planner) for one episode.
-std::unique_ptr<Operator> make_operator(Episode& episode, const GuideConfig& cfg);
+// `view`: the seekers' observation (the planner's team view reads its view square).
+std::unique_ptr<Operator> make_operator(Episode& episode, const GuideConfig& cfg, const ObservationConfig& view = {});
 
 // A DeciderFactory that gives every episode that operator.
-DeciderFactory operator_factory(const GuideConfig& cfg);
+DeciderFactory operator_factory(const GuideConfig& cfg, const ObservationConfig& view = {});
 
 // Whether guide.operator is one that plays without a person.
 inline bool headless_operator(const std::string& kind) { return kind == "scripted" || kind == "planner"; }

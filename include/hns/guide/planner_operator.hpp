@@ -16,6 +16,11 @@
 // it back. A click is made only when it beats doing nothing by `planner_margin`,
 // so the team plays alone whenever guidance would not help.
 //
+// guide.planner_view: team (beyond the paper) limits it to what the team has seen:
+// it plans on a world where a hider inside a seeker's view square (obs.view_half;
+// with reveal: line_of_sight, also in its sight) is where it is, one seen before is
+// where it was last seen, and one never seen is not there.
+//
 // Deterministic: the clones' noise dice (sim.noise) are the planner's own stream,
 // derived from the episode seed and the decision step, never the game's.
 #include <deque>
@@ -27,7 +32,7 @@ namespace hns {
 
 class PlannerOperator : public Operator {
  public:
-  PlannerOperator(Episode& episode, const GuideConfig& cfg);
+  PlannerOperator(Episode& episode, const GuideConfig& cfg, const ObservationConfig& view = {});
   void decide(Episode& episode) override;
   const GuideSession& session() const override { return session_; }
 
@@ -46,7 +51,9 @@ class PlannerOperator : public Operator {
     int step;  // the decision step it was seen at
     std::unique_ptr<World> world;
     TeamController team;
+    std::vector<std::optional<Vec2>> known;  // planner_view team: what the team knew of each hider then
   };
+  void remember_hiders(const World& world);
   uint64_t next_dice(const World& world) const;
   int delay_steps(const World& world) const;
   bool may_plan(double t) const;
@@ -56,6 +63,9 @@ class PlannerOperator : public Operator {
   double score(const World& start, const World& end) const;
 
   GuideConfig cfg_;
+  ObservationConfig view_;
+  bool team_view_ = false;
+  std::vector<std::optional<Vec2>> last_seen_;  // each hider where the team last saw it
   GuideSession session_;
   std::deque<Seen> seen_;  // what it saw at the decision steps a plan may use, newest last
   int controlled_ = -1;    // the seeker it commanded and has not handed back

@@ -6,6 +6,7 @@
 // turns, moves, collides (Box2D) and captures. It knows neither GL nor torch.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "hns/config/config.hpp"
@@ -46,6 +47,10 @@ class World {
   // its own (a planner that must not foresee the game's dice).
   std::unique_ptr<World> clone() const;
   std::unique_ptr<World> clone(uint64_t noise_seed) const;
+  // A clone (with its own noise stream) as one who knows only some hiders sees it:
+  // hider h at known[h] (at rest where that is not where it is), or, with none, out
+  // of the game (the planner's team view).
+  std::unique_ptr<World> clone_known(uint64_t noise_seed, const std::vector<std::optional<Vec2>>& known) const;
 
   // One physics step; headings are desired yaws (rad), one per agent.
   void step(const std::vector<double>& seeker_headings, const std::vector<double>& hider_headings);
