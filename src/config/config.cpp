@@ -2,6 +2,7 @@
 #include "hns/config/setting.hpp"
 
 #include <filesystem>
+#include <set>
 #include <fstream>
 #include <sstream>
 
@@ -67,6 +68,22 @@ void apply_node(Config& cfg, const YAML::Node& root, const std::string& source) 
   reader.reject_unknown();
 }
 
+// A key written twice in one mapping: YAML leaves it to the reader, and ours would
+// take the first silently; it is an error naming the key and its second line.
+void reject_duplicate_keys(const YAML::Node& node, const std::string& path, const std::string& source) {
+  if (node.IsSequence())
+    for (const YAML::Node& item : node) reject_duplicate_keys(item, path, source);
+  if (!node.IsMap()) return;
+  std::set<std::string> keys;
+  for (const auto& pair : node) {
+    const std::string key = pair.first.Scalar(), full = path.empty() ? key : path + "." + key;
+    if (!keys.insert(key).second)
+      throw ConfigError(source + ": key '" + full + "' is written twice (again at line " +
+                        std::to_string(pair.first.Mark().line + 1) + ")");
+    reject_duplicate_keys(pair.second, full, source);
+  }
+}
+
 }  // namespace
 
 void apply_yaml(Config& cfg, const std::string& yaml_text, const std::string& source) {
@@ -76,6 +93,7 @@ void apply_yaml(Config& cfg, const std::string& yaml_text, const std::string& so
   } catch (const YAML::ParserException& e) {
     throw ConfigError(source + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  reject_duplicate_keys(root, "", source);
   apply_node(cfg, root, source);
 }
 

@@ -75,6 +75,13 @@ TEST(Config, UnknownKeyNamesKeyAndFile) {
   EXPECT_EQ(error_of("sim:\n  agents:\n    sped: 3\n"), "exp.yaml: unknown key 'sim.agents.sped'");
 }
 
+TEST(Config, AKeyWrittenTwiceNamesKeyFileAndLine) {
+  EXPECT_EQ(error_of("train:\n  epochs: 5\n  lr: 0.1\n  epochs: 7\n"),
+            "exp.yaml: key 'train.epochs' is written twice (again at line 4)");
+  EXPECT_EQ(error_of("observation:\n  size: 48\nobservation:\n  size: 32\n"),
+            "exp.yaml: key 'observation' is written twice (again at line 3)");
+}
+
 TEST(Config, WrongTypeNamesKey) {
   const std::string e = error_of("sim:\n  agents:\n    hider_speed: fast\n");
   EXPECT_NE(e.find("exp.yaml: key 'sim.agents.hider_speed': expected a number"), std::string::npos) << e;
