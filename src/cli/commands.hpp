@@ -143,6 +143,12 @@ struct MergeOptions {
 
 int run_merge(const MergeOptions& o);
 
+struct QuantizeOptions {
+  CommonOptions common;
+  std::string run;
+};
+int run_quantize(const QuantizeOptions& o);
+
 struct InfoOptions {
   std::string path;
 };

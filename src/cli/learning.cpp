@@ -141,7 +141,24 @@ int run_train(const TrainOptions& o) {
       lock.emplace(o.out);
     }
     const std::string policy = train(request);
-    if (writer) std::cout << "train: " << request.cfg.train.method << " -> " << policy << "\n";
+    if (writer) {
+      // int8's calibration kept in the run: evaluation then reads only the run.
+      const auto kept = write_int8_calibrations(o.out, request.cfg);
+      if (!kept.empty()) std::cout << "train: int8 calibration of " << kept.size() << " checkpoints kept in " << o.out << "\n";
+      std::cout << "train: " << request.cfg.train.method << " -> " << policy << "\n";
+    }
+    return 0;
+  });
+}
+
+int run_quantize(const QuantizeOptions& o) {
+  return guarded([&]() -> int {
+    const Config cfg = resolve(o.common, {});
+    if (!fs::is_directory(o.run)) return fail(o.run + ": no such run folder");
+    OutputLock lock(o.run);
+    const auto kept = write_int8_calibrations(o.run, cfg);
+    if (kept.empty()) return fail(o.run + ": no checkpoint that acts (or a build without oneDNN)");
+    for (const auto& file : kept) std::cout << "quantize: " << file << "\n";
     return 0;
   });
 }

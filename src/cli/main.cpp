@@ -325,6 +325,13 @@ std::vector<Command> command_table() {
             i.add_option("path", o.path, "an hns dataset (.h5), a train run folder or a checkpoint (.pt)")->required();
           },
           run_info),
+      command<QuantizeOptions>(
+          "", "quantize", "keep eval.precision=int8's calibration in a run folder (training does it since it exists)",
+          kStandard,
+          [](CLI::App& q, QuantizeOptions& o) {
+            q.add_option("run", o.run, "a train run folder (give the --config you evaluate it with)")->required();
+          },
+          run_quantize),
       command<CommonOptions>(
           "", "config", "print the resolved config as YAML", kStandard, [](CLI::App&, CommonOptions&) {}, run_config),
   };

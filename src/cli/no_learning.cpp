@@ -31,6 +31,7 @@ int export_robomimic_file(const std::string&, const std::string&, const Config&,
 int run_train(const TrainOptions&) { return fail(needs_torch("hns train")); }
 int run_bench_train(const BenchTrainOptions&) { return fail(needs_torch("hns bench train")); }
 int run_bench_infer(const BenchInferOptions&) { return fail(needs_torch("hns bench infer")); }
+int run_quantize(const QuantizeOptions&) { return fail(needs_torch("hns quantize")); }
 int run_gradcam(const GradcamOptions&) { return fail(needs_torch("hns analyze gradcam")); }
 int run_analyze_targets(const AnalyzeTargetsOptions&) { return fail(needs_torch("hns analyze targets")); }
 int run_analyze_guidance(const AnalyzeGuidanceOptions&) { return fail(needs_torch("hns analyze guidance")); }

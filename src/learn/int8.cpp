@@ -77,11 +77,13 @@ torch::Tensor apply(const QConv& q, const torch::Tensor& x) {
 // Static activation ranges: the fp32 trunk (folded) on the calibration stacks, the
 // largest |value| of each tensor the int8 trunk stores; u8 after a ReLU, s8 for a
 // downsample shortcut (it has no ReLU).
-void calibrate(Trunk& t, const uint8_t* stacks, int64_t samples, int channels, int size) {
+Int8Ranges measure(const Trunk& t, const uint8_t* stacks, int64_t samples, int channels, int size) {
   torch::NoGradGuard no_grad;
   const int64_t bytes = int64_t{channels} * size * size;
-  float stem = 0;
-  std::vector<float> hidden(t.blocks.size(), 0), shortcut(t.blocks.size(), 0), out(t.blocks.size(), 0);
+  Int8Ranges r;
+  r.hidden.assign(t.blocks.size(), 0);
+  r.shortcut.assign(t.blocks.size(), 0);
+  r.out.assign(t.blocks.size(), 0);
   auto peak = [](float& at, const torch::Tensor& x) { at = std::max(at, x.abs().max().item<float>()); };
   for (int64_t first = 0; first < samples; first += 128) {
     const int64_t n = std::min<int64_t>(128, samples - first);
@@ -90,29 +92,37 @@ void calibrate(Trunk& t, const uint8_t* stacks, int64_t samples, int channels, i
             .to(torch::kFloat32)
             .div(255.0f);
     torch::Tensor y = torch::relu(apply(t.stem, x));
-    peak(stem, y);
+    peak(r.stem, y);
     y = torch::max_pool2d(y, 3, 2, 1);
     for (size_t i = 0; i < t.blocks.size(); ++i) {
       const QBlock& b = t.blocks[i];
       const torch::Tensor h = torch::relu(apply(b.conv1, y));
-      peak(hidden[i], h);
+      peak(r.hidden[i], h);
       torch::Tensor s = y;
-      if (b.down) peak(shortcut[i], s = apply(*b.down, y));
+      if (b.down) peak(r.shortcut[i], s = apply(*b.down, y));
       y = torch::relu(apply(b.conv2, h) + s);
-      peak(out[i], y);
+      peak(r.out[i], y);
     }
   }
+  return r;
+}
+
+// The scales each quantised tensor takes from its range.
+void set_scales(Trunk& t, const Int8Ranges& r) {
+  if (r.hidden.size() != t.blocks.size() || r.shortcut.size() != t.blocks.size() || r.out.size() != t.blocks.size())
+    throw TrainError("int8: the calibration has " + std::to_string(r.hidden.size()) + " blocks, the encoder " +
+                     std::to_string(t.blocks.size()));
   auto scale = [](float range, float levels) { return std::max(range, 1e-6f) / levels; };
   t.stem.in_scale = 1.0f / 255.0f;  // the maps' bytes, as to_input divides them
-  t.stem.out_scale = scale(stem, 255);
+  t.stem.out_scale = scale(r.stem, 255);
   float in = t.stem.out_scale;  // the max-pool keeps its input's scale
   for (size_t i = 0; i < t.blocks.size(); ++i) {
     QBlock& b = t.blocks[i];
     b.conv1.in_scale = in;
-    b.conv1.out_scale = scale(hidden[i], 255);
-    if (b.down) b.down->in_scale = in, b.down->out_scale = scale(shortcut[i], 127);
+    b.conv1.out_scale = scale(r.hidden[i], 255);
+    if (b.down) b.down->in_scale = in, b.down->out_scale = scale(r.shortcut[i], 127);
     b.conv2.in_scale = b.conv1.out_scale;
-    b.conv2.out_scale = in = scale(out[i], 255);
+    b.conv2.out_scale = in = scale(r.out[i], 255);
   }
 }
 
@@ -253,14 +263,21 @@ struct Int8Encoder::Impl {
   }
 };
 
-Int8Encoder::Int8Encoder(EncoderImpl& encoder, int channels, int size, const uint8_t* calibration, int64_t samples)
-    : impl_(std::make_unique<Impl>()) {
+Int8Ranges measure_int8_ranges(EncoderImpl& encoder, int channels, int size, const uint8_t* stacks, int64_t samples) {
   if (samples < 1) throw TrainError("int8: no calibration samples");
+  return measure(fold_trunk(encoder), stacks, samples, channels, size);
+}
+
+Int8Encoder::Int8Encoder(EncoderImpl& encoder, int channels, int size, const uint8_t* calibration, int64_t samples)
+    : Int8Encoder(encoder, channels, size, measure_int8_ranges(encoder, channels, size, calibration, samples)) {}
+
+Int8Encoder::Int8Encoder(EncoderImpl& encoder, int channels, int size, const Int8Ranges& ranges)
+    : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.channels = channels;
   m.size = size;
   m.trunk = fold_trunk(encoder);
-  calibrate(m.trunk, calibration, samples, channels, size);
+  set_scales(m.trunk, ranges);
   m.weights.push_back(quantise(m.trunk.stem));
   for (const QBlock& b : m.trunk.blocks) {
     m.weights.push_back(quantise(b.conv1));
@@ -315,7 +332,13 @@ bool int8_built() { return false; }
 
 struct Int8Encoder::Impl {};
 
+Int8Ranges measure_int8_ranges(EncoderImpl&, int, int, const uint8_t*, int64_t) {
+  throw TrainError("eval.precision=int8: this build has no oneDNN (install libdnnl-dev and rebuild)");
+}
 Int8Encoder::Int8Encoder(EncoderImpl&, int, int, const uint8_t*, int64_t) {
+  throw TrainError("eval.precision=int8: this build has no oneDNN (install libdnnl-dev and rebuild)");
+}
+Int8Encoder::Int8Encoder(EncoderImpl&, int, int, const Int8Ranges&) {
   throw TrainError("eval.precision=int8: this build has no oneDNN (install libdnnl-dev and rebuild)");
 }
 Int8Encoder::~Int8Encoder() = default;

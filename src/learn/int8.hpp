@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "hns/learn/model.hpp"
 
@@ -20,8 +21,21 @@ namespace hns {
 // Whether this build has oneDNN's headers (libdnnl-dev): without them int8 is refused.
 bool int8_built();
 
+// An encoder's static activation ranges: the largest |value| of each tensor the int8
+// trunk stores, measured once by the fp32 trunk on calibration stacks (kept beside
+// the checkpoint, so a run plays int8 without its data).
+struct Int8Ranges {
+  float stem = 0;
+  std::vector<float> hidden, shortcut, out;  // per residual block
+};
+
+// `encoder` in eval mode on the CPU; `stacks`: uint8 [samples, channels, size, size].
+Int8Ranges measure_int8_ranges(EncoderImpl& encoder, int channels, int size, const uint8_t* stacks, int64_t samples);
+
 class Int8Encoder {
  public:
+  // Quantised with ranges measured before.
+  Int8Encoder(EncoderImpl& encoder, int channels, int size, const Int8Ranges& ranges);
   // `encoder` in eval mode on the CPU; `calibration`: uint8 stacks [samples,
   // channels, size, size]. Throws TrainError where the build has no oneDNN.
   Int8Encoder(EncoderImpl& encoder, int channels, int size, const uint8_t* calibration, int64_t samples);

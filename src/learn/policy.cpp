@@ -14,6 +14,7 @@
 #include "hns/learn/precision.hpp"
 #include "hns/learn/samples.hpp"
 #include "int8.hpp"
+#include "int8_calibration.hpp"
 
 namespace hns {
 
@@ -25,11 +26,12 @@ struct LearnedPolicy::Impl {
   bool bf16 = false;
   // eval.precision = int8: the encoders quantised (the heads act in fp32).
   std::unique_ptr<Int8Encoder> int8, int8_mates;
+  EncoderRanges ranges;  // what int8 was quantised with
 };
 
-namespace {
-
 namespace fs = std::filesystem;
+
+namespace {
 
 // The D_heuristic int8 calibrates on: eval.calibration, else the first heuristic
 // dataset a stage of the policy's run trained on (its stages' inputs.txt).
@@ -51,7 +53,8 @@ std::string calibration_data(const Config& cfg, const std::string& where) {
         const std::string data = line.substr(10, last - 10);
         if (!fs::exists(data))
           throw TrainError(where + ": eval.precision=int8 calibrates on " + data + " (" +
-                           (stage / "inputs.txt").string() + "), which is missing: set eval.calibration=DATASET");
+                           (stage / "inputs.txt").string() + "), which is missing: set eval.calibration=DATASET (or keep the calibration in the run with hns quantize "
+                           "before moving it)");
         return data;
       }
     }
@@ -78,13 +81,29 @@ SampleSet calibration_set(const std::string& data, const Config& cfg) {
   return set;
 }
 
-void quantise_encoders(PolicyNetImpl& net, const Config& cfg, const std::string& where, int channels, int size,
-                       std::unique_ptr<Int8Encoder>& own, std::unique_ptr<Int8Encoder>& mates) {
-  const SampleSet set = calibration_set(calibration_data(cfg, where), cfg);
+// The ranges measured on the calibration set (eval.calibration, else the run's D_heuristic).
+EncoderRanges measure_ranges(PolicyNetImpl& net, const Config& cfg, const std::string& where, int channels, int size) {
+  EncoderRanges r;
+  r.data = calibration_data(cfg, where);
+  const SampleSet set = calibration_set(r.data, cfg);
   const auto n = static_cast<int64_t>(set.size_n());
-  own = std::make_unique<Int8Encoder>(*net.encoder, channels, size, set.stacks.data(), n);
-  if (net.mates_encoder)
-    mates = std::make_unique<Int8Encoder>(*net.mates_encoder, channels, size, set.stacks.data(), n);
+  r.samples = n;
+  r.own = measure_int8_ranges(*net.encoder, channels, size, set.stacks.data(), n);
+  if (net.mates_encoder) r.mates = measure_int8_ranges(*net.mates_encoder, channels, size, set.stacks.data(), n);
+  return r;
+}
+
+// The encoders quantised with the ranges kept beside the checkpoint, or (none kept,
+// `measure`, or eval.calibration named) measured now.
+void quantise_encoders(LearnedPolicy::Impl& p, const Config& cfg, const std::string& file, bool measure) {
+  std::optional<EncoderRanges> kept;
+  if (!measure && cfg.eval.calibration.empty()) kept = read_int8_calibration(file);
+  p.ranges = kept ? *kept : measure_ranges(*p.net, cfg, p.path, p.meta.channels, p.meta.size);
+  p.int8 = std::make_unique<Int8Encoder>(*p.net->encoder, p.meta.channels, p.meta.size, p.ranges.own);
+  if (p.net->mates_encoder && p.ranges.mates)
+    p.int8_mates = std::make_unique<Int8Encoder>(*p.net->mates_encoder, p.meta.channels, p.meta.size, *p.ranges.mates);
+  else if (p.net->mates_encoder)
+    throw TrainError(int8_calibration_file(file) + ": no ranges for the second encoder");
 }
 
 }  // namespace
@@ -100,6 +119,10 @@ const std::string& LearnedPolicy::path() const { return impl_->path; }
 const std::string& LearnedPolicy::method() const { return impl_->meta.method; }
 
 std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, const Config& cfg) {
+  return load(where, cfg, false);
+}
+
+std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, const Config& cfg, bool measure_int8) {
   const std::string file = policy_file(where);
   check_device(cfg.train.device);
   auto impl = std::make_unique<Impl>();
@@ -133,8 +156,34 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   if (impl->device.is_cpu()) to_channels_last(*impl->net);
   impl->net->eval();
   if (cfg.eval.small_convs == "dense") impl->net->prepare_small_inputs(m.size);
-  if (int8) quantise_encoders(*impl->net, cfg, where, m.channels, m.size, impl->int8, impl->int8_mates);
+  if (int8) quantise_encoders(*impl, cfg, file, measure_int8);
   return std::shared_ptr<LearnedPolicy>(new LearnedPolicy(std::move(impl)));
+}
+
+std::vector<std::string> write_int8_calibrations(const std::string& run, const Config& cfg) {
+  std::vector<std::string> written;
+  if (!int8_built()) return written;
+  std::vector<std::string> checkpoints;
+  if (fs::exists(fs::path(run) / "policy.pt")) checkpoints.push_back((fs::path(run) / "policy.pt").string());
+  if (fs::is_directory(fs::path(run) / "stages")) {
+    std::vector<std::string> stages;
+    for (const auto& e : fs::directory_iterator(fs::path(run) / "stages"))
+      if (fs::exists(e.path() / "best.pt")) stages.push_back((e.path() / "best.pt").string());
+    std::sort(stages.begin(), stages.end());
+    checkpoints.insert(checkpoints.end(), stages.begin(), stages.end());
+  }
+  Config int8 = cfg;
+  int8.eval.precision = "int8";
+  int8.train.device = "cpu";
+  for (const std::string& file : checkpoints) {
+    CheckpointMeta meta;
+    load_checkpoint(file, &meta);
+    if (meta.outputs != 2) continue;  // a team or teammate stage: it never acts
+    const auto policy = LearnedPolicy::load(file, int8, true);
+    write_int8_calibration(file, policy->impl_->ranges);
+    written.push_back(int8_calibration_file(file));
+  }
+  return written;
 }
 
 Vec2 waypoint_of(const Vec2& output, const Vec2& position, const std::string& targets, double direction_step) {

@@ -559,6 +559,45 @@ TEST(Int8, PolicyNeedsCalibrationDataAndActsNearFp32) {
   EXPECT_LT(max_gap, 0.5);
 }
 
+// A run's int8 calibration kept beside its checkpoint: the run plays int8 without
+// the data it was measured on, with the same outputs; a checkpoint with other bytes
+// does not take another's calibration.
+TEST(Int8, AKeptCalibrationPlaysWithoutItsDataTheSameOutputs) {
+  if (!int8_built()) GTEST_SKIP() << "no oneDNN in this build";
+  torch::manual_seed(6);
+  PolicyNet net(NetKind::Single, 20, 2);
+  net->eval();
+  const std::string run = scratch("int8_run");
+  std::filesystem::create_directories(run);
+  CheckpointMeta meta;
+  meta.method = meta.stage = "il-long";
+  meta.size = 32;
+  save_checkpoint(run + "/policy.pt", net, meta);
+  Config cfg;
+  cfg.observation.size = 32;
+  cfg.sim.time.episode_seconds = 12;
+  cfg.collect.settings = "3v3";
+  cfg.collect.episodes = 2;
+  cfg.eval.calibration = scratch("int8_kept.h5");
+  cfg.eval.calibration_samples = 64;
+  collect(cfg, cfg.eval.calibration, false);
+  cfg.eval.precision = "int8";
+  const torch::Tensor pixels = torch::randint(0, 256, {8, 20, 32, 32}, torch::kUInt8);
+  const std::vector<Vec2> at(8, Vec2(0.5, 1.5));
+  const auto measured = LearnedPolicy::load(run, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
+  ASSERT_EQ(write_int8_calibrations(run, cfg).size(), 1u);
+  // The data gone: the kept ranges, the same outputs to the bit.
+  std::filesystem::remove(cfg.eval.calibration);
+  cfg.eval.calibration.clear();
+  const auto kept = LearnedPolicy::load(run, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
+  for (size_t i = 0; i < at.size(); ++i) EXPECT_EQ(kept[i], measured[i]) << i;
+  // Retrained (other bytes): its calibration is not this checkpoint's.
+  torch::manual_seed(7);
+  PolicyNet other(NetKind::Single, 20, 2);
+  save_checkpoint(run + "/policy.pt", other, meta);
+  EXPECT_THROW(LearnedPolicy::load(run, cfg), TrainError);
+}
+
 TEST(Training, FineTuningChangesTheHeadOnly) {
   Config cfg;
   cfg.sim.time.episode_seconds = 12;

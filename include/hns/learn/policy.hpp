@@ -23,8 +23,14 @@ class LearnedPolicy : public SeekerPolicy {
   // checkpoint's input spec (frames, size) does not match cfg.observation.
   // cfg.eval.small_convs = dense: the encoders' convolutions on inputs of at most
   // 2 x 2 pixels run as dense matrix products (model.hpp DenseConv).
+  // eval.precision = int8 quantises the encoders with the ranges kept beside the
+  // checkpoint (CHECKPOINT.int8.json), else measured on the run's D_heuristic;
+  // `measure_int8` measures them even where kept ones exist.
   static std::shared_ptr<LearnedPolicy> load(const std::string& run_or_checkpoint, const Config& cfg);
+  static std::shared_ptr<LearnedPolicy> load(const std::string& run_or_checkpoint, const Config& cfg,
+                                             bool measure_int8);
   ~LearnedPolicy() override;
+  struct Impl;  // policy.cpp
 
   const std::string& path() const;
   const std::string& method() const;
@@ -36,10 +42,17 @@ class LearnedPolicy : public SeekerPolicy {
   std::vector<Vec2> predict(const uint8_t* stacks, const std::vector<Vec2>& positions) override;
 
  private:
-  struct Impl;
+  friend std::vector<std::string> write_int8_calibrations(const std::string& run, const Config& cfg);
   explicit LearnedPolicy(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// eval.precision=int8's calibration of every acting checkpoint of a run (its
+// policy.pt and each stage's best.pt that predicts a position), measured on its
+// D_heuristic (or eval.calibration) and kept beside each: the run then plays int8
+// without its data, with the bytes it played before. Returns the files written
+// (none in a build without oneDNN).
+std::vector<std::string> write_int8_calibrations(const std::string& run, const Config& cfg);
 
 // Loads runs for parse_team (policy/seeker_policy.hpp), with the torch threads
 // cfg.train.threads names.
