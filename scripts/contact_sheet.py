@@ -26,13 +26,13 @@ for i, (label, folder) in enumerate(rows):
         ax = axes[i][j]
         ax.axis("off")
         k = int(round(t / args.step))
+        title = f"{t:.0f} s" if i == 0 else ""
         if k < len(frames):  # a game that ended sooner shows its last frame once
             ax.imshow(mpimg.imread(os.path.join(folder, frames[k])))
         elif j == 0 or int(round(times[j - 1] / args.step)) < len(frames):
             ax.imshow(mpimg.imread(os.path.join(folder, frames[-1])))
-            ax.set_title(f"ended {len(frames) * args.step - args.step:.0f} s", fontsize=8)
-        if i == 0:
-            ax.set_title(f"{t:.0f} s", fontsize=9)
+            title = (title + "\n" if title else "") + f"ended {len(frames) * args.step - args.step:.0f} s"
+        ax.set_title(title, fontsize=8)
         if j == 0:
             ax.text(-0.05, 0.5, label, transform=ax.transAxes, ha="right", va="center", fontsize=9, rotation=90)
 fig.tight_layout()

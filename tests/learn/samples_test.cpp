@@ -124,7 +124,7 @@ TEST(Samples, GuidanceMinutesTakeWholeEpisodesInTurn) {
   EXPECT_EQ(taken[1].first, 1u);
   EXPECT_EQ(taken[2].first, 0u);
   EXPECT_EQ(select_episodes(paths, {1.0, 2.05}).size(), 5u);
-  EXPECT_THROW(select_episodes(paths, {1.0, 2.5}), std::runtime_error);
+  EXPECT_THROW(select_episodes(paths, {1.0, 2.5}), std::invalid_argument);
   // Without minutes the fraction decides: the first half of each dataset.
   EXPECT_EQ(select_episodes(paths, {0.5, 0.0}).size(), 3u);
 }
