@@ -93,11 +93,15 @@ int serve_study(const Config& cfg, const GuideOptions& o, const std::vector<std:
   if (ours && !o.resume && !o.common.overwrite)
     return fail("--out " + o.out + ": a served study's folder already: --resume continues its participants' files, "
                 "--overwrite replaces each as its participant joins");
-  std::filesystem::create_directories(o.out);
-  OutputLock lock((std::filesystem::path(o.out) / "server").string());
-  write_file_atomically((std::filesystem::path(o.out) / kServeMarker).string(), "hns guide --serve\n");
-  write_file_atomically((std::filesystem::path(o.out) / "config.yaml").string(), to_yaml(cfg));
-  const int participants = serve_guidance(cfg, options, teammates);
+  // The folder, its marker and the resolved config once the address is bound.
+  std::optional<OutputLock> lock;
+  const auto make_folder = [&] {
+    std::filesystem::create_directories(o.out);
+    lock.emplace((std::filesystem::path(o.out) / "server").string());
+    write_file_atomically((std::filesystem::path(o.out) / kServeMarker).string(), "hns guide --serve\n");
+    write_file_atomically((std::filesystem::path(o.out) / "config.yaml").string(), to_yaml(cfg));
+  };
+  const int participants = serve_guidance(cfg, options, teammates, make_folder);
   std::printf("guide: served %d participants -> %s\n", participants, o.out.c_str());
   return 0;
 }

@@ -202,10 +202,12 @@ std::pair<std::string, int> parse_serve_address(const std::string& text) {
   return {host, static_cast<int>(p)};
 }
 
-int serve_guidance(const Config& cfg, const ServeOptions& options, const DeciderFactory& teammates) {
+int serve_guidance(const Config& cfg, const ServeOptions& options, const DeciderFactory& teammates,
+                   const std::function<void()>& bound) {
   const GuideStopSignals signals;
   GuideServer server(cfg, options, teammates);
   const int port = server.listen();
+  if (bound) bound();
   std::printf("guide: serving http://%s:%d/?token=%s (a participant's link adds &participant=ID) -> %s\n",
               options.host.c_str(), port, server.token().c_str(), options.out_dir.c_str());
   std::fflush(stdout);

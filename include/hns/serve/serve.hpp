@@ -9,6 +9,7 @@
 // arenas (guide.seed and their id), their own file OUT/ID.h5 (OUT/ID.h5.partial
 // until their timed block ends; a reconnection with the same id continues it) and an
 // optional practice block in OUT/ID.practice.h5.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,11 @@ struct ServeOptions {
 };
 
 // Serves until SIGINT/SIGTERM (or request_guide_stop()); every episode in progress
-// is then kept, truncated. Returns the number of participants seen.
-int serve_guidance(const Config& cfg, const ServeOptions& options, const DeciderFactory& teammates = {});
+// is then kept, truncated. `bound` runs once the address is bound, before any
+// participant is served (the caller makes the output folder then: a refused address
+// leaves nothing). Returns the number of participants seen.
+int serve_guidance(const Config& cfg, const ServeOptions& options, const DeciderFactory& teammates = {},
+                   const std::function<void()>& bound = {});
 
 // `hns bench serve`: input-to-effect latency and frame delivery with `sessions`
 // concurrent participants on localhost, printed as key=value lines.
