@@ -50,6 +50,7 @@ void bench_once(const Config& cfg, int sessions, double seconds) {
   options.out_dir = dir.string();
   options.token = "bench";
   options.quiet = true;
+  options.max_participants = sessions;
   serve::GuideServer server(bench_cfg, options, {});
   const int port = server.listen();
   std::thread io([&] { server.run(); });
@@ -87,7 +88,10 @@ void bench_once(const Config& cfg, int sessions, double seconds) {
   long long seq = 0;
   long frames_at_start = 0;
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  for (auto& c : clients) frames_at_start += c->frames;
+  for (auto& c : clients) {
+    std::lock_guard<std::mutex> lock(c->mutex);
+    frames_at_start += c->frames;
+  }
   const auto measured_from = Clock::now();
   while (Clock::now() - t0 < std::chrono::duration<double>(seconds)) {
     for (auto& c : clients) {

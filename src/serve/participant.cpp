@@ -16,6 +16,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Json = nlohmann::json;
 constexpr size_t kMaxMessageBytes = 512;
+constexpr size_t kMaxInbox = 64;  // inputs waiting for the session thread
 constexpr uint64_t kPracticeTag = 0x5052414354494345ull;  // "PRACTICE"
 
 uint64_t fnv1a(const std::string& s) {
@@ -66,21 +67,47 @@ std::string png_of(const cv::Mat& bgr) {
   return std::string(bytes.begin(), bytes.end());
 }
 
-// A writer for `path`: continued when it exists (unless overwrite), else new.
-DatasetWriter open_writer(const std::string& path, const std::string& config_yaml, bool overwrite) {
-  if (!overwrite && std::filesystem::exists(path)) return DatasetWriter::resume(path, config_yaml);
-  return DatasetWriter::create(path, config_yaml);
+// Every HDF5 call of every session under one lock: Debian's HDF5 is not thread-safe.
+std::mutex& hdf5_mutex() {
+  static std::mutex m;
+  return m;
 }
 
 // The session minutes of a file's last episode (0 when none).
 double minutes_so_far(const std::string& path) {
   if (!std::filesystem::exists(path)) return 0;
+  std::lock_guard<std::mutex> lock(hdf5_mutex());
   const DatasetReader reader(path);
   double minutes = 0;
   for (const std::string& name : reader.episodes()) minutes = std::max(minutes, reader.read(name).session_minutes);
   return minutes;
 }
 }  // namespace
+
+// A participant's file: continued when it exists (unless overwrite), else new.
+SharedWriter::SharedWriter(const std::string& path, const std::string& config_yaml, bool overwrite) {
+  std::lock_guard<std::mutex> lock(hdf5_mutex());
+  if (!overwrite && std::filesystem::exists(path))
+    writer_.emplace(DatasetWriter::resume(path, config_yaml));
+  else
+    writer_.emplace(DatasetWriter::create(path, config_yaml));
+}
+SharedWriter::~SharedWriter() {
+  std::lock_guard<std::mutex> lock(hdf5_mutex());
+  writer_.reset();
+}
+int SharedWriter::complete_count() const {
+  std::lock_guard<std::mutex> lock(hdf5_mutex());
+  return writer_->complete_count();
+}
+void SharedWriter::write(const EpisodeRecord& record) {
+  std::lock_guard<std::mutex> lock(hdf5_mutex());
+  writer_->write(record);
+}
+void SharedWriter::close() {
+  std::lock_guard<std::mutex> lock(hdf5_mutex());
+  writer_->close();
+}
 
 bool valid_participant(const std::string& id) {
   if (id.empty() || id.size() > 40) return false;
@@ -130,6 +157,7 @@ void ParticipantSession::receive(const std::string& text) {
   try {
     Message m = parse_message<Message>(text);
     std::lock_guard<std::mutex> lock(mutex_);
+    if (inbox_.size() >= kMaxInbox) throw std::invalid_argument("too many inputs at once: this one is dropped");
     inbox_.push_back(m);
     wake_.notify_all();
   } catch (const std::invalid_argument& e) {
@@ -137,12 +165,14 @@ void ParticipantSession::receive(const std::string& text) {
   }
 }
 
+void ParticipantSession::request_stop() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  stopping_ = true;
+  wake_.notify_all();
+}
+
 void ParticipantSession::stop() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
-    wake_.notify_all();
-  }
+  request_stop();
   if (thread_.joinable()) thread_.join();
 }
 
@@ -177,7 +207,9 @@ void ParticipantSession::run() {
     failure_ = std::string(e.what());
     phase_ = "failed";
     phase_text_ = "The session stopped: " + failure_ + ". Tell the experimenter.";
-    if (outbox_) outbox_->text(Json{{"type", "phase"}, {"phase", phase_}, {"text", phase_text_}}.dump());
+    if (outbox_)
+      outbox_->text(Json{{"type", "phase"}, {"phase", phase_}, {"text", phase_text_}}.dump(
+          -1, ' ', false, Json::error_handler_t::replace));
   }
 }
 
@@ -209,7 +241,7 @@ void ParticipantSession::run_protocol() {
   controls_ = std::make_unique<GuideControls>(cfg_.observation.size * cfg_.guide.view_scale,
                                               cfg_.sim.arena.half_size + cfg_.sim.arena.wall_thickness);
   if (protocol_.practice > 0) {
-    DatasetWriter practice = open_writer(practice_path, config_yaml, protocol_.overwrite);
+    SharedWriter practice(practice_path, config_yaml, protocol_.overwrite);
     for (int i = practice.complete_count(); i < protocol_.practice; ++i) {
       const std::string text = "Practice episode " + std::to_string(i + 1) + " of " +
                                std::to_string(protocol_.practice) +
@@ -220,7 +252,7 @@ void ParticipantSession::run_protocol() {
     practice.close();
   }
   double minutes = protocol_.overwrite ? 0 : minutes_so_far(partial_path);
-  DatasetWriter writer = open_writer(partial_path, config_yaml, protocol_.overwrite);
+  SharedWriter writer(partial_path, config_yaml, protocol_.overwrite);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stats_.minutes = minutes;
@@ -250,7 +282,7 @@ void ParticipantSession::run_protocol() {
 
 bool ParticipantSession::should_leave() const { return stopping_ || !outbox_; }
 
-ParticipantSession::Outcome ParticipantSession::play(DatasetWriter& writer, int index, uint64_t run_seed,
+ParticipantSession::Outcome ParticipantSession::play(SharedWriter& writer, int index, uint64_t run_seed,
                                                      bool practice) {
   const Setting setting = cfg_.guide.setting;
   Episode episode(cfg_.sim, setting, episode_seed(SeedPurpose::Human, run_seed, index), index);
@@ -310,8 +342,13 @@ ParticipantSession::Outcome ParticipantSession::play(DatasetWriter& writer, int 
         const bool go_on = view.controls().apply(guide, m.input, episode.decision_step());
         if (m.seq >= 0) send(Json{{"type", "applied"}, {"seq", m.seq}, {"step", episode.decision_step()}}.dump());
         if (!go_on) outcome = Outcome::Stopped;
-        show();
         lock.lock();
+        // The view once the inputs that came together are applied (a flood renders once).
+        if (inbox_.empty() && outcome == Outcome::Finished) {
+          lock.unlock();
+          show();
+          lock.lock();
+        }
         if (outcome != Outcome::Finished) break;
         continue;
       }

@@ -3,10 +3,12 @@
 // timed block with breaks between episodes, done), their episodes in real time on
 // their own thread, their D_human file. Everything they do acts through the
 // GuideControls the window uses, so a session records what the window would.
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -31,6 +33,19 @@ struct Protocol {
   int practice = 0;        // practice episodes, recorded to OUT/<id>.practice.h5 (never D_human)
   double minutes = 0;      // timed block: episodes until this many minutes of play; 0: guide.episodes episodes
   bool overwrite = false;  // a participant's old files are replaced, not continued
+};
+
+// A DatasetWriter whose every call holds the sessions' one HDF5 lock.
+class SharedWriter {
+ public:
+  SharedWriter(const std::string& path, const std::string& config_yaml, bool overwrite);
+  ~SharedWriter();
+  int complete_count() const;
+  void write(const EpisodeRecord& record);
+  void close();
+
+ private:
+  std::optional<DatasetWriter> writer_;
 };
 
 struct SessionStats {
@@ -58,7 +73,9 @@ class ParticipantSession {
   bool attached() const;
   // One message of the page (JSON). A malformed one gets an error reply and changes nothing.
   void receive(const std::string& text);
-  // Server shutdown: the episode in progress is kept, truncated; joins the thread.
+  // Server shutdown: the episode in progress is kept, truncated; request_stop() asks
+  // without waiting (every session at once), stop() also joins the thread.
+  void request_stop();
   void stop();
   SessionStats stats() const;
   // The session's error (a write that failed), empty while none.
@@ -74,7 +91,7 @@ class ParticipantSession {
   void run();
   void run_protocol();
   bool wait_for_start(const std::string& phase, const std::string& text);
-  Outcome play(DatasetWriter& writer, int index, uint64_t run_seed, bool practice);
+  Outcome play(SharedWriter& writer, int index, uint64_t run_seed, bool practice);
   void send(const std::string& json);
   void send_phase(const std::string& phase, const std::string& text);
   bool should_leave() const;  // stop or disconnection, under mutex_
@@ -91,7 +108,7 @@ class ParticipantSession {
   std::shared_ptr<Outbox> outbox_;
   std::deque<Message> inbox_;
   long connection_ = 0;  // counts attachments: an episode is lost when it changes
-  bool stopping_ = false;
+  std::atomic<bool> stopping_{false};
   SessionStats stats_;
   std::string phase_ = "welcome", phase_text_, failure_;
   std::thread thread_;

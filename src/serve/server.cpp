@@ -10,6 +10,7 @@
 #include "guide_server.hpp"
 #include "hns/guide/controls.hpp"
 #include "hns/guide/record.hpp"
+#include "hns/util/files.hpp"
 #include "hns/serve/serve.hpp"
 #include "participant.hpp"
 #include "transport.hpp"
@@ -92,6 +93,23 @@ struct GuideServer::Impl {
   std::unique_ptr<Transport> transport;
   std::map<std::string, std::unique_ptr<ParticipantSession>> participants;
   std::map<ConnectionId, std::string> connected;  // connection -> participant
+  std::map<std::string, ConnectionId> current;    // participant -> the connection their session is on
+  // Each participant's own key, made at their first connection and kept in OUT/ID.key:
+  // the shared token lets a browser in, the key alone reaches that participant's session.
+  std::map<std::string, std::string> keys;
+
+  std::string key_file(const std::string& id) const {
+    return (std::filesystem::path(options.out_dir) / (id + ".key")).string();
+  }
+  // The participant's key, from memory or their key file; empty before their first connection.
+  std::string key_of(const std::string& id) {
+    auto it = keys.find(id);
+    if (it != keys.end()) return it->second;
+    std::ifstream in(key_file(id));
+    std::string key;
+    if (in >> key && !options.overwrite) keys[id] = key;
+    return keys.count(id) ? key : "";
+  }
 
   HttpReply http(const std::string& resource) const {
     std::string path;
@@ -102,15 +120,17 @@ struct GuideServer::Impl {
     return {200, "text/html; charset=utf-8", page(cfg)};
   }
 
-  std::string refuse(const std::string& resource) const {
+  std::string refuse(const std::string& resource) {
     std::string path;
     auto query = parse_query(resource, path);
     if (path != "/ws") return "not found";
     if (query["token"] != token) return "wrong access token";
     const std::string id = query["participant"];
     if (id.empty()) return "a participant id is 1-40 letters, digits, '_' or '-'";
-    for (const auto& [connection, who] : connected)
-      if (who == id) return "participant " + id + " is connected elsewhere";
+    const std::string key = key_of(id);
+    if (!key.empty() && query["key"] != key)
+      return "participant " + id + " is another browser's (their link carries their key)";
+    if (current.count(id)) return "participant " + id + " is connected elsewhere";
     if (!participants.count(id) && static_cast<int>(participants.size()) >= options.max_participants)
       return "this server takes at most " + std::to_string(options.max_participants) + " participants";
     return "";
@@ -118,25 +138,44 @@ struct GuideServer::Impl {
 
   void open(ConnectionId connection, const std::string& resource) {
     std::string path;
-    const std::string id = parse_query(resource, path)["participant"];
-    auto& session = participants[id];
-    if (!session) {
+    auto query = parse_query(resource, path);
+    const std::string id = query["participant"];
+    // Two handshakes of one id (or past the cap) may both have passed refuse(): one stays.
+    const std::string why = refuse(resource);
+    if (!why.empty()) {
+      transport->close(connection, why);
+      return;
+    }
+    auto it = participants.find(id);
+    if (it == participants.end()) {
       Protocol protocol{options.out_dir, options.practice, options.minutes, options.overwrite};
-      session = std::make_unique<ParticipantSession>(cfg, protocol, id, teammates);
+      it = participants.emplace(id, std::make_unique<ParticipantSession>(cfg, protocol, id, teammates)).first;
       if (!options.quiet) {
         std::printf("guide: participant %s joined\n", id.c_str());
         std::fflush(stdout);
       }
     }
+    std::string key = key_of(id);
+    if (key.empty()) {
+      key = random_token();
+      write_file_atomically(key_file(id), key + "\n");
+      keys[id] = key;
+    }
     connected[connection] = id;
-    session->attach(std::make_shared<ConnectionOutbox>(*transport, connection));
+    current[id] = connection;
+    transport->send_text(connection, nlohmann::json{{"type", "key"}, {"key", key}}.dump());
+    it->second->attach(std::make_shared<ConnectionOutbox>(*transport, connection));
   }
 
   void close(ConnectionId connection) {
     auto it = connected.find(connection);
     if (it == connected.end()) return;
-    participants.at(it->second)->detach();
+    const std::string id = it->second;
     connected.erase(it);
+    if (current.count(id) && current[id] == connection) {
+      current.erase(id);
+      participants.at(id)->detach();
+    }
   }
 
   void message(ConnectionId connection, const std::string& text) {
@@ -177,6 +216,8 @@ void GuideServer::stop() { impl_->transport->stop(); }
 
 std::map<std::string, SessionStats> GuideServer::finish() {
   std::map<std::string, SessionStats> stats;
+  // Every session stops at once (none plays on while another writes its episode).
+  for (auto& [id, session] : impl_->participants) session->request_stop();
   for (auto& [id, session] : impl_->participants) {
     session->stop();
     stats[id] = session->stats();
@@ -217,9 +258,17 @@ int serve_guidance(const Config& cfg, const ServeOptions& options, const Decider
     while (!done.load() && !guide_stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     server.stop();
   });
+  // Joined however run() ends (an exception must not meet a joinable thread).
+  struct Join {
+    std::atomic<bool>& done;
+    std::thread& thread;
+    ~Join() {
+      done.store(true);
+      if (thread.joinable()) thread.join();
+    }
+  } join{done, watcher};
   server.run();
   done.store(true);
-  watcher.join();
   const auto stats = server.finish();
   for (const auto& [id, s] : stats)
     std::printf("guide: participant %s: %d episodes, %.1f minutes%s%s\n", id.c_str(), s.episodes, s.minutes,

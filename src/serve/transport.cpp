@@ -2,7 +2,9 @@
 #define ASIO_STANDALONE
 #include "transport.hpp"
 
+#include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -29,6 +31,39 @@ struct Transport::Impl {
   std::map<ConnectionId, websocketpp::connection_hdl> connections;
   std::map<const void*, ConnectionId> ids;
   ConnectionId next = 1;
+  // Pings every second: a browser that went away without closing (a dropped network, a
+  // sleeping laptop) misses its pongs and is closed, as a closed tab is.
+  std::unique_ptr<asio::steady_timer> pinger;
+  bool stopped = false;
+
+  void ping_all() {
+    if (stopped) return;
+    std::map<ConnectionId, websocketpp::connection_hdl> open;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      open = connections;
+    }
+    for (auto& [id, hdl] : open) {
+      std::error_code ec;
+      server.ping(hdl, "", ec);
+    }
+    pinger->expires_after(std::chrono::seconds(1));
+    pinger->async_wait([this](const std::error_code& ec) {
+      if (!ec) ping_all();
+    });
+  }
+
+  // A handler's exception must not leave run(): one line, and the connection goes.
+  template <class Body>
+  void guarded(websocketpp::connection_hdl hdl, Body&& body) {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hns: guide --serve: %s\n", e.what());
+      std::error_code ec;
+      server.close(hdl, websocketpp::close::status::internal_endpoint_error, "server error", ec);
+    }
+  }
 
   Server::connection_ptr find(ConnectionId id) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -55,15 +90,25 @@ Transport::Transport(TransportHandlers handlers) : impl_(std::make_unique<Impl>(
   m.server.set_max_message_size(kMaxMessage);
   m.server.set_http_handler([&m](websocketpp::connection_hdl hdl) {
     auto con = m.server.get_con_from_hdl(hdl);
-    const HttpReply reply = m.handlers.http(con->get_resource());
-    con->set_status(static_cast<websocketpp::http::status_code::value>(reply.status));
-    con->replace_header("Content-Type", reply.content_type);
-    con->replace_header("Cache-Control", "no-store");
-    con->set_body(reply.body);
+    try {
+      const HttpReply reply = m.handlers.http(con->get_resource());
+      con->set_status(static_cast<websocketpp::http::status_code::value>(reply.status));
+      con->replace_header("Content-Type", reply.content_type);
+      con->replace_header("Cache-Control", "no-store");
+      con->set_body(reply.body);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hns: guide --serve: %s\n", e.what());
+      con->set_status(websocketpp::http::status_code::internal_server_error);
+    }
   });
   m.server.set_validate_handler([&m](websocketpp::connection_hdl hdl) {
     auto con = m.server.get_con_from_hdl(hdl);
-    const std::string why = m.handlers.refuse(con->get_resource());
+    std::string why;
+    try {
+      why = m.handlers.refuse(con->get_resource());
+    } catch (const std::exception& e) {
+      why = "server error";
+    }
     if (why.empty()) return true;
     con->set_status(websocketpp::http::status_code::forbidden, why);
     return false;
@@ -76,7 +121,13 @@ Transport::Transport(TransportHandlers handlers) : impl_(std::make_unique<Impl>(
       m.connections[id] = hdl;
       m.ids[hdl.lock().get()] = id;
     }
-    m.handlers.open(id, m.server.get_con_from_hdl(hdl)->get_resource());
+    auto con = m.server.get_con_from_hdl(hdl);
+    con->set_pong_timeout(3000);
+    m.guarded(hdl, [&] { m.handlers.open(id, con->get_resource()); });
+  });
+  m.server.set_pong_timeout_handler([&m](websocketpp::connection_hdl hdl, std::string) {
+    std::error_code ec;
+    m.server.close(hdl, websocketpp::close::status::going_away, "no answer to pings", ec);
   });
   m.server.set_close_handler([&m](websocketpp::connection_hdl hdl) {
     ConnectionId id = m.id_of(hdl);
@@ -85,12 +136,12 @@ Transport::Transport(TransportHandlers handlers) : impl_(std::make_unique<Impl>(
       m.connections.erase(id);
       m.ids.erase(hdl.lock().get());
     }
-    if (id) m.handlers.close(id);
+    if (id) m.guarded(hdl, [&] { m.handlers.close(id); });
   });
   m.server.set_fail_handler([](websocketpp::connection_hdl) {});
   m.server.set_message_handler([&m](websocketpp::connection_hdl hdl, Server::message_ptr msg) {
     const ConnectionId id = m.id_of(hdl);
-    if (id) m.handlers.message(id, msg->get_payload());
+    if (id) m.guarded(hdl, [&] { m.handlers.message(id, msg->get_payload()); });
   });
 }
 
@@ -106,6 +157,8 @@ int Transport::listen(const std::string& host, int port) {
   impl_->server.start_accept(ec);
   if (ec)
     throw std::runtime_error("--serve: cannot accept on " + host + ":" + std::to_string(port) + ": " + ec.message());
+  impl_->pinger = std::make_unique<asio::steady_timer>(impl_->server.get_io_service());
+  impl_->ping_all();
   return impl_->server.get_local_endpoint(ec).port();
 }
 
@@ -114,6 +167,8 @@ void Transport::run() { impl_->server.run(); }
 void Transport::stop() {
   asio::post(impl_->server.get_io_service(), [this] {
     std::error_code ec;
+    impl_->stopped = true;
+    if (impl_->pinger) impl_->pinger->cancel();
     impl_->server.stop_listening(ec);
     std::map<ConnectionId, websocketpp::connection_hdl> open;
     {

@@ -4,7 +4,8 @@ its DevTools protocol over a pipe (the standard library only).
 
 Two participants at once: alice selects seeker 1 and clicks the view's centre, then
 her tab is closed mid-episode; bob selects seeker 2, clicks elsewhere and presses Esc.
-The server is stopped, restarted with --resume, and alice finishes her session. The
+The server is stopped, restarted with --resume, and alice (with her key; without it
+her id is refused) finishes her session. The
 test checks each file (the clicked waypoint in arena coordinates, the seeker under
 control, the interventions, truncation, the participant), that nothing is mixed, and
 that `hns guide --replay` of each file (the window's input path) writes the same bytes.
@@ -194,7 +195,12 @@ print(out, end="")
 # Restarted on the same folder: alice continues her own file and finishes it.
 server, port, token = serve("--resume")
 try:
-    alice = browser.open(f"http://127.0.0.1:{port}/?token={token}&participant=alice")
+    # Without her key (made at her first connection, kept in OUT/alice.key and in her link) the id is refused.
+    eve = browser.open(f"http://127.0.0.1:{port}/?token={token}&participant=alice")
+    eve.wait("/Disconnected/.test(document.getElementById('phase-text').textContent)", "the refusal")
+    eve.close()
+    key = open(os.path.join(study, "alice.key")).read().strip()
+    alice = browser.open(f"http://127.0.0.1:{port}/?token={token}&participant=alice&key={key}")
     alice.start()
     alice.wait("document.body.dataset.phase === 'done'", "alice's done page", seconds=60)
     alice.close()

@@ -37,21 +37,25 @@ struct Participant {
     };
     client = std::make_unique<serve::Client>("127.0.0.1", port, resource, h);
   }
-  // Waits for a message with this type (and phase, if given); the message.
+  // Waits for a message with this type (and phase, if given); the message (it and
+  // those before it are used up, those after it kept).
   Json wait(const std::string& type, const std::string& phase = "") {
     std::unique_lock<std::mutex> lock(mutex);
     Json found;
+    size_t at = 0;
     EXPECT_TRUE(cv.wait_for(lock, 20s,
                             [&] {
-                              for (const Json& m : messages)
+                              for (at = 0; at < messages.size(); ++at) {
+                                const Json& m = messages[at];
                                 if (m["type"] == type && (phase.empty() || m["phase"] == phase)) {
                                   found = m;
                                   return true;
                                 }
+                              }
                               return false;
                             }))
         << "no " << type << " " << phase;
-    messages.clear();
+    messages.erase(messages.begin(), messages.begin() + std::min(messages.size(), at + 1));
     return found;
   }
 };
@@ -166,15 +170,20 @@ TEST(GuideServe, AReconnectionContinuesTheParticipantsOwnFile) {
   Config cfg = small_config();
   cfg.guide.episodes = 2;
   Running r(cfg, options(dir.string()));
+  std::string key;
   {
     Participant a(r.port, "/ws?token=t0ken&participant=a");
+    key = a.wait("key")["key"];
     a.wait("phase", "break");
     a.client->send(R"({"type":"start"})");
     while (a.wait("status")["step"] < 3) {
     }  // a few steps played: then the connection is lost
   }
   std::this_thread::sleep_for(200ms);
-  Participant a(r.port, "/ws?token=t0ken&participant=a");
+  // The id alone no longer reaches the session: its key does.
+  EXPECT_THROW(Participant(r.port, "/ws?token=t0ken&participant=a"), std::runtime_error);
+  EXPECT_THROW(Participant(r.port, "/ws?token=t0ken&participant=a&key=" + std::string(32, '0')), std::runtime_error);
+  Participant a(r.port, "/ws?token=t0ken&participant=a&key=" + key);
   a.wait("phase", "break");
   a.client->send(R"({"type":"start"})");
   a.wait("phase", "done");
