@@ -18,12 +18,13 @@ interval clustered by episode (empty for reports from before that line).
 """
 import csv
 import json
+import os
 import pathlib
 import re
 import sys
 
-sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from paired_diff import outcomes, paired, pooled  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hns_stats  # noqa: E402
 
 FIELDS = ["operator", "finetune", "train_seed", "minutes", "policy", "team", "setting", "mean", "std",
           "diff_vs_0", "ci95_vs_0", "agreement"]
@@ -58,11 +59,11 @@ def curve_rows(res, op, finetune, seed, tag):
             path, zero = res / f"guidance_{tag}_{m}min_{s}.json", res / f"guidance_{tag}_0min_{s}.json"
             if not path.exists():
                 continue  # a setting left out (--settings)
-            _, a = outcomes(path)
+            _, a = hns_stats.outcomes(path)
             summary = json.loads(path.read_text())
             diff = half = ""
             if zero.exists():
-                d, h, *_ = paired(a, outcomes(zero)[1])
+                d, h, *_ = hns_stats.paired(a, hns_stats.outcomes(zero)[1])
                 diff, half = f"{100 * d:.1f}", f"{100 * h:.1f}"
             rows.append(dict(operator=op, finetune=finetune, train_seed=seed, minutes=m, policy=policy, team=team,
                              setting=s, mean=f"{100 * summary['success_mean']:.1f}",
@@ -111,13 +112,14 @@ def pooled_rows(res, rows, op, finetune):
     for (m, s), seeds in sorted(groups.items(), key=lambda g: (float(g[0][0]), g[0][1])):
         if len(seeds) < 2:
             continue
-        pairs = [(outcomes(res / f"guidance_{tag_of(op, finetune, seed)}_{m}min_{s}.json")[1],
-                  outcomes(res / f"guidance_{tag_of(op, finetune, seed)}_0min_{s}.json")[1]) for seed in sorted(seeds)]
-        (d, h, n, ra, rb), signs = pooled(pairs)
+        pairs = [(hns_stats.outcomes(res / f"guidance_{tag_of(op, finetune, seed)}_{m}min_{s}.json")[1],
+                  hns_stats.outcomes(res / f"guidance_{tag_of(op, finetune, seed)}_0min_{s}.json")[1])
+                 for seed in sorted(seeds)]
+        (d, h, n, ra, rb), signs = hns_stats.pooled(pairs)
         out.append(dict(operator=op, finetune=finetune, minutes=m, setting=s, train_seeds=" ".join(sorted(seeds)),
                         success_0=f"{100 * rb:.1f}", success=f"{100 * ra:.1f}", diff=f"{100 * d:.1f}",
-                        ci95=f"{100 * h:.1f}", pairs=n, resolved="yes" if abs(d) > h else "no",
-                        sign_agrees="yes" if all(x * d > 0 for x in signs) else "no"))
+                        ci95=f"{100 * h:.1f}", pairs=n, resolved="yes" if hns_stats.resolved(d, h) else "no",
+                        sign_agrees="yes" if hns_stats.sign_agrees(signs, d) else "no"))
     return out
 
 

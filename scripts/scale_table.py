@@ -16,8 +16,8 @@ import os
 import re
 import sys
 
-sys.path.insert(0, os.path.dirname(__file__))
-from paired_diff import outcomes, paired  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hns_stats  # noqa: E402
 
 COLUMNS = ["lever", "value", "samples", "epochs", "train_minutes", "val_loss", "success_3v3", "episodes",
            "samples_per_s", "diff_vs_base", "ci95", "pairs", "train_seeds", "sign_agrees"]
@@ -59,7 +59,7 @@ def collect_points(out):
         times = os.path.join(out, "times", point + ".train_s")
         seconds = sum(float(x) for x in open(times).read().split()) if os.path.exists(times) else float("nan")
         facts["minutes"] = seconds / 60
-        facts["outcomes"] = outcomes(os.path.join(out, "eval", name))[1]
+        facts["outcomes"] = hns_stats.outcomes(os.path.join(out, "eval", name))[1]
         points.setdefault((lever, value), {})[seed] = facts
     return points
 
@@ -83,12 +83,9 @@ def row_of(lever, value, seeds, base):
     row["diff_vs_base"] = row["ci95"] = row["pairs"] = row["sign_agrees"] = ""
     shared = sorted(s for s in seeds if base and s in base)
     if lever != "base" and shared:
-        mine = {(s,) + k: v for s in shared for k, v in seeds[s]["outcomes"].items()}
-        theirs = {(s,) + k: v for s in shared for k, v in base[s]["outcomes"].items()}
-        d, h, n, _, _ = paired(mine, theirs)
-        signs = {paired(seeds[s]["outcomes"], base[s]["outcomes"])[0] > 0 for s in shared}
+        (d, h, n, _, _), own = hns_stats.pooled([(seeds[s]["outcomes"], base[s]["outcomes"]) for s in shared])
         row.update(diff_vs_base=f"{100 * d:.1f}", ci95=f"{100 * h:.1f}", pairs=str(n),
-                   sign_agrees="yes" if len(signs) == 1 else "no")
+                   sign_agrees="yes" if hns_stats.signs_alike(own) else "no")
     return row
 
 

@@ -19,12 +19,13 @@ least two training seeds: one seed's resolved difference is one draw, not a clai
 import argparse
 import csv
 import json
+import os
 import pathlib
 import statistics
 import sys
 
-sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from paired_diff import outcomes, pooled  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hns_stats  # noqa: E402
 
 
 def at(seed):
@@ -218,16 +219,16 @@ def main():
         both = [s for s in sa if s in sb]
         pairs = []
         for s in both:
-            xa, xb = outcomes(pa(s))[1], outcomes(pb(s))[1]
+            xa, xb = hns_stats.outcomes(pa(s))[1], hns_stats.outcomes(pb(s))[1]
             if set(xa) != set(xb):
                 sys.exit(f"{pa(s)} and {pb(s)} are not the same episodes")
             pairs.append((xa, xb))
-        (d, h, n, _, _), own = pooled(pairs)
-        resolved, agrees = abs(d) > h, all(x * d > 0 for x in own)
+        (d, h, n, _, _), own = hns_stats.pooled(pairs)
+        resolved, agrees = hns_stats.resolved(d, h), hns_stats.sign_agrees(own, d)
         comparisons.append(dict(comparison=name, setting=setting, train_seeds=" ".join(both), diff=f"{100 * d:.1f}",
                                 ci95=f"{100 * h:.1f}", pairs=n, resolved="yes" if resolved else "no",
                                 sign_agrees="yes" if agrees else "no",
-                                claim="yes" if resolved and agrees and len(own) > 1 else "no",
+                                claim="yes" if hns_stats.claim(d, h, own) else "no",
                                 per_seed=" ".join(f"{100 * x:+.1f}" for x in own)))
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

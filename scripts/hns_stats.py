@@ -1,0 +1,78 @@
+"""The paired statistics every table uses, in one place (standard library only): two `hns eval`
+JSONs of the same episodes paired game by game, the difference in success with its paired 95%
+interval, its pooling over training seeds and the claim rule. scripts/paired_diff.py is its
+command-line face; guidance_table.py, scale_table.py and seed_study.py import it:
+
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import hns_stats
+
+Each episode (seed, index) is one pair; the interval is mean(d) +- 1.96 * sd(d) / sqrt(n) over the
+per-episode differences d in {-1, 0, 1}. Several training seeds pool their paired games (each
+seed's keyed apart by its place), and each seed keeps its own difference. A difference over
+training seeds is a claim only where it is resolved (the interval excludes 0), every seed's own
+difference has the pooled one's sign, and there are at least two seeds.
+"""
+import json
+import math
+import sys
+
+
+def outcomes(path):
+    """An eval JSON's setting and its per-episode outcomes: {(seed, episode): 1.0 won, 0.0 lost}."""
+    with open(path) as f:
+        data = json.load(f)
+    if "episodes" not in data:
+        sys.exit(f"{path}: no per-episode outcomes (an hns eval JSON lists them under 'episodes')")
+    return data.get("setting"), {(e["seed"], e["episode"]): 1.0 if e["success"] else 0.0 for e in data["episodes"]}
+
+
+def pair_of(path_a, path_b, common):
+    """The two evaluations' outcomes, checked to be of the same episodes (common: those both hold)."""
+    (sa, a), (sb, b) = outcomes(path_a), outcomes(path_b)
+    if sa != sb:
+        sys.exit(f"{path_a} is {sa} and {path_b} is {sb}: not the same episodes")
+    if not set(a) & set(b) or (set(a) != set(b) and not common):
+        sys.exit(f"{path_a} and {path_b} hold different (seed, episode) pairs: "
+                 f"{len(set(a) ^ set(b))} in one only (--common pairs those both hold)")
+    return a, b
+
+
+def paired(a, b):
+    """The paired difference over the episodes both hold: (mean of a - b, its 95% half-width,
+    pairs, a's rate, b's rate), fractions of 1."""
+    keys = sorted(set(a) & set(b))
+    d = [a[k] - b[k] for k in keys]
+    n = len(d)
+    mean = sum(d) / n
+    sd = math.sqrt(sum((x - mean) ** 2 for x in d) / (n - 1)) if n > 1 else float("inf")
+    return mean, 1.96 * sd / math.sqrt(n), n, sum(a[k] for k in keys) / n, sum(b[k] for k in keys) / n
+
+
+def pooled(pairs):
+    """Several training seeds' (A, B) outcomes: the paired statistics over all their games (each
+    seed's keyed apart by its place) and each seed's own difference."""
+    pooled_a = {(k,) + key: v for k, (a, _) in enumerate(pairs) for key, v in a.items()}
+    pooled_b = {(k,) + key: v for k, (_, b) in enumerate(pairs) for key, v in b.items()}
+    return paired(pooled_a, pooled_b), [paired(a, b)[0] for a, b in pairs]
+
+
+def resolved(diff, half):
+    """The interval excludes 0."""
+    return abs(diff) > half
+
+
+def sign_agrees(own, diff):
+    """Every training seed's own difference has the pooled difference's sign (a 0 never agrees)."""
+    return all(x * diff > 0 for x in own)
+
+
+def claim(diff, half, own):
+    """The claim rule: resolved, every seed's sign agreeing, and at least two training seeds."""
+    return resolved(diff, half) and sign_agrees(own, diff) and len(own) > 1
+
+
+def signs_alike(own):
+    """Whether the seeds' own differences all fall on one side: all > 0, or all <= 0. The learning
+    curve's sign_agrees column (scale_table.py) as committed; it differs from sign_agrees only where
+    a seed's difference is exactly 0 (counted with the negative ones; one such seed agrees)."""
+    return len({x > 0 for x in own}) == 1
