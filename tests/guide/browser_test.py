@@ -163,8 +163,8 @@ try:
     url = f"http://127.0.0.1:{port}/?token={token}&participant="
     # A page without the token is refused.
     wrong = browser.open(f"http://127.0.0.1:{port}/?token=nope&participant=eve")
-    time.sleep(0.5)
-    assert "token" in wrong.js("document.body.innerText"), "a page without the token was served"
+    wrong.wait("document.body && document.body.innerText.includes('access token')", "the refusal of a page without the token")
+    assert not wrong.js("!!document.getElementById('view')"), "a page without the token was served"
     wrong.close()
     alice, bob = browser.open(url + "alice"), browser.open(url + "bob")
     for page in (alice, bob):
