@@ -153,7 +153,6 @@ void record_in_window(const Config& cfg, const std::vector<EpisodeJob>& jobs, co
 void record_replayed(const Config& cfg, const std::string& source, const DeciderFactory& teammates,
                      SessionWriter& session) {
   const DatasetReader reader(source);
-  const double extent = cfg.sim.arena.half_size + cfg.sim.arena.wall_thickness;
   for (const std::string& name : reader.episodes()) {
     if (session.writer.has(name)) continue;  // --resume: kept from before
     const EpisodeRecord original = reader.read(name);
@@ -163,7 +162,7 @@ void record_replayed(const Config& cfg, const std::string& source, const Decider
     Episode episode(cfg.sim, original.setting, original.seed, original.index);
     std::unique_ptr<Decider> mates = teammates ? teammates(episode) : nullptr;
     GuideSession guide(episode);
-    GuideControls controls(cfg.observation.size * cfg.guide.view_scale, extent);
+    GuideControls controls = GuideControls::of(cfg);
     const std::vector<TimedInput> inputs = inputs_of_rows(original.operator_inputs);
     size_t next = 0;
     bool stopped = false;

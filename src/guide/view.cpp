@@ -13,17 +13,12 @@ struct GuideView::Impl {
   std::unique_ptr<SeekerMaps> maps;
 };
 
-namespace {
-int view_size(const Config& cfg) { return cfg.observation.size * cfg.guide.view_scale; }
-// PixelMap's extent: the arena and its walls.
-double arena_extent(const Config& cfg) { return cfg.sim.arena.half_size + cfg.sim.arena.wall_thickness; }
-}  // namespace
 
 GuideView::GuideView(const Config& cfg)
-    : impl_(std::make_unique<Impl>()), controls_(view_size(cfg), arena_extent(cfg)) {
+    : impl_(std::make_unique<Impl>()), controls_(GuideControls::of(cfg)) {
   impl_->cfg = cfg;
   impl_->maps_renderer = std::make_unique<SceneRenderer>(cfg.sim, cfg.observation.size);
-  impl_->god = std::make_unique<SceneRenderer>(cfg.sim, view_size(cfg));
+  impl_->god = std::make_unique<SceneRenderer>(cfg.sim, controls_.image_size());
   impl_->maps = std::make_unique<SeekerMaps>(cfg.sim, cfg.observation, *impl_->maps_renderer);
 }
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hns/util/files.hpp"
+#include "hns/util/hash.hpp"
 
 namespace hns {
 
@@ -14,12 +15,12 @@ using Json = nlohmann::json;
 // "<bytes>:<FNV-1a hex>" of a file.
 std::string file_digest(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  uint64_t hash = 1469598103934665603ull, bytes = 0;
+  uint64_t hash = kFnv1aBasis, bytes = 0;
   char buffer[1 << 16];
   while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    const std::streamsize n = in.gcount();
-    for (std::streamsize i = 0; i < n; ++i) hash = (hash ^ static_cast<unsigned char>(buffer[i])) * 1099511628211ull;
-    bytes += static_cast<uint64_t>(n);
+    const auto n = static_cast<size_t>(in.gcount());
+    hash = fnv1a(buffer, n, hash);
+    bytes += n;
   }
   char text[64];
   std::snprintf(text, sizeof text, "%llu:%016llx", static_cast<unsigned long long>(bytes),

@@ -9,6 +9,7 @@
 #include "hns/guide/record.hpp"
 #include "hns/guide/view.hpp"
 #include "hns/sim/rng.hpp"
+#include "hns/util/hash.hpp"
 
 namespace hns::serve {
 
@@ -18,12 +19,6 @@ using Json = nlohmann::json;
 constexpr size_t kMaxMessageBytes = 512;
 constexpr size_t kMaxInbox = 64;  // inputs waiting for the session thread
 constexpr uint64_t kPracticeTag = 0x5052414354494345ull;  // "PRACTICE"
-
-uint64_t fnv1a(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
 
 // One page message as a session message; throws std::invalid_argument naming what is wrong.
 template <class Message>
@@ -238,8 +233,7 @@ void ParticipantSession::run_protocol() {
     send_phase("done", "Your session is complete. Thank you!");
     return;
   }
-  controls_ = std::make_unique<GuideControls>(cfg_.observation.size * cfg_.guide.view_scale,
-                                              cfg_.sim.arena.half_size + cfg_.sim.arena.wall_thickness);
+  controls_ = std::make_unique<GuideControls>(GuideControls::of(cfg_));
   if (protocol_.practice > 0) {
     SharedWriter practice(practice_path, config_yaml, protocol_.overwrite);
     for (int i = practice.complete_count(); i < protocol_.practice; ++i) {

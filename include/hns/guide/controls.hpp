@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hns/config/config.hpp"
 #include "hns/guide/session.hpp"
 
 namespace hns {
@@ -37,6 +38,10 @@ class GuideControls {
  public:
   // `image_size`: the view's side in pixels; `extent`: the arena's half side in metres.
   GuideControls(int image_size, double extent) : image_size_(image_size), extent_(extent) {}
+  // The operator's view of cfg: guide.view_scale x the maps' size, the arena and its walls.
+  static GuideControls of(const Config& cfg) {
+    return {cfg.observation.size * cfg.guide.view_scale, cfg.sim.arena.half_size + cfg.sim.arena.wall_thickness};
+  }
 
   // Applies one input at decision step `step` of the episode and logs it; false
   // when it asks to stop the session (Esc, q).
