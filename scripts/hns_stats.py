@@ -17,13 +17,45 @@ import math
 import sys
 
 
+FORMAT_VERSION = 2  # the newest eval JSON this module reads (src/eval/evaluate.cpp writes it)
+
+
+def read_eval(path):
+    """One `hns eval` JSON as a dict: setting, team ('single' or 'K+M'), plays (each distinct
+    policy's run as given, in team order: 'heuristic', a run folder or a checkpoint), eval_seeds
+    (the seeds, in order), episodes (per seed), precision, success (the mean), guided (an operator
+    played beside the seekers), config (the resolved config's text), outcomes
+    {(seed, episode): 1.0 won, 0.0 lost} and last_capture {(seed, episode): s}. Format 1 (no
+    format_version) keeps the plays and precision only in its config text."""
+    with open(path) as f:
+        try:
+            data = json.load(f)
+        except json.JSONDecodeError as e:
+            sys.exit(f"{path}: not an eval JSON ({e})")
+    version = data.get("format_version", 1)
+    if version > FORMAT_VERSION or "episodes" not in data:
+        sys.exit(f"{path}: not an eval JSON this script reads (format_version {version}; "
+                 f"per-episode outcomes under 'episodes')")
+    if version >= 2:
+        plays, precision = [p["run"] for p in data["policies"]], data["precision"]
+    else:
+        import yaml  # python3-yaml: format 1 keeps its policies in the config text
+        ev = yaml.safe_load(data["config"])["eval"]
+        plays = [p.split("=", 1)[-1] for p in str(ev["policy"]).split(",")]
+        precision = ev.get("precision", "fp32")
+    games = data["episodes"]
+    return dict(setting=data["setting"], team=data.get("team", "single"), plays=plays,
+                eval_seeds=tuple(s["seed"] for s in data["seeds"]), episodes=data["seeds"][0]["episodes"],
+                precision=precision, success=data["success_mean"], guided="human_share" in data,
+                config=data["config"],
+                outcomes={(e["seed"], e["episode"]): 1.0 if e["success"] else 0.0 for e in games},
+                last_capture={(e["seed"], e["episode"]): e.get("last_capture_s") for e in games})
+
+
 def outcomes(path):
     """An eval JSON's setting and its per-episode outcomes: {(seed, episode): 1.0 won, 0.0 lost}."""
-    with open(path) as f:
-        data = json.load(f)
-    if "episodes" not in data:
-        sys.exit(f"{path}: no per-episode outcomes (an hns eval JSON lists them under 'episodes')")
-    return data.get("setting"), {(e["seed"], e["episode"]): 1.0 if e["success"] else 0.0 for e in data["episodes"]}
+    game = read_eval(path)
+    return game["setting"], game["outcomes"]
 
 
 def pair_of(path_a, path_b, common):

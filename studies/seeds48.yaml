@@ -1,0 +1,219 @@
+# The cpu profile at 48 x 48 over three training seeds, first machine: a 2-core AMD EPYC with AVX2
+# only, the builds of results/seeds48/README.md. Its runs are not on this machine; its games are
+# committed (results/seeds48/games/), so `tables` regenerates every figure from them.
+title: The 48 x 48 cpu profile, training seeds 42-44 (AVX2 machine)
+profile: configs/profiles/cpu.yaml
+data:  # the pipeline's datasets; make: what writes them where heuristic is missing
+  heuristic: work/cpu/d_heuristic.h5,work/cpu/d_aggregate_1.h5
+  human: work/cpu/d_human_*.h5
+  make: METHODS=' ' EVAL_SETTINGS=none scripts/pipeline cpu work/cpu
+runs_dir: work/cpu/runs
+train_seeds: [42, 43, 44]
+runs:  # NAME: method, from (runs whose finished stages it reuses), set (overrides), human (false: no D_human)
+  il-long: {method: il-long, human: false}
+  pe-t: {method: pe-t}
+  il: {method: il, human: false}
+  il-ft: {method: il-ft, from: [il]}
+  il-ft-future: {method: il-ft, from: [il-ft, il], set: [train.human_target=future]}
+  il-long-ft: {method: il-long-ft, from: [il-long]}
+  il-long-ft-future: {method: il-long-ft, from: [il-long-ft, il-long], set: [train.human_target=future]}
+  pe-n: {method: pe-n}
+  pe-n-future: {method: pe-n, from: [pe-n], set: [train.human_target=future]}
+  pe-h: {method: pe-h, from: [il-long, pe-n]}
+  pe-h-future: {method: pe-h, from: [pe-h, il-long, pe-n], set: [train.human_target=future]}
+  pe-t-future: {method: pe-t, from: [pe-t], set: [train.human_target=future]}
+rows:  # SETTING and LABEL name a row; play: the policies (RUN or RUN:STAGE, heuristic), team: K+M
+  - {setting: 3v3, label: heuristic, play: heuristic}
+  - {setting: 3v3, label: il-long, play: il-long}
+  - {setting: 3v3, label: pe-t, play: pe-t}
+  - {setting: 3v3, label: "il-long+pe-t (1+2)", play: "il-long,pe-t", team: "1+2"}
+  - {setting: 2v1, label: heuristic, play: heuristic}
+  - {setting: 2v1, label: il-long, play: il-long}
+  - {setting: 2v1, label: pe-t, play: pe-t}
+  - {setting: 3v3, label: "il-long+pe-t (before fine-tuning)", play: "il-long,pe-t:pe-t-head", team: "2+1"}
+  - {setting: 3v3, label: "il-long+pe-t", play: "il-long,pe-t", team: "2+1"}
+  - {setting: 3v3, label: "il-long+pe-t (future)", play: "il-long,pe-t-future", team: "2+1"}
+  - {setting: 2v1, label: "il-long+pe-t (before fine-tuning)", play: "il-long,pe-t:pe-t-head", team: "1+1"}
+  - {setting: 2v1, label: "il-long+pe-t", play: "il-long,pe-t", team: "1+1"}
+  - {setting: 2v1, label: "il-long+pe-t (future)", play: "il-long,pe-t-future", team: "1+1"}
+  - {setting: 2v1, label: "heuristic+pe-t (before fine-tuning)", play: "heuristic,pe-t:pe-t-head", team: "1+1"}
+  - {setting: 2v1, label: "heuristic+pe-t", play: "heuristic,pe-t", team: "1+1"}
+  - {setting: 2v1, label: "heuristic+pe-t (future)", play: "heuristic,pe-t-future", team: "1+1"}
+  - {setting: 2v2, label: "heuristic+pe-t (before fine-tuning)", play: "heuristic,pe-t:pe-t-head", team: "1+1"}
+  - {setting: 2v2, label: "heuristic+pe-t", play: "heuristic,pe-t", team: "1+1"}
+  - {setting: 2v2, label: "heuristic+pe-t (future)", play: "heuristic,pe-t-future", team: "1+1"}
+  - {setting: 3v3, label: il, play: il}
+  - {setting: 3v3, label: il-ft, play: il-ft}
+  - {setting: 3v3, label: il-long-ft, play: il-long-ft}
+  - {setting: 3v3, label: pe-n, play: pe-n}
+  - {setting: 3v3, label: pe-h, play: pe-h}
+  - {setting: 2v1, label: il, play: il}
+  - {setting: 2v1, label: il-ft, play: il-ft}
+  - {setting: 2v1, label: il-long-ft, play: il-long-ft}
+  - {setting: 2v1, label: pe-n, play: pe-n}
+  - {setting: 2v1, label: pe-h, play: pe-h}
+  - {setting: 3v3, label: "il-ft (future)", play: il-ft-future}
+  - {setting: 3v3, label: "il-long-ft (future)", play: il-long-ft-future}
+  - {setting: 3v3, label: "pe-n (future)", play: pe-n-future}
+  - {setting: 3v3, label: "pe-h (future)", play: pe-h-future}
+  - {setting: 2v1, label: "il-ft (future)", play: il-ft-future}
+  - {setting: 2v1, label: "il-long-ft (future)", play: il-long-ft-future}
+  - {setting: 2v1, label: "pe-n (future)", play: pe-n-future}
+  - {setting: 2v1, label: "pe-h (future)", play: pe-h-future}
+  - {setting: 3v3, label: "pe-t (before fine-tuning)", play: "pe-t:pe-t-head"}
+  - {setting: 3v3, label: "pe-t (future)", play: pe-t-future}
+  - {setting: 2v1, label: "pe-t (before fine-tuning)", play: "pe-t:pe-t-head"}
+  - {setting: 2v1, label: "pe-t (future)", play: pe-t-future}
+  - {setting: 3v3, label: "il-long+il-long-ft", play: "il-long,il-long-ft", team: "2+1"}
+  - {setting: 3v3, label: "il-long+il-long-ft (1+2)", play: "il-long,il-long-ft", team: "1+2"}
+  - {setting: 2v1, label: "il-long+il-long-ft", play: "il-long,il-long-ft", team: "1+1"}
+  - {setting: 3v3, label: "il-long+pe-n", play: "il-long,pe-n", team: "2+1"}
+  - {setting: 3v3, label: "il-long+pe-n (1+2)", play: "il-long,pe-n", team: "1+2"}
+  - {setting: 2v1, label: "il-long+pe-n", play: "il-long,pe-n", team: "1+1"}
+  - {setting: 3v3, label: "il-long+pe-h", play: "il-long,pe-h", team: "2+1"}
+  - {setting: 3v3, label: "il-long+pe-h (1+2)", play: "il-long,pe-h", team: "1+2"}
+  - {setting: 2v1, label: "il-long+pe-h", play: "il-long,pe-h", team: "1+1"}
+  - {setting: 3v3, label: "il-long+il-long-ft (future)", play: "il-long,il-long-ft-future", team: "2+1"}
+tables:
+  table:
+    first_seed: 1000
+    seeds: 3
+    episodes: 50
+    rows:
+      - "3v3 heuristic"
+      - "3v3 il-long"
+      - "3v3 pe-t"
+      - "3v3 il-long+pe-t (before fine-tuning)"
+      - "3v3 il-long+pe-t"
+      - "3v3 il-long+pe-t (1+2)"
+      - "2v1 heuristic"
+      - "2v1 il-long"
+      - "2v1 pe-t"
+      - "2v1 il-long+pe-t"
+      - "2v2 heuristic+pe-t (before fine-tuning)"
+      - "2v2 heuristic+pe-t"
+      - "3v3 il"
+      - "3v3 il-ft"
+      - "3v3 il-long-ft"
+      - "3v3 pe-n"
+      - "3v3 pe-h"
+      - "2v1 il"
+      - "2v1 il-ft"
+      - "2v1 il-long-ft"
+      - "2v1 pe-n"
+      - "2v1 pe-h"
+      - "3v3 il-long-ft (future)"
+      - "2v1 il-long-ft (future)"
+      - "3v3 il-long+il-long-ft"
+      - "2v1 il-long+il-long-ft"
+      - "3v3 il-long+pe-n"
+      - "2v1 il-long+pe-n"
+      - "3v3 il-long+pe-h"
+      - "2v1 il-long+pe-h"
+  table_3x150:
+    first_seed: 1000
+    seeds: 3
+    episodes: 150
+    rows:
+      - "3v3 heuristic"
+      - "3v3 il-long"
+      - "3v3 pe-t"
+      - "3v3 il-long+pe-t (before fine-tuning)"
+      - "3v3 il-long+pe-t"
+      - "2v1 heuristic"
+      - "2v1 il-long"
+comparisons:  # [name, setting, row A, row B]: A over B, paired on the same games
+  - ["IL-Long over the heuristic", 3v3, il-long, heuristic]
+  - ["PE-T over IL-Long", 3v3, pe-t, il-long]
+  - ["IL-Long + PE-T 1+2 over IL-Long", 3v3, "il-long+pe-t (1+2)", il-long]
+  - ["IL-Long over the heuristic", 2v1, il-long, heuristic]
+  - ["PE-T over IL-Long", 2v1, pe-t, il-long]
+  - ["IL-Long + PE-T 2+1 over IL-Long", 3v3, "il-long+pe-t", il-long]
+  - ["IL-Long + PE-T 2+1 before fine-tuning over IL-Long", 3v3, "il-long+pe-t (before fine-tuning)", il-long]
+  - ["IL-Long + PE-T 2+1 on the paper's label over IL-Long", 3v3, "il-long+pe-t (future)", il-long]
+  - ["IL-Long + PE-T 2+1 after fine-tuning over before", 3v3, "il-long+pe-t", "il-long+pe-t (before fine-tuning)"]
+  - ["IL-Long + PE-T 2+1 on the paper's label over before fine-tuning", 3v3, "il-long+pe-t (future)", "il-long+pe-t (before fine-tuning)"]
+  - ["IL-Long + PE-T 2+1 on the paper's label over on the clicks", 3v3, "il-long+pe-t (future)", "il-long+pe-t"]
+  - ["IL-Long + PE-T 1+1 over IL-Long", 2v1, "il-long+pe-t", il-long]
+  - ["IL-Long + PE-T 1+1 before fine-tuning over IL-Long", 2v1, "il-long+pe-t (before fine-tuning)", il-long]
+  - ["IL-Long + PE-T 1+1 on the paper's label over IL-Long", 2v1, "il-long+pe-t (future)", il-long]
+  - ["IL-Long + PE-T 1+1 after fine-tuning over before", 2v1, "il-long+pe-t", "il-long+pe-t (before fine-tuning)"]
+  - ["IL-Long + PE-T 1+1 on the paper's label over before fine-tuning", 2v1, "il-long+pe-t (future)", "il-long+pe-t (before fine-tuning)"]
+  - ["IL-Long + PE-T 1+1 on the paper's label over on the clicks", 2v1, "il-long+pe-t (future)", "il-long+pe-t"]
+  - ["heuristic + PE-T 1+1 after fine-tuning over before", 2v1, "heuristic+pe-t", "heuristic+pe-t (before fine-tuning)"]
+  - ["heuristic + PE-T 1+1 on the paper's label over before fine-tuning", 2v1, "heuristic+pe-t (future)", "heuristic+pe-t (before fine-tuning)"]
+  - ["heuristic + PE-T 1+1 on the paper's label over on the clicks", 2v1, "heuristic+pe-t (future)", "heuristic+pe-t"]
+  - ["heuristic + PE-T 1+1 after fine-tuning over before", 2v2, "heuristic+pe-t", "heuristic+pe-t (before fine-tuning)"]
+  - ["heuristic + PE-T 1+1 on the paper's label over before fine-tuning", 2v2, "heuristic+pe-t (future)", "heuristic+pe-t (before fine-tuning)"]
+  - ["heuristic + PE-T 1+1 on the paper's label over on the clicks", 2v2, "heuristic+pe-t (future)", "heuristic+pe-t"]
+  - ["IL over the heuristic", 3v3, il, heuristic]
+  - ["IL-Long over IL", 3v3, il-long, il]
+  - ["IL-FT over IL", 3v3, il-ft, il]
+  - ["IL-FT on the paper's label over IL", 3v3, "il-ft (future)", il]
+  - ["IL-FT on the paper's label over IL-FT on the clicks", 3v3, "il-ft (future)", il-ft]
+  - ["IL-Long over IL-FT on the paper's label", 3v3, il-long, "il-ft (future)"]
+  - ["IL-Long-FT over IL-Long", 3v3, il-long-ft, il-long]
+  - ["IL-Long-FT on the paper's label over IL-Long", 3v3, "il-long-ft (future)", il-long]
+  - ["IL-Long-FT on the paper's label over IL-Long-FT on the clicks", 3v3, "il-long-ft (future)", il-long-ft]
+  - ["PE-T before fine-tuning over IL-Long", 3v3, "pe-t (before fine-tuning)", il-long]
+  - ["PE-T on the paper's label over IL-Long", 3v3, "pe-t (future)", il-long]
+  - ["PE-T on the paper's label over PE-T on the clicks", 3v3, "pe-t (future)", pe-t]
+  - ["PE-T on the paper's label over before fine-tuning", 3v3, "pe-t (future)", "pe-t (before fine-tuning)"]
+  - ["PE-T on the clicks over before fine-tuning", 3v3, pe-t, "pe-t (before fine-tuning)"]
+  - ["PE-N over IL-Long", 3v3, pe-n, il-long]
+  - ["PE-H over IL-Long", 3v3, pe-h, il-long]
+  - ["PE-T over PE-N", 3v3, pe-t, pe-n]
+  - ["PE-T over PE-H", 3v3, pe-t, pe-h]
+  - ["PE-N on the paper's label over IL-Long", 3v3, "pe-n (future)", il-long]
+  - ["PE-N on the paper's label over PE-N on the clicks", 3v3, "pe-n (future)", pe-n]
+  - ["PE-T over PE-N, each on the paper's label", 3v3, "pe-t (future)", "pe-n (future)"]
+  - ["PE-H on the paper's label over IL-Long", 3v3, "pe-h (future)", il-long]
+  - ["PE-H on the paper's label over PE-H on the clicks", 3v3, "pe-h (future)", pe-h]
+  - ["PE-T over PE-H, each on the paper's label", 3v3, "pe-t (future)", "pe-h (future)"]
+  - ["IL over the heuristic", 2v1, il, heuristic]
+  - ["IL-Long over IL", 2v1, il-long, il]
+  - ["IL-FT over IL", 2v1, il-ft, il]
+  - ["IL-FT on the paper's label over IL", 2v1, "il-ft (future)", il]
+  - ["IL-FT on the paper's label over IL-FT on the clicks", 2v1, "il-ft (future)", il-ft]
+  - ["IL-Long over IL-FT on the paper's label", 2v1, il-long, "il-ft (future)"]
+  - ["IL-Long-FT over IL-Long", 2v1, il-long-ft, il-long]
+  - ["IL-Long-FT on the paper's label over IL-Long", 2v1, "il-long-ft (future)", il-long]
+  - ["IL-Long-FT on the paper's label over IL-Long-FT on the clicks", 2v1, "il-long-ft (future)", il-long-ft]
+  - ["PE-T before fine-tuning over IL-Long", 2v1, "pe-t (before fine-tuning)", il-long]
+  - ["PE-T on the paper's label over IL-Long", 2v1, "pe-t (future)", il-long]
+  - ["PE-T on the paper's label over PE-T on the clicks", 2v1, "pe-t (future)", pe-t]
+  - ["PE-T on the paper's label over before fine-tuning", 2v1, "pe-t (future)", "pe-t (before fine-tuning)"]
+  - ["PE-T on the clicks over before fine-tuning", 2v1, pe-t, "pe-t (before fine-tuning)"]
+  - ["PE-N over IL-Long", 2v1, pe-n, il-long]
+  - ["PE-H over IL-Long", 2v1, pe-h, il-long]
+  - ["PE-T over PE-N", 2v1, pe-t, pe-n]
+  - ["PE-T over PE-H", 2v1, pe-t, pe-h]
+  - ["PE-N on the paper's label over IL-Long", 2v1, "pe-n (future)", il-long]
+  - ["PE-N on the paper's label over PE-N on the clicks", 2v1, "pe-n (future)", pe-n]
+  - ["PE-T over PE-N, each on the paper's label", 2v1, "pe-t (future)", "pe-n (future)"]
+  - ["PE-H on the paper's label over IL-Long", 2v1, "pe-h (future)", il-long]
+  - ["PE-H on the paper's label over PE-H on the clicks", 2v1, "pe-h (future)", pe-h]
+  - ["PE-T over PE-H, each on the paper's label", 2v1, "pe-t (future)", "pe-h (future)"]
+  - ["IL-Long + IL-Long-FT 2+1 over IL-Long", 3v3, "il-long+il-long-ft", il-long]
+  - ["IL-Long + IL-Long-FT 1+2 over IL-Long", 3v3, "il-long+il-long-ft (1+2)", il-long]
+  - ["IL-Long + IL-Long-FT 1+1 over IL-Long", 2v1, "il-long+il-long-ft", il-long]
+  - ["IL-Long + PE-N 2+1 over IL-Long", 3v3, "il-long+pe-n", il-long]
+  - ["IL-Long + PE-N 1+2 over IL-Long", 3v3, "il-long+pe-n (1+2)", il-long]
+  - ["IL-Long + PE-N 1+1 over IL-Long", 2v1, "il-long+pe-n", il-long]
+  - ["IL-Long + PE-H 2+1 over IL-Long", 3v3, "il-long+pe-h", il-long]
+  - ["IL-Long + PE-H 1+2 over IL-Long", 3v3, "il-long+pe-h (1+2)", il-long]
+  - ["IL-Long + PE-H 1+1 over IL-Long", 2v1, "il-long+pe-h", il-long]
+  - ["IL-Long + IL-Long-FT 2+1, IL-Long-FT on the paper's label, over IL-Long", 3v3, "il-long+il-long-ft (future)", il-long]
+  - ["IL-Long + IL-Long-FT 2+1, IL-Long-FT on the clicks over on the paper's label", 3v3, "il-long+il-long-ft", "il-long+il-long-ft (future)"]
+  - ["IL-Long + PE-T 2+1 over IL-Long + PE-N 2+1", 3v3, "il-long+pe-t", "il-long+pe-n"]
+  - ["IL-Long + PE-T 2+1, PE-T on the paper's label over IL-Long + PE-N 2+1", 3v3, "il-long+pe-t (future)", "il-long+pe-n"]
+  - ["IL-Long + PE-T 1+1 over IL-Long + PE-N 1+1", 2v1, "il-long+pe-t", "il-long+pe-n"]
+  - ["IL-Long + PE-T 1+1, PE-T on the paper's label over IL-Long + PE-N 1+1", 2v1, "il-long+pe-t (future)", "il-long+pe-n"]
+  - ["IL-Long + PE-T 2+1 over IL-Long + PE-H 2+1", 3v3, "il-long+pe-t", "il-long+pe-h"]
+  - ["IL-Long + PE-T 2+1, PE-T on the paper's label over IL-Long + PE-H 2+1", 3v3, "il-long+pe-t (future)", "il-long+pe-h"]
+  - ["IL-Long + PE-T 1+1 over IL-Long + PE-H 1+1", 2v1, "il-long+pe-t", "il-long+pe-h"]
+  - ["IL-Long + PE-T 1+1, PE-T on the paper's label over IL-Long + PE-H 1+1", 2v1, "il-long+pe-t (future)", "il-long+pe-h"]
+  - ["IL-Long + PE-T 2+1 over IL-Long + IL-Long-FT 2+1", 3v3, "il-long+pe-t", "il-long+il-long-ft"]
+  - ["IL-Long + PE-T 2+1, PE-T on the paper's label over IL-Long + IL-Long-FT 2+1", 3v3, "il-long+pe-t (future)", "il-long+il-long-ft"]
+  - ["IL-Long + PE-T 1+1 over IL-Long + IL-Long-FT 1+1", 2v1, "il-long+pe-t", "il-long+il-long-ft"]
+  - ["IL-Long + PE-T 1+1, PE-T on the paper's label over IL-Long + IL-Long-FT 1+1", 2v1, "il-long+pe-t (future)", "il-long+il-long-ft"]
