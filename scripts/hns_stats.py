@@ -1,7 +1,7 @@
 """The paired statistics every table uses, in one place (standard library only): two `hns eval`
 JSONs of the same episodes paired game by game, the difference in success with its paired 95%
 interval, its pooling over training seeds and the claim rule. scripts/paired_diff.py is its
-command-line face; guidance_table.py, scale_table.py and seed_study.py import it:
+command-line face; scripts/study, guidance_table.py and scale_table.py import it:
 
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import hns_stats

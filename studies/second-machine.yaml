@@ -22,6 +22,15 @@ runs:  # NAME: method, from (runs whose finished stages it reuses), set (overrid
   pe-h: {method: pe-h, from: [il-long, pe-n]}
   pe-h-future: {method: pe-h, from: [pe-h, il-long, pe-n], set: [train.human_target=future]}
   pe-t-future: {method: pe-t, from: [pe-t], set: [train.human_target=future]}
+readme:  # README.md's headline table: [setting, row label, as README shows it, the paper's figure]
+  table: table
+  rows:
+    - [3v3, heuristic, heuristic, 36.4 ± 4.1]
+    - [3v3, il-long, IL-Long, 66.4 ± 0.8]
+    - [3v3, pe-t, PE-T, 86.0 ± 4.3]
+    - [3v3, il-long+pe-t, IL-Long + PE-T (2+1), 83.1 ± 1.7]
+    - [2v1, heuristic, heuristic, 31.6 ± 3.6]
+    - [2v1, il-long, IL-Long, 71.8 ± 3.1]
 rows:  # SETTING and LABEL name a row; play: the policies (RUN or RUN:STAGE, heuristic), team: K+M
   - {setting: 3v3, label: heuristic, play: heuristic}
   - {setting: 3v3, label: il-long, play: il-long}

@@ -77,13 +77,15 @@ endif()
 # Every hns command the README and docs/ show parses as written.
 add_test(NAME doc_commands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/doc_commands_test.sh $<TARGET_FILE:hns> ${PROJECT_SOURCE_DIR})
 
-# scripts/seed_runs turns each named row into its hns eval (a stand-in hns records the calls).
-add_test(NAME seed_runs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/seed_runs_test.sh $<TARGET_FILE:hns> ${PROJECT_SOURCE_DIR})
-
 # Every relative link and #anchor in README.md, docs/ and results/ resolves.
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
   add_test(NAME doc_links COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/doc_links_test.py ${PROJECT_SOURCE_DIR})
+  # scripts/study against a stand-in hns (status, run, tables, bad study files), and every
+  # committed study table and README's headline equal to what `scripts/study tables` writes.
+  add_test(NAME study COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_test.py ${PROJECT_SOURCE_DIR})
+  file(GLOB HNS_STUDIES ${PROJECT_SOURCE_DIR}/studies/*.yaml)
+  add_test(NAME study_tables COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/study tables --check ${HNS_STUDIES})
 endif()
 
 # cmake --install into a scratch prefix: the binary and the Python package work from there.
