@@ -1,22 +1,7 @@
-# The paper's protocol, for a GPU: 156 x 156 maps, 800 episodes per setting,
-# 150 epochs on a 20% subset, 50 epochs of fine-tuning, 3 seeds x 150 episodes.
-observation:
-  size: 156
-  frames: 5
-  frame_spacing: 5
-collect:
-  settings: all
-  episodes: 800
+# The paper's protocol, for a GPU. Every default is already the paper's (156 x 156 maps, 800
+# episodes per setting, 150 epochs on a 20% subset, 50 of fine-tuning, 3 seeds x 150 episodes:
+# `hns config` prints them); this profile adds only what a headless GPU run needs.
 guide:
-  episodes: 10
-  operator: scripted
+  operator: scripted  # no person at a window: the scripted operator records D_human
 train:
-  epochs: 150
-  finetune_epochs: 50
-  batch: 128
-  lr: 0.001
-  subset: 0.2
   device: cuda
-eval:
-  seeds: 3
-  episodes: 150
