@@ -117,12 +117,12 @@ int run_guide(const GuideOptions& o) {
     if (o.time_scale) flags.push_back("guide.time_scale=" + std::to_string(*o.time_scale));
     const Config cfg = resolve(o.common, flags);
     if (o.serve && o.replay) return fail("--serve and --replay: one at a time");
-    if ((o.serve || o.replay) && cfg.guide.operator_kind != "human")
+    if ((o.serve || o.replay) && cfg.guide.operator_kind != OperatorKind::Human)
       return fail(std::string(o.serve ? "--serve" : "--replay") + " is a person's session: guide.operator must be human");
     if (!o.serve && (o.practice != 0 || o.minutes != 0)) return fail("--practice and --minutes need --serve");
     if (o.practice < 0 || o.practice > 1000 || o.minutes < 0 || o.max_participants < 1)
       return fail("--practice must be 0-1000, --minutes at least 0, --max-participants at least 1");
-    if (cfg.guide.operator_kind == "human" && !o.serve && !o.replay) {
+    if (cfg.guide.operator_kind == OperatorKind::Human && !o.serve && !o.replay) {
       const std::string problem = display_problem();
       if (!problem.empty()) return fail(problem);
     }
@@ -160,7 +160,9 @@ int run_eval(const EvalOptions& o) {
     if (o.device) flags.push_back("train.device=" + *o.device);
     if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
     if (o.precision) flags.push_back("eval.precision=" + *o.precision);
-    if (o.op && !headless_operator(*o.op)) return fail("--operator '" + *o.op + "': eval takes scripted or planner");
+    const auto op = o.op ? parse_choice<OperatorKind>(*o.op) : std::nullopt;
+    if (o.op && !(op && headless_operator(*op)))
+      return fail("--operator '" + *o.op + "': eval takes scripted or planner");
     if (o.op) flags.push_back("guide.operator=" + *o.op);
     const Config cfg = resolve(o.common, flags);
     if (o.op && o.oracle) return fail("give --operator or --oracle, not both");
@@ -294,13 +296,13 @@ void print_dataset_info(const std::string& path) {
 void print_run_info(const std::string& dir) {
   Config cfg;
   apply_yaml(cfg, read_file(dir + "/config.yaml").value_or(""), dir + "/config.yaml");
-  std::printf("run: %s (method %s)\n", dir.c_str(), cfg.train.method.c_str());
+  std::printf("run: %s (method %s)\n", dir.c_str(), choice_name(cfg.train.method).c_str());
   // The arithmetic it trained in (train.precision as resolved on the machine that began it).
   // A run from before train.precision trained in fp32 (its config gives the default).
   const auto precision = read_file(dir + "/precision.txt");
   std::printf("  precision: %s (train.precision=%s)\n",
-              precision ? precision->substr(0, precision->find('\n')).c_str() : cfg.train.precision.c_str(),
-              cfg.train.precision.c_str());
+              precision ? precision->substr(0, precision->find('\n')).c_str() : choice_name(cfg.train.precision).c_str(),
+              choice_name(cfg.train.precision).c_str());
   // Epochs logged per stage, from metrics.csv.
   std::map<std::string, int> epochs;
   std::ifstream metrics(dir + "/metrics.csv");

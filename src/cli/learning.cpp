@@ -33,7 +33,7 @@ std::optional<std::string> learning_error(const std::exception& e) {
   return std::nullopt;
 }
 
-std::vector<std::string> method_stage_order(const std::string& method) { return method_stages(method, true); }
+std::vector<std::string> method_stage_order(Method method) { return method_stages(method, true); }
 
 std::optional<std::string> checkpoint_header(const std::string& path) { return checkpoint_summary(path); }
 
@@ -145,7 +145,7 @@ int run_train(const TrainOptions& o) {
       // int8's calibration kept in the run: evaluation then reads only the run.
       const auto kept = write_int8_calibrations(o.out, request.cfg);
       if (!kept.empty()) std::cout << "train: int8 calibration of " << kept.size() << " checkpoints kept in " << o.out << "\n";
-      std::cout << "train: " << request.cfg.train.method << " -> " << policy << "\n";
+      std::cout << "train: " << choice_name(request.cfg.train.method) << " -> " << policy << "\n";
     }
     return 0;
   });
@@ -167,13 +167,13 @@ namespace {
 
 // One size's figures in one arithmetic: fp32's keys as before the option, bf16's
 // the same keys with a bf16_ prefix.
-void print_bench_train(const TrainBenchResult& r, const std::string& precision, const std::string& samples) {
-  const std::string key = precision == "fp32" ? "" : precision + "_";
+void print_bench_train(const TrainBenchResult& r, TrainPrecision precision, const std::string& samples) {
+  const std::string key = precision == TrainPrecision::Fp32 ? "" : choice_name(precision) + "_";
   const long size = r.size;
   std::printf(
       "size %ld, %s: %ld samples drawn at %.0f/s; train %.1f samples/s (network + batching), %.1f "
       "(network alone, prepared batches); inference %.1f samples/s\n",
-      size, precision.c_str(), r.samples, r.render_per_s(), r.train_per_s(), r.network_per_s(), r.infer_per_s());
+      size, choice_name(precision).c_str(), r.samples, r.render_per_s(), r.train_per_s(), r.network_per_s(), r.infer_per_s());
   const char* k = key.c_str();
   std::printf(
       "%strain_samples_per_s_%ld=%.2f\n%snetwork_train_samples_per_s_%ld=%.2f\n"
@@ -200,10 +200,11 @@ int run_bench_train(const BenchTrainOptions& o) {
     if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
     const Config cfg = resolve(o.common, flags);
     // Checked before a dataset is collected: a bad list costs nothing.
-    std::vector<std::string> precisions;
+    std::vector<TrainPrecision> precisions;
     for (const std::string& p : split_list(o.precisions)) {
-      if (p != "fp32" && p != "bf16") return fail("--precisions: '" + p + "' is not fp32 or bf16");
-      precisions.push_back(p);
+      const auto precision = parse_choice<TrainPrecision>(p);
+      if (!precision || *precision == TrainPrecision::Auto) return fail("--precisions: '" + p + "' is not fp32 or bf16");
+      precisions.push_back(*precision);
     }
     if (precisions.empty()) return fail("--precisions: give fp32, bf16 or fp32,bf16");
     std::string data = o.data.value_or("");
@@ -219,17 +220,17 @@ int run_bench_train(const BenchTrainOptions& o) {
     std::printf("bench train: ResNet-18 (20-channel input), batch %d, %d threads, IL-Long target; this CPU %s bf16 "
                 "hardware\n",
                 cfg.train.batch, threads, cpu_has_bf16() ? "has" : "has no");
-    if (const std::string warning = bf16_emulation_warning("bf16");
-        !warning.empty() && std::count(precisions.begin(), precisions.end(), "bf16"))
+    if (const std::string warning = bf16_emulation_warning(TrainPrecision::Bf16);
+        !warning.empty() && std::count(precisions.begin(), precisions.end(), TrainPrecision::Bf16))
       std::fprintf(stderr, "hns: warning: %s\n", warning.c_str());
     for (long size : o.sizes) {
-      std::map<std::string, TrainBenchResult> by_precision;
-      for (const std::string& precision : precisions)
+      std::map<TrainPrecision, TrainBenchResult> by_precision;
+      for (const TrainPrecision precision : precisions)
         by_precision[precision] = bench_train(cfg, data, static_cast<int>(size), static_cast<int>(o.steps),
-                                              static_cast<int>(o.episodes), o.samples == "stream", precision == "bf16");
-      for (const std::string& precision : precisions) print_bench_train(by_precision[precision], precision, o.samples);
-      if (by_precision.count("fp32") && by_precision.count("bf16")) {
-        const TrainBenchResult &fp32 = by_precision["fp32"], &bf16 = by_precision["bf16"];
+                                              static_cast<int>(o.episodes), o.samples == "stream", precision == TrainPrecision::Bf16);
+      for (const TrainPrecision precision : precisions) print_bench_train(by_precision[precision], precision, o.samples);
+      if (by_precision.count(TrainPrecision::Fp32) && by_precision.count(TrainPrecision::Bf16)) {
+        const TrainBenchResult &fp32 = by_precision[TrainPrecision::Fp32], &bf16 = by_precision[TrainPrecision::Bf16];
         std::printf("bf16_speedup_end_to_end_%ld=%.3f\nbf16_speedup_network_%ld=%.3f\nbf16_speedup_infer_%ld=%.3f\n", size,
                     bf16.end_to_end_per_s() / fp32.end_to_end_per_s(), size,
                     bf16.network_per_s() / fp32.network_per_s(), size, bf16.infer_per_s() / fp32.infer_per_s());
@@ -310,7 +311,7 @@ int run_analyze_guidance(const AnalyzeGuidanceOptions& o) {
                 r.episodes);
     // error_m is against the guided steps' own label, which train.human_target chooses: where the
     // seeker went (future) or the clicked waypoint itself (waypoint); the line says which.
-    std::printf("labels: human_target=%s within_45deg_of_operator=%.3f\n", cfg.train.human_target.c_str(),
+    std::printf("labels: human_target=%s within_45deg_of_operator=%.3f\n", choice_name(cfg.train.human_target).c_str(),
                 r.label_within_45deg);
     auto side_line = [](const std::string& name, const GuidanceSide& side) {
       std::printf("%s: error_m=%.3f within_45deg_of_operator=%.3f cos_operator=%.3f\n", name.c_str(), side.error_m,

@@ -22,7 +22,7 @@ PolicyLoader policy_loader(const Config& cfg);
 std::optional<std::string> learning_error(const std::exception& e);
 
 // A method's stages in training order (empty without LibTorch).
-std::vector<std::string> method_stage_order(const std::string& method);
+std::vector<std::string> method_stage_order(Method method);
 
 // A checkpoint's header as one-line JSON (nothing without LibTorch).
 std::optional<std::string> checkpoint_header(const std::string& path);

@@ -20,7 +20,7 @@ PolicyLoader policy_loader(const Config&) {
 
 std::optional<std::string> learning_error(const std::exception&) { return std::nullopt; }
 
-std::vector<std::string> method_stage_order(const std::string&) { return {}; }
+std::vector<std::string> method_stage_order(Method) { return {}; }
 
 std::optional<std::string> checkpoint_header(const std::string&) { return std::nullopt; }
 

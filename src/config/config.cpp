@@ -143,7 +143,7 @@ void validate(const Config& cfg, const std::string& source) {
   if (s.spawn.ring_inner > s.spawn.ring_outer) fail("sim.spawn.ring_inner", "must not exceed sim.spawn.ring_outer");
   if (s.spawn.ring_outer + s.agents.radius > s.arena.half_size)
     fail("sim.spawn.ring_outer", "spawn ring reaches outside the arena");
-  if (s.obstacles.layout == "scatter") {
+  if (s.obstacles.layout == ObstacleLayout::Scatter) {
     const auto kinds = obstacle_kinds(s.obstacles.scatter_kinds);
     if (!kinds) fail("sim.obstacles.scatter_kinds", "'" + s.obstacles.scatter_kinds + "': give wall, cylinder, l or cross, comma-separated");
     if (s.obstacles.scatter_extent + s.agents.radius > s.arena.half_size)

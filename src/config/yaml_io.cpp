@@ -38,22 +38,6 @@ void YamlReader::flag(const char* key, bool& value, const char*) {
   }
 }
 
-void YamlReader::choice(const char* key, std::string& value, std::initializer_list<const char*> options,
-                        const char*) {
-  YAML::Node n = take(key);
-  if (!n) return;
-  if (!n.IsScalar()) fail(key, "expected one of its choices");
-  std::string listed;
-  for (const char* option : options) {
-    if (n.Scalar() == option) {
-      value = option;
-      return;
-    }
-    listed += (listed.empty() ? "" : ", ") + std::string(option);
-  }
-  fail(key, "'" + n.Scalar() + "' is not one of: " + listed);
-}
-
 void YamlReader::text(const char* key, std::string& value, const char*) {
   YAML::Node n = take(key);
   if (!n) return;

@@ -18,7 +18,7 @@ namespace {
 EpisodeExtras collect_extras(const Config& cfg, bool heuristic) {
   EpisodeExtras extras;
   if (heuristic) extras.decider = perturber_factory(cfg.collect);
-  if (cfg.collect.label == "rollout") extras.rollout_horizons = rollout_horizons(cfg.train);
+  if (cfg.collect.label == CollectLabel::Rollout) extras.rollout_horizons = rollout_horizons(cfg.train);
   return extras;
 }
 

@@ -36,13 +36,13 @@ Vec2 escape_direction(const World& w, int h, const std::vector<std::vector<Vec2>
 }  // namespace
 
 PlannerOperator::PlannerOperator(Episode& episode, const GuideConfig& cfg, const ObservationConfig& view)
-    : cfg_(cfg), view_(view), team_view_(cfg.planner_view == "team"), session_(episode) {}
+    : cfg_(cfg), view_(view), team_view_(cfg.planner_view == PlannerView::Team), session_(episode) {}
 
 // planner_view team: every hider a seeker sees now (in its view square, and in its
 // sight with reveal: line_of_sight) is remembered where it is.
 void PlannerOperator::remember_hiders(const World& world) {
   last_seen_.resize(world.hiders().size());
-  const bool sight = view_.reveal == "line_of_sight";
+  const bool sight = view_.reveal == Reveal::LineOfSight;
   for (size_t h = 0; h < world.hiders().size(); ++h) {
     const Agent& hider = world.hiders()[h];
     if (!hider.alive) continue;

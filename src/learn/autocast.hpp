@@ -39,8 +39,9 @@ class TrainAutocast : public CpuBf16Autocast {
 // train.precision for a run: `configured` resolved by this CPU, unless the run is
 // resumed with auto and `kept` holds its first choice; bf16 needs the CPU and one
 // process (TrainError otherwise).
-std::string run_precision(const std::string& configured, const std::optional<std::string>& kept, bool cpu_device,
-                          bool distributed);
+// The result is fp32 or bf16.
+TrainPrecision run_precision(TrainPrecision configured, const std::optional<std::string>& kept, bool cpu_device,
+                             bool distributed);
 
 // A network output as the loss reads it: fp32 whatever the arithmetic.
 inline torch::Tensor as_fp32(const torch::Tensor& t) {

@@ -112,7 +112,7 @@ TrainBenchResult bench_train(const Config& base, const std::string& data, int si
   // Batches -> optimizer steps of the IL-Long network, as hns train gathers them.
   torch::manual_seed(0);
   PolicyNet net(NetKind::Single, set.frames * 4, 2);
-  prepare_for_training(net, torch::kCPU, size, cfg.train.small_convs == "dense");  // as hns train
+  prepare_for_training(net, torch::kCPU, size, cfg.train.small_convs == SmallConvs::Dense);  // as hns train
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(cfg.train.lr));
   const int batch = cfg.train.batch;
   std::vector<const uint8_t*> stacks(batch);
@@ -198,11 +198,11 @@ InferBenchResult bench_infer(const Config& base, const std::string& policy, cons
   r.samples = static_cast<long>(set.size_n());
   if (set.size_n() == 0) return r;
   Config fp32 = base;
-  fp32.eval.precision = "fp32";
-  fp32.eval.small_convs = "dense";
+  fp32.eval.precision = ActPrecision::Fp32;
+  fp32.eval.small_convs = SmallConvs::Dense;
   Config bf16 = fp32, kernels = fp32;
-  bf16.eval.precision = "bf16";
-  kernels.eval.small_convs = "kernels";
+  bf16.eval.precision = ActPrecision::Bf16;
+  kernels.eval.small_convs = SmallConvs::Kernels;
   auto exact = LearnedPolicy::load(policy, fp32);
   auto direct = LearnedPolicy::load(policy, kernels);
   auto fast = LearnedPolicy::load(policy, bf16);
@@ -215,7 +215,7 @@ InferBenchResult bench_infer(const Config& base, const std::string& policy, cons
   const auto [got, bf16_s] = act_on(*fast, set, batch);
   if ((r.int8 = int8_built())) {
     Config int8 = fp32;
-    int8.eval.precision = "int8";
+    int8.eval.precision = ActPrecision::Int8;
     auto quantised = LearnedPolicy::load(policy, int8);
     act_on(*quantised, set, batch);
     const auto [coarse, int8_s] = act_on(*quantised, set, batch);

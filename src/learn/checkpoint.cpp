@@ -21,9 +21,9 @@ NetKind kind_of(const std::string& s) {
 nlohmann::json CheckpointMeta::to_json() const {
   nlohmann::json j = {{"format", "hns-checkpoint"}, {"method", method}, {"stage", stage},   {"kind", kind_name(kind)},
                       {"outputs", outputs},         {"frames", frames}, {"size", size},     {"channels", channels},
-                      {"frame_spacing", frame_spacing}, {"targets", targets}, {"epoch", epoch}, {"best_val", best_val}};
+                      {"frame_spacing", frame_spacing}, {"targets", choice_name(targets)}, {"epoch", epoch}, {"best_val", best_val}};
   // Only direction policies carry their step (older headers stay byte for byte).
-  if (targets == "direction") j["direction_step"] = direction_step;
+  if (targets == Targets::Direction) j["direction_step"] = direction_step;
   return j;
 }
 
@@ -38,7 +38,10 @@ CheckpointMeta CheckpointMeta::from_json(const nlohmann::json& j) {
   m.size = j.at("size");
   m.channels = j.at("channels");
   m.frame_spacing = j.value("frame_spacing", 5);
-  m.targets = j.value("targets", "world");
+  // An unknown targets name fails the range check below, named as it is written.
+  const std::string targets = j.value("targets", "world");
+  const std::optional<Targets> parsed_targets = parse_choice<Targets>(targets);
+  m.targets = parsed_targets.value_or(Targets::World);
   m.direction_step = j.value("direction_step", 0.5);
   m.epoch = j.value("epoch", 0);
   m.best_val = j.value("best_val", 0.0);
@@ -46,11 +49,11 @@ CheckpointMeta CheckpointMeta::from_json(const nlohmann::json& j) {
   auto in = [](long v, long lo, long hi) { return v >= lo && v <= hi; };
   if (!in(m.outputs, 1, 64) || !in(m.frames, 1, 64) || !in(m.size, 8, 4096) || m.channels != 4 * m.frames ||
       !in(m.frame_spacing, 1, 1000) ||
-      (m.targets != "world" && m.targets != "relative" && m.targets != "direction") ||
+      !parsed_targets ||
       !(m.direction_step > 0 && m.direction_step <= 100))
     throw TrainError("checkpoint header out of range (outputs " + std::to_string(m.outputs) + ", frames " +
                      std::to_string(m.frames) + ", size " + std::to_string(m.size) + ", channels " +
-                     std::to_string(m.channels) + ", targets " + m.targets + ")");
+                     std::to_string(m.channels) + ", targets " + targets + ")");
   return m;
 }
 

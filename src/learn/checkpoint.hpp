@@ -14,7 +14,7 @@ struct CheckpointMeta {
   NetKind kind = NetKind::Single;
   int outputs = 2;
   int frames = 5, size = 64, channels = 20, frame_spacing = 5;
-  std::string targets = "world";  // world positions, offsets from the seeker (relative), or direction
+  Targets targets = Targets::World;  // world positions, offsets from the seeker (relative), or direction
   double direction_step = 0.5;    // m, targets = direction: the waypoint's distance along it
   int epoch = 0;
   double best_val = 0.0;

@@ -118,8 +118,8 @@ struct DemoArrays {
 // size, relative ones by the farthest a seeker goes in the horizon, directions
 // are unit vectors already; raw metres: 1.
 double action_scale(const Config& cfg, const RobomimicOptions& o) {
-  if (o.metres || cfg.train.targets == "direction") return 1.0;
-  if (cfg.train.targets == "world") return cfg.sim.arena.half_size;
+  if (o.metres || cfg.train.targets == Targets::Direction) return 1.0;
+  if (cfg.train.targets == Targets::World) return cfg.sim.arena.half_size;
   const int horizon = o.target == "il" ? cfg.train.horizon_il : cfg.train.horizon_long;
   const double decision_seconds = double(cfg.sim.time.decision_every) / cfg.sim.time.physics_hz;
   return cfg.sim.agents.seeker_speed * horizon * decision_seconds;
@@ -220,8 +220,8 @@ std::string env_args(const Config& cfg, const RobomimicOptions& o, double scale)
                      {"frame_spacing", cfg.observation.frame_spacing},
                      {"arena_half_size", cfg.sim.arena.half_size},
                      {"target", o.target},
-                     {"targets", cfg.train.targets},
-                     {"relative_targets", cfg.train.targets == "relative"},
+                     {"targets", choice_name(cfg.train.targets)},
+                     {"relative_targets", cfg.train.targets == Targets::Relative},
                      {"action_scale", scale}};
   j["note"] = "type 4 is no robomimic EnvType: train with experiment.rollout.enabled=false and roll out "
               "with hns.ParallelEnv; waypoint = action * action_scale (+ the seeker's position for relative "
@@ -279,11 +279,11 @@ RobomimicSummary export_robomimic(const std::vector<std::string>& datasets, cons
     write_string_attr(data, "env_args", env_args(cfg, o, scale), out);
     write_string_attr(data, "hns_config", to_yaml(cfg), out);
     write_string_attr(data, "target", o.target, out);
-    write_string_attr(data, "targets", cfg.train.targets, out);
+    write_string_attr(data, "targets", choice_name(cfg.train.targets), out);
     write_attr(data, "action_scale", H5T_NATIVE_DOUBLE, scale, out);
     write_attr(data, "actions_clipped", H5T_NATIVE_INT64, static_cast<int64_t>(summary.clipped), out);
     write_attr(data, "horizon", H5T_NATIVE_INT32, static_cast<int32_t>(il ? cfg.train.horizon_il : cfg.train.horizon_long), out);
-    write_attr(data, "relative_targets", H5T_NATIVE_INT32, static_cast<int32_t>(cfg.train.targets == "relative"), out);
+    write_attr(data, "relative_targets", H5T_NATIVE_INT32, static_cast<int32_t>(cfg.train.targets == Targets::Relative), out);
     write_attr(data, "frames", H5T_NATIVE_INT32, static_cast<int32_t>(cfg.observation.frames), out);
     write_attr(data, "size", H5T_NATIVE_INT32, static_cast<int32_t>(cfg.observation.size), out);
     H5Gclose(data);

@@ -122,8 +122,8 @@ std::string slot_error_line(Forward& f, const std::vector<size_t>& pool, const S
   static const char* names[] = {"own", "teammate 1", "teammate 2", "teammate 3"};
   const std::vector<double> errors = slot_errors(f, pool, s.target, t.batch);
   std::string line = "stage " + s.name + " epoch " + std::to_string(epoch) +
-                     " validation error by slot (" + (t.targets == "direction" ? "unit vectors" : "m") +
-                     ", train.team_frame=" + t.team_frame + "):";
+                     " validation error by slot (" + (t.targets == Targets::Direction ? "unit vectors" : "m") +
+                     ", train.team_frame=" + choice_name(t.team_frame) + "):";
   const size_t first = s.target == Target::Mates ? 1 : 0;
   char part[48];
   for (size_t j = 0; j < errors.size(); ++j) {

@@ -29,34 +29,41 @@ const StageDef& stage_entry(StageId id) {
 
 }  // namespace
 
-const MethodDef& method_def(const std::string& name) {
+// Each method once (its name is train.method's, choices.hpp).
+const MethodDef& method_def(Method method) {
   static const std::vector<MethodDef> methods{
-      {"il", {StageId::Il}, FineTune::None, NetKind::Single, Target::OwnIl},
-      {"il-long", {StageId::IlLong}, FineTune::None},
-      {"il-ft", {StageId::Il}, FineTune::Required, NetKind::Single, Target::OwnIl},
-      {"il-long-ft", {StageId::IlLong}, FineTune::Required},
-      {"pe-t", {StageId::Team, StageId::PeTHead}, FineTune::Expected},
-      {"pe-n", {StageId::Mates, StageId::PeN}, FineTune::Expected, NetKind::PeN},
-      {"pe-h", {StageId::IlLong, StageId::Mates, StageId::PeHHead}, FineTune::Expected, NetKind::PeH},
+      {Method::Il, {StageId::Il}, FineTune::None, NetKind::Single, Target::OwnIl},
+      {Method::IlLong, {StageId::IlLong}, FineTune::None},
+      {Method::IlFt, {StageId::Il}, FineTune::Required, NetKind::Single, Target::OwnIl},
+      {Method::IlLongFt, {StageId::IlLong}, FineTune::Required},
+      {Method::PeT, {StageId::Team, StageId::PeTHead}, FineTune::Expected},
+      {Method::PeN, {StageId::Mates, StageId::PeN}, FineTune::Expected, NetKind::PeN},
+      {Method::PeH, {StageId::IlLong, StageId::Mates, StageId::PeHHead}, FineTune::Expected, NetKind::PeH},
   };
   for (const auto& m : methods)
-    if (m.name == name) return m;
-  throw TrainError("unknown method '" + name + "'");
+    if (m.id == method) return m;
+  throw TrainError("a method without a table entry");
+}
+
+const MethodDef& method_def(const std::string& name) {
+  const std::optional<Method> method = parse_choice<Method>(name);
+  if (!method) throw TrainError("unknown method '" + name + "'");
+  return method_def(*method);
 }
 
 const std::string& stage_name(StageId id) { return stage_entry(id).name; }
 
 StageDef stage_def(StageId id, const MethodDef& method, const TrainConfig& t) {
   StageDef s = stage_entry(id);
-  if (s.mode == Mode::Head && t.head_encoders == "trained") s.mode = Mode::Full;
+  if (s.mode == Mode::Head && t.head_encoders == HeadEncoders::Trained) s.mode = Mode::Full;
   if (id == StageId::FineTune) {
     s.kind = method.kind;
     s.target = method.own_target;
   }
   // train.pet_head = team: PE-T acts through PE-N's network, its network A the team
   // stage's encoder and head (pe-t-head and its fine-tuning).
-  const bool pet = id == StageId::PeTHead || (id == StageId::FineTune && method.name == "pe-t");
-  if (pet && t.pet_head == "team") s.kind = NetKind::PeN;
+  const bool pet = id == StageId::PeTHead || (id == StageId::FineTune && method.id == Method::PeT);
+  if (pet && t.pet_head == PetHead::Team) s.kind = NetKind::PeN;
   return s;
 }
 
@@ -66,7 +73,7 @@ std::vector<StageId> stages_of(const MethodDef& method, bool with_human) {
   return stages;
 }
 
-std::vector<std::string> method_stages(const std::string& method, bool with_human) {
+std::vector<std::string> method_stages(Method method, bool with_human) {
   std::vector<std::string> names;
   for (StageId id : stages_of(method_def(method), with_human)) names.push_back(stage_name(id));
   return names;

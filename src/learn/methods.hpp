@@ -31,14 +31,16 @@ struct StageDef {
 enum class FineTune { None, Required, Expected };
 
 struct MethodDef {
-  std::string name;
+  Method id = Method::PeT;
   std::vector<StageId> stages;  // trained on D_heuristic, in order
   FineTune fine_tune = FineTune::Expected;
   NetKind kind = NetKind::Single;       // the final network
   Target own_target = Target::OwnLong;  // its own-position target (IL: horizon_il), fine-tuning's too
 };
 
-// The method of that name (train.method, a checkpoint's header); throws TrainError.
+// The method train.method names.
+const MethodDef& method_def(Method method);
+// The method a checkpoint's header names; throws TrainError for an unknown one.
 const MethodDef& method_def(const std::string& name);
 
 // A stage as this method and config train it: a head stage that trains its encoders

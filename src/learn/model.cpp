@@ -388,8 +388,8 @@ void keep_freed_memory() {
 
 }  // namespace
 
-void check_device(const std::string& device) {
-  if (device == "cuda" && !torch::cuda::is_available())
+void check_device(DeviceKind device) {
+  if (device == DeviceKind::Cuda && !torch::cuda::is_available())
     throw TrainError("--device cuda: this LibTorch has no CUDA (build with -DTorch_DIR=<a CUDA LibTorch>)");
 }
 

@@ -55,10 +55,10 @@ void set_learning_rate(torch::optim::Adam& optimizer, double lr) {
 }
 
 // Fine-tuning's trained part of the seeker's own encoder (train.finetune_encoder).
-void unfreeze_for_finetune(EncoderImpl& encoder, const std::string& part) {
-  if (part == "all")
+void unfreeze_for_finetune(EncoderImpl& encoder, FinetuneEncoder part) {
+  if (part == FinetuneEncoder::All)
     for (auto& p : encoder.parameters()) p.set_requires_grad(true);
-  else if (part == "layer4")
+  else if (part == FinetuneEncoder::Layer4)
     for (auto& p : encoder.layer4->parameters()) p.set_requires_grad(true);
 }
 

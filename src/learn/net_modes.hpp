@@ -15,7 +15,7 @@ std::vector<torch::nn::Module*> trained_encoders(PolicyNet& net);
 void set_training(PolicyNet& net, Mode mode);
 void recalibrate_batchnorm(PolicyNet& net, int batches, const std::function<void(int)>& run_batches);
 void set_learning_rate(torch::optim::Adam& optimizer, double lr);
-void unfreeze_for_finetune(EncoderImpl& encoder, const std::string& part);
+void unfreeze_for_finetune(EncoderImpl& encoder, FinetuneEncoder part);
 // train.pet_head = team: `net` (PE-N's kind) gets the team stage's network as its
 // frozen network A.
 void use_team_as_network_a(PolicyNetImpl& net, PolicyNetImpl& team);

@@ -133,11 +133,11 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   if (m.outputs != 2)
     throw TrainError(file + ": stage '" + m.stage + "' predicts " + std::to_string(m.outputs) +
                      " values, not a position: use the run's policy.pt");
-  impl->device = torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU);
-  impl->bf16 = cfg.eval.precision == "bf16";
+  impl->device = torch::Device(cfg.train.device == DeviceKind::Cuda ? torch::kCUDA : torch::kCPU);
+  impl->bf16 = cfg.eval.precision == ActPrecision::Bf16;
   if (impl->bf16 && impl->device.is_cuda())
     throw TrainError("eval.precision=bf16 runs on the cpu only; use fp32 with train.device=cuda");
-  const bool int8 = cfg.eval.precision == "int8";
+  const bool int8 = cfg.eval.precision == ActPrecision::Int8;
   if (int8 && impl->device.is_cuda())
     throw TrainError("eval.precision=int8 runs on the cpu only; use fp32 with train.device=cuda");
   if (int8 && !int8_built())
@@ -155,7 +155,7 @@ std::shared_ptr<LearnedPolicy> LearnedPolicy::load(const std::string& where, con
   // Weights in the layout of the channels-last inputs predict() builds.
   if (impl->device.is_cpu()) to_channels_last(*impl->net);
   impl->net->eval();
-  if (cfg.eval.small_convs == "dense") impl->net->prepare_small_inputs(m.size);
+  if (cfg.eval.small_convs == SmallConvs::Dense) impl->net->prepare_small_inputs(m.size);
   if (int8) quantise_encoders(*impl, cfg, file, measure_int8);
   return std::shared_ptr<LearnedPolicy>(new LearnedPolicy(std::move(impl)));
 }
@@ -173,8 +173,8 @@ std::vector<std::string> write_int8_calibrations(const std::string& run, const C
     checkpoints.insert(checkpoints.end(), stages.begin(), stages.end());
   }
   Config int8 = cfg;
-  int8.eval.precision = "int8";
-  int8.train.device = "cpu";
+  int8.eval.precision = ActPrecision::Int8;
+  int8.train.device = DeviceKind::Cpu;
   for (const std::string& file : checkpoints) {
     CheckpointMeta meta;
     load_checkpoint(file, &meta);
@@ -186,9 +186,9 @@ std::vector<std::string> write_int8_calibrations(const std::string& run, const C
   return written;
 }
 
-Vec2 waypoint_of(const Vec2& output, const Vec2& position, const std::string& targets, double direction_step) {
-  if (targets == "relative") return position + output;
-  if (targets != "direction") return output;
+Vec2 waypoint_of(const Vec2& output, const Vec2& position, Targets targets, double direction_step) {
+  if (targets == Targets::Relative) return position + output;
+  if (targets != Targets::Direction) return output;
   // A direction is followed direction_step along it (the paper's robots: 0.5 m).
   const double n = output.norm();
   return n > 1e-6 ? Vec2(position + output * (direction_step / n)) : position;

@@ -13,25 +13,29 @@ bool cpu_has_bf16() {
 #endif
 }
 
-std::string resolve_precision(const std::string& precision) {
-  if (precision == "auto") return cpu_has_bf16() ? "bf16" : "fp32";
+TrainPrecision resolve_precision(TrainPrecision precision) {
+  if (precision == TrainPrecision::Auto) return cpu_has_bf16() ? TrainPrecision::Bf16 : TrainPrecision::Fp32;
   return precision;
 }
 
-std::string bf16_emulation_warning(const std::string& resolved) {
-  if (resolved != "bf16" || cpu_has_bf16()) return "";
+std::string bf16_emulation_warning(TrainPrecision resolved) {
+  if (resolved != TrainPrecision::Bf16 || cpu_has_bf16()) return "";
   return "train.precision=bf16 on a CPU without avx512_bf16 or AMX: oneDNN emulates bf16, several times slower "
          "than fp32 (docs/speed.md; train.precision=auto picks fp32 here)";
 }
 
-std::string run_precision(const std::string& configured, const std::optional<std::string>& kept, bool cpu_device,
-                          bool distributed) {
+TrainPrecision run_precision(TrainPrecision configured, const std::optional<std::string>& kept, bool cpu_device,
+                             bool distributed) {
   // auto is bf16 only where bf16 can run: on this CPU, in one process.
-  std::string precision = configured == "auto" && (!cpu_device || distributed) ? "fp32" : resolve_precision(configured);
-  if (kept && configured == "auto") precision = kept->substr(0, kept->find('\n'));
-  if (precision == "bf16" && !cpu_device)
+  const bool automatic = configured == TrainPrecision::Auto;
+  TrainPrecision precision =
+      automatic && (!cpu_device || distributed) ? TrainPrecision::Fp32 : resolve_precision(configured);
+  // A resumed auto run keeps its first choice (an unreadable file: fp32, as it acted).
+  if (kept && automatic)
+    precision = parse_choice<TrainPrecision>(kept->substr(0, kept->find('\n'))).value_or(TrainPrecision::Fp32);
+  if (precision == TrainPrecision::Bf16 && !cpu_device)
     throw TrainError("train.precision=bf16 trains on the cpu (CPU autocast); use fp32 with train.device=cuda");
-  if (precision == "bf16" && distributed)
+  if (precision == TrainPrecision::Bf16 && distributed)
     throw TrainError("train.precision=bf16: a distributed run trains in fp32 (train.precision=fp32)");
   return precision;
 }

@@ -36,7 +36,7 @@ SampleTargets make_targets(const EpisodeRecord& r, int t, int s, const TrainConf
   };
   Vec2 il = future(s, cfg.horizon_il, k_il), own = future(s, cfg.horizon_long, k_long);
   // train.human_target = waypoint: a guided step's own targets are the operator's click.
-  if (cfg.human_target == "waypoint" && r.controller_at(t, s) == static_cast<uint8_t>(ControllerKind::Human)) {
+  if (cfg.human_target == HumanTarget::Waypoint && r.controller_at(t, s) == static_cast<uint8_t>(ControllerKind::Human)) {
     const size_t at = (static_cast<size_t>(t) * r.seekers() + s) * 2;
     if (at + 1 < r.waypoint.size() && std::isfinite(r.waypoint[at]))
       il = own = Vec2(r.waypoint[at], r.waypoint[at + 1]);
@@ -62,19 +62,19 @@ SampleTargets make_targets(const EpisodeRecord& r, int t, int s, const TrainConf
   }
   // Relative targets: offsets from where the seeker is now (train.team_frame = own:
   // each teammate's from where that teammate is now); padding stays the sentinel.
-  if (cfg.targets == "relative") {
+  if (cfg.targets == Targets::Relative) {
     const auto shift = [&](float* xy, int j) {
       const Vec2 now = r.seeker_pose(t, j).position;
       xy[0] -= float(now.x()), xy[1] -= float(now.y());
     };
     shift(out.own_il, s), shift(out.own_long, s);
-    const bool own_frame = cfg.team_frame == "own";
+    const bool own_frame = cfg.team_frame == TeamFrame::Own;
     for (int k = 0; k < 4; ++k)
       if (out.present[k]) shift(out.team + 2 * k, own_frame ? order[k] : s);
   }
   // Direction targets (the paper's robots): the unit vector from each seeker's
   // position now to its future one; (0, 0) for one that does not move.
-  if (cfg.targets == "direction") {
+  if (cfg.targets == Targets::Direction) {
     const auto towards = [](float* xy, const Vec2& from) {
       const Vec2 d(xy[0] - from.x(), xy[1] - from.y());
       const double n = d.norm();

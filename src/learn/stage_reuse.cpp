@@ -62,7 +62,8 @@ std::optional<std::string> finished_elsewhere(const TrainRequest& r, StageId sta
     if (first_config_difference(stored, config, finetune ? resume_free_keys() : stage_free_keys(stage))) continue;
     // The arithmetic it trained in (train.precision=auto resolves by the machine).
     if (const auto kept = read_file(run + "/precision.txt");
-        kept && kept->substr(0, kept->find('\n')) != resolve_precision(r.cfg.train.precision))
+        kept &&
+        parse_choice<TrainPrecision>(kept->substr(0, kept->find('\n'))) != resolve_precision(r.cfg.train.precision))
       continue;
     const std::optional<std::string> inputs = read_file(dir + "/inputs.txt");
     if (inputs ? *inputs != stage_inputs(r, stage) : finetune) continue;

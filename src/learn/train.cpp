@@ -66,7 +66,7 @@ struct Context {
 
 CheckpointMeta meta_for(const Context& c, const StageDef& s) {
   CheckpointMeta m;
-  m.method = c.cfg.train.method;
+  m.method = choice_name(c.cfg.train.method);
   m.stage = s.name;
   m.kind = s.kind;
   m.outputs = s.outputs;
@@ -90,7 +90,7 @@ std::optional<std::vector<size_t>> local_batch(const std::vector<size_t>& batch,
 // Whether a stage trains encoder weights: a full stage, or fine-tuning with part of
 // the encoder (its features cannot be cached then).
 bool trains_encoder(const TrainConfig& t, const StageDef& s) {
-  return s.mode == Mode::Full || (s.mode == Mode::FineTune && t.finetune_encoder != "none");
+  return s.mode == Mode::Full || (s.mode == Mode::FineTune && t.finetune_encoder != FinetuneEncoder::None);
 }
 
 // Builds a stage's network from the stages before it.
@@ -144,8 +144,8 @@ StageStart stage_start(Context& c, const StageDef& s, PolicyNet& ready) {
     const CheckpointMeta reused = read_checkpoint_meta(source);
     check_input_spec(reused, c.cfg.observation, source);
     if (reused.targets != c.cfg.train.targets)
-      throw TrainError(source + ": trained on " + reused.targets + " targets, but the config gives train.targets=" +
-                       c.cfg.train.targets);
+      throw TrainError(source + ": trained on " + choice_name(reused.targets) +
+                       " targets, but the config gives train.targets=" + choice_name(c.cfg.train.targets));
     copy_file_atomically(source, best);
     write_file_atomically(dir + "/inputs.txt", stage_inputs(c.request, s.id));
     write_file_atomically(dir + "/done", "from " + source + "\n");
@@ -322,7 +322,7 @@ void count_step(EpochSteps& done, double value, size_t n, bool finetune, int epo
 // network stages whose inputs are the stacks themselves (not cached features or
 // PE-N's cached network-A predictions, which belong to the unmoved stacks).
 bool augments(const Context& c, const StageDef& s, const Forward& f) {
-  return c.cfg.train.augment == "dihedral" && s.mode == Mode::Full && !f.features.defined() &&
+  return c.cfg.train.augment == Augment::Dihedral && s.mode == Mode::Full && !f.features.defined() &&
          !f.mate_predictions.defined();
 }
 
@@ -483,18 +483,21 @@ double streamed_validation_loss(Context& c, const StageDef& s, Forward& forward,
 // How D_heuristic's stacks are held (train.samples), chosen once per run folder:
 // auto takes memory where the stacks fit in 60% of the available memory, and the
 // choice is kept in samples.txt so a resumed run streams or not as it began.
-std::string samples_mode(Context& c, const EpisodeCatalog& catalog) {
+SampleMode samples_mode(Context& c, const EpisodeCatalog& catalog) {
   const std::string kept_path = c.run.path("samples.txt");
   const double need = catalog.stack_memory(), have = available_memory();
-  std::string mode = c.cfg.train.samples;
-  if (const auto kept = read_file(kept_path); kept && c.request.resume && mode == "auto") mode = kept->substr(0, kept->find('\n'));
-  if (mode == "auto") mode = have > 0 && need > 0.6 * have ? "stream" : "memory";
+  SampleMode mode = c.cfg.train.samples;
+  // A resumed auto run keeps its first choice (an unreadable file: chosen again).
+  if (const auto kept = read_file(kept_path); kept && c.request.resume && mode == SampleMode::Auto)
+    mode = parse_choice<SampleMode>(kept->substr(0, kept->find('\n'))).value_or(SampleMode::Auto);
+  if (mode == SampleMode::Auto) mode = have > 0 && need > 0.6 * have ? SampleMode::Stream : SampleMode::Memory;
   c.run.log("D_heuristic: " + std::to_string(catalog.samples()) + " samples in " + std::to_string(catalog.episodes.size()) +
-                " episodes, " + memory_text(need) + " of stacks in memory (" + memory_text(have) + " available): " + mode);
-  if (mode == "memory" && have > 0 && need > 0.9 * have)
+                " episodes, " + memory_text(need) + " of stacks in memory (" + memory_text(have) +
+                " available): " + choice_name(mode));
+  if (mode == SampleMode::Memory && have > 0 && need > 0.9 * have)
     throw TrainError("train.samples=memory: D_heuristic's stacks take " + memory_text(need) + ", more than this machine has (" +
                      memory_text(have) + " available); use train.samples=stream");
-  if (c.run.writer()) write_file_atomically(kept_path, mode + "\n");
+  if (c.run.writer()) write_file_atomically(kept_path, choice_name(mode) + "\n");
   return mode;
 }
 
@@ -502,15 +505,16 @@ std::string samples_mode(Context& c, const EpisodeCatalog& catalog) {
 // another machine, too) trains in the arithmetic it began with. Returns whether bf16.
 bool training_precision(Context& c) {
   const std::string kept_path = c.run.path("precision.txt");
-  const std::string precision =
+  const TrainPrecision precision =
       run_precision(c.cfg.train.precision, c.request.resume ? read_file(kept_path) : std::nullopt, c.device.is_cpu(),
                     c.group != nullptr);
   if (const std::string warning = bf16_emulation_warning(precision); !warning.empty() && c.run.writer())
     std::fprintf(stderr, "hns: warning: %s\n", warning.c_str());
-  c.run.log("precision: " + precision + " (train.precision=" + c.cfg.train.precision + "; this CPU " +
+  c.run.log("precision: " + choice_name(precision) + " (train.precision=" + choice_name(c.cfg.train.precision) +
+                "; this CPU " +
                 (cpu_has_bf16() ? "has" : "has no") + " bf16 hardware)");
-  if (c.run.writer()) write_file_atomically(kept_path, precision + "\n");
-  return precision == "bf16";
+  if (c.run.writer()) write_file_atomically(kept_path, choice_name(precision) + "\n");
+  return precision == TrainPrecision::Bf16;
 }
 
 // Opens D_heuristic: returns true for the in-memory path (the caller loads it);
@@ -518,7 +522,7 @@ bool training_precision(Context& c) {
 bool open_heuristic_samples(Context& c) {
   const TrainConfig& t = c.cfg.train;
   const EpisodeCatalog catalog = catalog_episodes(c.request.heuristic, c.cfg, t.subset);
-  if (samples_mode(c, catalog) == "memory") return true;
+  if (samples_mode(c, catalog) == SampleMode::Memory) return true;
   if (c.group) throw TrainError("train.samples=stream: a distributed run holds its samples in memory (train.samples=memory)");
   // Validation by episode, as the in-memory split.
   const std::vector<uint8_t> is_val = validation_mask(static_cast<int>(catalog.episodes.size()), t.val_fraction, t.seed);
@@ -541,7 +545,7 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
   if (agree_stage_start(c, s, ready) == StageStart::Done) return ready;
 
   PolicyNet net = initial_net(c, s);
-  prepare_for_training(net, c.device, c.cfg.observation.size, c.cfg.train.small_convs == "dense");
+  prepare_for_training(net, c.device, c.cfg.observation.size, c.cfg.train.small_convs == SmallConvs::Dense);
   const bool finetune = s.mode == Mode::FineTune;
   // Streamed stages compute frozen features and network A's predictions on every
   // pass instead of caching them for the whole set.
@@ -590,13 +594,13 @@ PolicyNet run_stage(Context& c, const StageDef& s) {
 
 double scheduled_lr(const TrainConfig& t, long step, long total, double base) {
   const double lr = base < 0 ? t.lr : base;
-  if (t.lr_schedule != "cosine" || total <= 0) return lr;
+  if (t.lr_schedule != LrSchedule::Cosine || total <= 0) return lr;
   return 0.5 * lr * (1.0 + std::cos(M_PI * static_cast<double>(step) / static_cast<double>(total)));
 }
 
 void check_train_request(const TrainRequest& r) {
-  const std::string& method = r.cfg.train.method;
-  const MethodDef& m = method_def(method);
+  const std::string method = choice_name(r.cfg.train.method);
+  const MethodDef& m = method_def(r.cfg.train.method);
   if (m.fine_tune == FineTune::Required && r.human.empty())
     throw TrainError("method " + method + " fine-tunes on D_human: give --human");
   // A PE method without D_human is not the paper's method: only on request.
@@ -604,10 +608,10 @@ void check_train_request(const TrainRequest& r) {
     throw TrainError("method " + method +
                      " fine-tunes on D_human: give --human, or --no-finetune for its D_heuristic stages only");
   if (r.no_finetune && !r.human.empty()) throw TrainError("--no-finetune and --human: give one of them");
-  run_precision(r.cfg.train.precision, std::nullopt, r.cfg.train.device == "cpu", r.dist.active());  // throws
-  if (r.cfg.train.team_frame == "own" && r.cfg.train.targets != "relative")
+  run_precision(r.cfg.train.precision, std::nullopt, r.cfg.train.device == DeviceKind::Cpu, r.dist.active());  // throws
+  if (r.cfg.train.team_frame == TeamFrame::Own && r.cfg.train.targets != Targets::Relative)
     throw TrainError("train.team_frame=own measures teammates' moves from their own positions: it needs "
-                     "train.targets=relative (not " + r.cfg.train.targets + ")");
+                     "train.targets=relative (not " + choice_name(r.cfg.train.targets) + ")");
 }
 
 std::string train(const TrainRequest& r) {
@@ -640,7 +644,7 @@ std::string train(const TrainRequest& r) {
   }
   if (group) group->barrier();
 
-  Context c{r,  cfg, method_def(cfg.train.method), torch::Device(cfg.train.device == "cuda" ? torch::kCUDA : torch::kCPU),
+  Context c{r,  cfg, method_def(cfg.train.method), torch::Device(cfg.train.device == DeviceKind::Cuda ? torch::kCUDA : torch::kCPU),
             RunFolder(r.out, writer), {}, {}, {}, {}, StageId::IlLong, group.get()};
   if (group) c.run.log("distributed: " + std::to_string(group->size()) + " ranks over c10d/Gloo, master " +
                        r.dist.master_addr + ":" + std::to_string(r.dist.master_port));

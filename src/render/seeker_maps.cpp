@@ -11,7 +11,7 @@ SeekerMaps::SeekerMaps(const SimConfig& sim, const ObservationConfig& obs, Scene
       obs_(obs),
       renderer_(renderer),
       size_(renderer.pixels().size),
-      line_of_sight_(obs.reveal == "line_of_sight") {}
+      line_of_sight_(obs.reveal == Reveal::LineOfSight) {}
 
 namespace {
 

@@ -105,8 +105,8 @@ std::vector<Obstacle> scatter_obstacles(const ObstacleConfig& oc, Rng& rng) {
 
 MapLayout generate_map(const SimConfig& cfg, Rng& rng) {
   const auto& oc = cfg.obstacles;
-  if (oc.layout == "scatter") return make_layout(scatter_obstacles(oc, rng), cfg);
-  const bool grid = oc.placement == "grid";
+  if (oc.layout == ObstacleLayout::Scatter) return make_layout(scatter_obstacles(oc, rng), cfg);
+  const bool grid = oc.placement == ObstaclePlacement::Grid;
   std::vector<Obstacle> obstacles;
   // One obstacle per quadrant, centred at about (+-10, +-10).
   const int signs[4][2] = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};

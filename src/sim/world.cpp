@@ -76,7 +76,7 @@ void World::start_noise() {
 // runs every physics step.
 void World::measure() {
   if (!pose_noise_) return;
-  const std::string& who = cfg_.noise.pose_agents;
+  const PoseAgents who = cfg_.noise.pose_agents;
   auto frame = [&](const std::vector<Agent>& truth, std::vector<Agent>& seen, int first, bool noisy) {
     for (size_t i = 0; i < truth.size(); ++i) {
       const Pose measured = sensor_.measure(first + static_cast<int>(i), truth[i].pose);
@@ -84,8 +84,8 @@ void World::measure() {
       if (noisy) seen[i].pose = measured;
     }
   };
-  frame(seekers_, seen_seekers_, 0, who != "hiders");
-  frame(hiders_, seen_hiders_, static_cast<int>(seekers_.size()), who != "seekers");
+  frame(seekers_, seen_seekers_, 0, who != PoseAgents::Hiders);
+  frame(hiders_, seen_hiders_, static_cast<int>(seekers_.size()), who != PoseAgents::Seekers);
 }
 
 World::~World() = default;

@@ -50,7 +50,7 @@ TEST(Config, ShippedDefaultFileMatchesTheStruct) {
 TEST(Config, YamlRoundTripKeepsEveryField) {
   Config changed;
   changed.sim.agents.hider_speed = 7.25;
-  changed.sim.obstacles.placement = "uniform";
+  changed.sim.obstacles.placement = ObstaclePlacement::Uniform;
   changed.sim.seeker.occlusion = true;
   changed.collect.settings = "2v1,3v3";
   Config back;
@@ -136,7 +136,7 @@ TEST(ConfigCompare, KeysAddedSinceTheFileTakeTheirDefaults) {
   old_yaml.erase(line, old_yaml.find('\n', line) - line + 1);
   EXPECT_FALSE(first_config_difference(old_yaml, to_yaml(Config{}), {}).has_value());
   Config changed;
-  changed.sim.noise.pose_agents = "hiders";
+  changed.sim.noise.pose_agents = PoseAgents::Hiders;
   const auto differs = first_config_difference(old_yaml, to_yaml(changed), {});
   ASSERT_TRUE(differs.has_value());
   EXPECT_NE(differs->find("sim.noise.pose_agents"), std::string::npos) << *differs;
@@ -151,7 +151,7 @@ TEST(ConfigCompare, KeysAddedSinceTheFileTakeTheirDefaults) {
 TEST(ConfigCompare, ResumeIgnoresOnlyTheSectionsThatDoNotShapeTheOutput) {
   Config heuristic;
   Config precision = heuristic;
-  precision.eval.precision = "bf16";
+  precision.eval.precision = ActPrecision::Bf16;
   precision.train.epochs = heuristic.train.epochs + 3;
   const std::string stored = to_yaml(heuristic);
   EXPECT_FALSE(first_config_difference(stored, to_yaml(precision), dataset_resume_free_keys(stored)).has_value());
@@ -162,7 +162,7 @@ TEST(ConfigCompare, ResumeIgnoresOnlyTheSectionsThatDoNotShapeTheOutput) {
   Config learned = heuristic;
   learned.collect.policy = "runs/il-long";
   Config learned_bf16 = learned;
-  learned_bf16.eval.precision = "bf16";
+  learned_bf16.eval.precision = ActPrecision::Bf16;
   const std::string learned_stored = to_yaml(learned);
   const auto differs = first_config_difference(learned_stored, to_yaml(learned_bf16), dataset_resume_free_keys(learned_stored));
   ASSERT_TRUE(differs.has_value());
@@ -171,7 +171,7 @@ TEST(ConfigCompare, ResumeIgnoresOnlyTheSectionsThatDoNotShapeTheOutput) {
   EXPECT_NE(first_config_difference(stored, to_yaml(precision), run_resume_free_keys()).value_or("").find("train.epochs"),
             std::string::npos);
   Config only_eval = heuristic;
-  only_eval.eval.precision = "bf16";
+  only_eval.eval.precision = ActPrecision::Bf16;
   EXPECT_FALSE(first_config_difference(stored, to_yaml(only_eval), run_resume_free_keys()).has_value());
   EXPECT_TRUE(first_config_difference(stored, to_yaml(only_eval), resume_free_keys()).has_value());
 }

@@ -49,7 +49,7 @@ Trace run(uint64_t seed, const GuideConfig& cfg, const SimConfig& sim = {}) {
 
 GuideConfig with_operator(const std::string& kind) {
   GuideConfig cfg;
-  cfg.operator_kind = kind;
+  cfg.operator_kind = parse_choice<OperatorKind>(kind).value();
   return cfg;
 }
 
@@ -65,7 +65,7 @@ struct QuitAt : Decider {
 TEST(Guidance, AStoppedSessionKeepsTheEpisodeInProgress) {
   Config cfg;
   cfg.sim.time.episode_seconds = 20;
-  cfg.guide.operator_kind = "scripted";
+  cfg.guide.operator_kind = OperatorKind::Scripted;
   cfg.guide.setting = {2, 1};
   cfg.guide.episodes = 3;
   const std::string out =
@@ -188,7 +188,7 @@ int planner_clicks(const std::string& view, const Vec2& hider, double view_half 
   const MapLayout map = make_layout({}, sim);
   Episode episode(sim, map, {{{-20, -20}, 0}, {{-17, -20}, 0}}, {{hider, 0}});
   GuideConfig cfg = with_operator("planner");
-  cfg.planner_view = view;
+  cfg.planner_view = parse_choice<PlannerView>(view).value();
   ObservationConfig obs;
   obs.view_half = view_half;
   PlannerOperator op(episode, cfg, obs);

@@ -70,7 +70,7 @@ TEST(Targets, HorizonsSortingAndPadding) {
 TEST(Targets, RelativeTargetsAreOffsetsFromNowAndKeepThePadding) {
   const EpisodeRecord r = hand_made_episode(20);
   TrainConfig cfg;
-  cfg.targets = "relative";
+  cfg.targets = Targets::Relative;
   const SampleTargets t = make_targets(r, 3, 1, cfg);  // seeker 1 is at (16, -1) at t = 3
   EXPECT_FLOAT_EQ(t.own_il[0], 2 * 1);   // one step at 2 m per step
   EXPECT_FLOAT_EQ(t.own_long[0], 2 * 5);
@@ -82,7 +82,7 @@ TEST(Targets, RelativeTargetsAreOffsetsFromNowAndKeepThePadding) {
   EXPECT_EQ(t.present[3], 0);
   for (int k = 0; k < 6; ++k) EXPECT_FLOAT_EQ(t.mates[k], t.team[k + 2]);
   // train.team_frame = own: each teammate's entry is its own move, on the seeker's scale.
-  cfg.team_frame = "own";
+  cfg.team_frame = TeamFrame::Own;
   const SampleTargets own = make_targets(r, 3, 1, cfg);
   EXPECT_FLOAT_EQ(own.team[0], 2 * 5);  // the seeker's own pair as before
   EXPECT_FLOAT_EQ(own.team[2], 1 * 5);  // seeker 0: 1 m per step, from x 3 to 8
@@ -97,7 +97,7 @@ TEST(Targets, RelativeTargetsAreOffsetsFromNowAndKeepThePadding) {
 TEST(Targets, DirectionTargetsAreUnitVectorsFollowedHalfAMetre) {
   EpisodeRecord r = hand_made_episode(20);
   TrainConfig cfg;
-  cfg.targets = "direction";
+  cfg.targets = Targets::Direction;
   cfg.horizon_long = 15;
   const SampleTargets t = make_targets(r, 3, 1, cfg);  // seeker 1 moves +x at 2 m per step
   EXPECT_FLOAT_EQ(t.own_long[0], 1);
@@ -121,12 +121,12 @@ TEST(Targets, DirectionTargetsAreUnitVectorsFollowedHalfAMetre) {
   EXPECT_FLOAT_EQ(still.own_long[1], 0);
   // Acting: the output's direction (not its length) from the seeker, 0.5 m out.
   const Vec2 at(1.0, -2.0);
-  const Vec2 w = waypoint_of(Vec2(0.0, 3.0), at, "direction", 0.5);
+  const Vec2 w = waypoint_of(Vec2(0.0, 3.0), at, Targets::Direction, 0.5);
   EXPECT_NEAR(w.x(), 1.0, 1e-12);
   EXPECT_NEAR(w.y(), -1.5, 1e-12);
-  EXPECT_EQ(waypoint_of(Vec2(0, 0), at, "direction", 0.5), at);
-  EXPECT_EQ(waypoint_of(Vec2(3, 4), at, "relative", 0.5), Vec2(4, 2));
-  EXPECT_EQ(waypoint_of(Vec2(3, 4), at, "world", 0.5), Vec2(3, 4));
+  EXPECT_EQ(waypoint_of(Vec2(0, 0), at, Targets::Direction, 0.5), at);
+  EXPECT_EQ(waypoint_of(Vec2(3, 4), at, Targets::Relative, 0.5), Vec2(4, 2));
+  EXPECT_EQ(waypoint_of(Vec2(3, 4), at, Targets::World, 0.5), Vec2(3, 4));
 }
 
 TEST(Targets, RolloutLabelsReplaceTheRecordedFuture) {
@@ -155,7 +155,7 @@ TEST(Targets, RolloutLabelsReplaceTheRecordedFuture) {
 TEST(Training, CosineScheduleFallsFromTheRateToZero) {
   TrainConfig t;
   EXPECT_DOUBLE_EQ(scheduled_lr(t, 50, 100), t.lr);
-  t.lr_schedule = "cosine";
+  t.lr_schedule = LrSchedule::Cosine;
   EXPECT_DOUBLE_EQ(scheduled_lr(t, 0, 100), t.lr);
   EXPECT_NEAR(scheduled_lr(t, 50, 100), t.lr / 2, 1e-12);
   EXPECT_NEAR(scheduled_lr(t, 100, 100), 0.0, 1e-12);
@@ -444,7 +444,7 @@ TEST(Checkpoint, ForgedHeadersAreRefusedBeforeAllocating) {
   // Direction policies keep their step; other headers do not carry one.
   EXPECT_FALSE(meta.to_json().contains("direction_step"));
   CheckpointMeta direction = meta;
-  direction.targets = "direction";
+  direction.targets = Targets::Direction;
   direction.direction_step = 0.25;
   EXPECT_DOUBLE_EQ(CheckpointMeta::from_json(direction.to_json()).direction_step, 0.25);
   nlohmann::json bad_step = direction.to_json();
@@ -471,10 +471,10 @@ TEST(Policy, Bf16ActsCloseToFp32AndFp32MatchesTheNetwork) {
   Config cfg;
   cfg.observation.size = 32;
   const auto exact = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
-  cfg.eval.small_convs = "kernels";
+  cfg.eval.small_convs = SmallConvs::Kernels;
   const auto kernels = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
-  cfg.eval.small_convs = "dense";
-  cfg.eval.precision = "bf16";
+  cfg.eval.small_convs = SmallConvs::Dense;
+  cfg.eval.precision = ActPrecision::Bf16;
   const auto fast = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
   torch::NoGradGuard no_grad;
   const torch::Tensor direct = net->forward(pixels.to(torch::kFloat32).div(255.0f));
@@ -532,7 +532,7 @@ TEST(Int8, PolicyNeedsCalibrationDataAndActsNearFp32) {
   const std::string path = save_il_long_32(net, "int8.pt");
   Config cfg;
   cfg.observation.size = 32;
-  cfg.eval.precision = "int8";
+  cfg.eval.precision = ActPrecision::Int8;
   // A bare checkpoint names no D_heuristic: one line saying which key to set.
   try {
     LearnedPolicy::load(path, cfg);
@@ -551,7 +551,7 @@ TEST(Int8, PolicyNeedsCalibrationDataAndActsNearFp32) {
   const torch::Tensor pixels = torch::randint(0, 256, {n, 20, 32, 32}, torch::kUInt8);
   const std::vector<Vec2> at(n, Vec2(1.0, -2.0));
   const auto coarse = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
-  cfg.eval.precision = "fp32";
+  cfg.eval.precision = ActPrecision::Fp32;
   const auto exact = LearnedPolicy::load(path, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
   double max_gap = 0.0;
   for (int i = 0; i < n; ++i) max_gap = std::max(max_gap, (coarse[i] - exact[i]).norm());
@@ -581,7 +581,7 @@ TEST(Int8, AKeptCalibrationPlaysWithoutItsDataTheSameOutputs) {
   cfg.eval.calibration = scratch("int8_kept.h5");
   cfg.eval.calibration_samples = 64;
   collect(cfg, cfg.eval.calibration, false);
-  cfg.eval.precision = "int8";
+  cfg.eval.precision = ActPrecision::Int8;
   const torch::Tensor pixels = torch::randint(0, 256, {8, 20, 32, 32}, torch::kUInt8);
   const std::vector<Vec2> at(8, Vec2(0.5, 1.5));
   const auto measured = LearnedPolicy::load(run, cfg)->predict(pixels.data_ptr<uint8_t>(), at);
@@ -609,7 +609,7 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   cfg.train.batch = 16;
   cfg.train.subset = 0.5;
   cfg.train.keep_epochs = true;
-  cfg.guide.operator_kind = "scripted";
+  cfg.guide.operator_kind = OperatorKind::Scripted;
   cfg.guide.episodes = 2;
   cfg.guide.setting = {3, 3};
   const std::string heuristic = scratch("ft_h.h5"), human = scratch("ft_g.h5");
@@ -617,7 +617,7 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   record_guidance(cfg, human, false);
   TrainRequest req;
   req.cfg = cfg;
-  req.cfg.train.method = "il-long-ft";
+  req.cfg.train.method = Method::IlLongFt;
   req.heuristic = {heuristic};
   req.human = {human};
   req.out = scratch("run_ft");
@@ -688,7 +688,7 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   // train.finetune_encoder: layer4 moves the encoder's top block and nothing below
   // it, all moves the first convolution too; BatchNorm statistics stay as trained.
   const TrainRequest top =
-      trained_from_req("run_ft_layer4", [](TrainRequest& r) { r.cfg.train.finetune_encoder = "layer4"; });
+      trained_from_req("run_ft_layer4", [](TrainRequest& r) { r.cfg.train.finetune_encoder = FinetuneEncoder::Layer4; });
   EXPECT_EQ(done_note(top.out, "il-long"), "from");
   PolicyNet top_net = load_checkpoint(top.out + "/policy.pt");
   bool layer4_changed = false;
@@ -702,7 +702,7 @@ TEST(Training, FineTuningChangesTheHeadOnly) {
   EXPECT_TRUE(layer4_changed);
   for (const auto& p : top_net->named_buffers()) EXPECT_TRUE(torch::equal(p.value(), bb[p.key()])) << p.key();
   const TrainRequest whole =
-      trained_from_req("run_ft_all", [](TrainRequest& r) { r.cfg.train.finetune_encoder = "all"; });
+      trained_from_req("run_ft_all", [](TrainRequest& r) { r.cfg.train.finetune_encoder = FinetuneEncoder::All; });
   PolicyNet whole_net = load_checkpoint(whole.out + "/policy.pt");
   EXPECT_FALSE(torch::equal(whole_net->named_parameters()["encoder.conv1.weight"], b["encoder.conv1.weight"]));
 
@@ -740,13 +740,13 @@ TEST(Training, Bf16IsDeterministicAndRecordedInTheRun) {
   cfg.train.subset = 0.5;
   cfg.train.bn_recalibrate = 2;
   cfg.train.threads = 2;
-  cfg.train.method = "il-long";
+  cfg.train.method = Method::IlLong;
   const std::string data = scratch("bf16_h.h5");
   collect(cfg, data, false);
   auto trained = [&](const std::string& name, const std::string& precision) {
     TrainRequest req;
     req.cfg = cfg;
-    req.cfg.train.precision = precision;
+    req.cfg.train.precision = parse_choice<TrainPrecision>(precision).value();
     req.heuristic = {data};
     req.out = scratch(name);
     train(req);
@@ -758,8 +758,8 @@ TEST(Training, Bf16IsDeterministicAndRecordedInTheRun) {
   EXPECT_EQ(read_file(a + "/precision.txt").value_or(""), "bf16\n");
   EXPECT_EQ(read_file(f + "/precision.txt").value_or(""), "fp32\n");
   EXPECT_NE(read_file(a + "/log.txt").value_or("").find("precision: bf16"), std::string::npos);
-  EXPECT_EQ(resolve_precision("auto"), cpu_has_bf16() ? "bf16" : "fp32");
-  EXPECT_EQ(resolve_precision("fp32"), "fp32");
+  EXPECT_EQ(resolve_precision(TrainPrecision::Auto), cpu_has_bf16() ? TrainPrecision::Bf16 : TrainPrecision::Fp32);
+  EXPECT_EQ(resolve_precision(TrainPrecision::Fp32), TrainPrecision::Fp32);
   // The weights stay fp32 whatever the arithmetic.
   PolicyNet net = load_checkpoint(a + "/policy.pt");
   for (const auto& p : net->parameters()) EXPECT_EQ(p.scalar_type(), torch::kFloat32);
@@ -784,7 +784,7 @@ TEST(Training, BatchNormStatisticsMatchTheTrainedWeights) {
   // weights are the same (statistics do not train).
   TrainRequest req;
   req.cfg = cfg;
-  req.cfg.train.method = "pe-n";
+  req.cfg.train.method = Method::PeN;
   req.no_finetune = true;
   req.heuristic = {data};
   req.cfg.train.bn_recalibrate = 10;
@@ -830,7 +830,7 @@ TEST(Training, PeTHeadKeepsOrTrainsTheTeamEncoder) {
   collect(cfg, data, false);
   TrainRequest frozen;
   frozen.cfg = cfg;
-  frozen.cfg.train.method = "pe-t";
+  frozen.cfg.train.method = Method::PeT;
   frozen.no_finetune = true;
   frozen.heuristic = {data};
   frozen.out = scratch("run_head_frozen");
@@ -846,7 +846,7 @@ TEST(Training, PeTHeadKeepsOrTrainsTheTeamEncoder) {
   // train.head_encoders=trained: the team stage is reused, the head stage is not
   // (it was made frozen), and the encoder moves away from the team network's.
   TrainRequest trained = frozen;
-  trained.cfg.train.head_encoders = "trained";
+  trained.cfg.train.head_encoders = HeadEncoders::Trained;
   trained.from = {frozen.out};
   trained.out = scratch("run_head_trained");
   train(trained);
@@ -861,7 +861,7 @@ TEST(Training, PeTHeadKeepsOrTrainsTheTeamEncoder) {
   // frozen network A the team network (its head's teammate rows), so it reads what
   // the team head predicts of the teammates.
   TrainRequest aware = frozen;
-  aware.cfg.train.pet_head = "team";
+  aware.cfg.train.pet_head = PetHead::Team;
   aware.from = {frozen.out};
   aware.out = scratch("run_head_team");
   train(aware);
@@ -891,7 +891,7 @@ TEST(Guidance, LearnedTeammatesDriveTheSeekersTheOperatorDoesNot) {
   Config cfg;
   cfg.sim.time.episode_seconds = 10;
   cfg.observation.size = 32;
-  cfg.guide.operator_kind = "scripted";
+  cfg.guide.operator_kind = OperatorKind::Scripted;
   cfg.guide.setting = {3, 3};
   cfg.guide.episodes = 1;
   PolicyNet net(NetKind::Single, 20, 2);
@@ -920,7 +920,7 @@ TEST(Analysis, GuidanceMeasuresTheHumanControlledSteps) {
   Config cfg;
   cfg.sim.time.episode_seconds = 12;
   cfg.observation.size = 32;
-  cfg.guide.operator_kind = "planner";
+  cfg.guide.operator_kind = OperatorKind::Planner;
   cfg.guide.episodes = 2;
   cfg.guide.setting = {2, 1};
   const std::string human = scratch("analyze_guided.h5");

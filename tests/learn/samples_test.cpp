@@ -42,9 +42,9 @@ TEST(Samples, AGuidedStepsTargetIsTheClickWhenAsked) {
   r.waypoint[(4 * 3 + 1) * 2] = 7.f;
   r.waypoint[(4 * 3 + 1) * 2 + 1] = -9.f;
   TrainConfig t;
-  t.targets = "relative";
+  t.targets = Targets::Relative;
   const SampleTargets future = make_targets(r, 4, 1, t);
-  t.human_target = "waypoint";
+  t.human_target = HumanTarget::Waypoint;
   const SampleTargets click = make_targets(r, 4, 1, t);
   const Vec2 now = r.seeker_pose(4, 1).position;
   EXPECT_FLOAT_EQ(click.own_long[0], float(7 - now.x()));
@@ -53,7 +53,7 @@ TEST(Samples, AGuidedStepsTargetIsTheClickWhenAsked) {
   EXPECT_NE(future.own_long[0], click.own_long[0]);
   // Steps under the seeker's own control keep where it went.
   TrainConfig paper = t;
-  paper.human_target = "future";
+  paper.human_target = HumanTarget::Future;
   EXPECT_FLOAT_EQ(make_targets(r, 4, 0, t).own_long[0], make_targets(r, 4, 0, paper).own_long[0]);
 }
 TEST(Samples, SubsetIsSeededAndAboutTheFraction) {
@@ -207,7 +207,7 @@ TEST(Stream, StoppingEarlyEndsThePass) {
 TrainRequest one_epoch_il_long(const Config& cfg, const std::string& data) {
   TrainRequest req;
   req.cfg = cfg;
-  req.cfg.train.method = "il-long";
+  req.cfg.train.method = Method::IlLong;
   req.cfg.train.epochs = 1;
   req.cfg.train.batch = 16;
   req.cfg.train.threads = 1;
@@ -219,7 +219,7 @@ TEST(Stream, AStreamedRunIsTheSameWhateverTheRenderThreads) {
   Config cfg;
   const std::string& data = stream_dataset(cfg);
   TrainRequest req = one_epoch_il_long(cfg, data);
-  req.cfg.train.samples = "stream";
+  req.cfg.train.samples = SampleMode::Stream;
   req.cfg.train.buffer_samples = 40;
   std::vector<std::string> policies;
   for (int workers : {1, 2}) {
@@ -232,7 +232,7 @@ TEST(Stream, AStreamedRunIsTheSameWhateverTheRenderThreads) {
   EXPECT_NE(log.find("D_heuristic streamed"), std::string::npos) << log;
   EXPECT_NE(log.find("peak RSS"), std::string::npos);
   // The in-memory run of the same config learns from the same samples, in another order.
-  req.cfg.train.samples = "memory";
+  req.cfg.train.samples = SampleMode::Memory;
   req.out = scratch("run_memory");
   EXPECT_NE(read_file(train(req)).value(), policies[0]);
 }
@@ -243,9 +243,9 @@ TEST(Augment, AnAugmentedRunIsTheSameTwiceAndNotThePlainRun) {
   TrainRequest req = one_epoch_il_long(cfg, data);
   std::vector<std::string> policies;
   for (const char* run : {"dihedral_a", "dihedral_b", "none"}) {
-    req.cfg.train.augment = std::string(run) == "none" ? "none" : "dihedral";
+    req.cfg.train.augment = std::string(run) == "none" ? Augment::None : Augment::Dihedral;
     for (const char* samples : {"memory", "stream"}) {
-      req.cfg.train.samples = samples;
+      req.cfg.train.samples = parse_choice<SampleMode>(samples).value();
       req.out = scratch(std::string("run_augment_") + run + "_" + samples);
       policies.push_back(read_file(train(req)).value());
     }

@@ -185,7 +185,7 @@ TEST(Render, LineOfSightHidesWhatIsBehindAnObstacle) {
   Scene s;
   s.obstacles = {{ObstacleType::Wall, {-14, -18}, kPi / 2}};  // a wall across x = -14
   for (const char* mode : {"square", "line_of_sight"}) {
-    s.obs.reveal = mode;
+    s.obs.reveal = parse_choice<Reveal>(mode).value();
     SceneRenderer renderer(s.sim, s.obs.size);
     SeekerMaps maps(s.sim, s.obs, renderer);
     maps.begin_episode(s.obstacles, 3);

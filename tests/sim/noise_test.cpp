@@ -130,11 +130,11 @@ TEST(Noise, ControllersReadTheMotionCapture) {
 // pose_agents: one team's poses measured, the other's read true.
 TEST(Noise, PoseNoiseCanBeLimitedToOneTeam) {
   Config cfg = real_domain();
-  cfg.sim.noise.pose_agents = "hiders";
+  cfg.sim.noise.pose_agents = PoseAgents::Hiders;
   World world(cfg.sim, {2, 2}, 13);
   EXPECT_EQ(world.seekers()[0].pose.position, world.true_seekers()[0].pose.position);
   EXPECT_NE(world.hiders()[0].pose.position, world.true_hiders()[0].pose.position);
-  cfg.sim.noise.pose_agents = "seekers";
+  cfg.sim.noise.pose_agents = PoseAgents::Seekers;
   World other(cfg.sim, {2, 2}, 13);
   EXPECT_NE(other.seekers()[0].pose.position, other.true_seekers()[0].pose.position);
   EXPECT_EQ(other.hiders()[0].pose.position, other.true_hiders()[0].pose.position);
@@ -202,7 +202,7 @@ TEST(RealDomain, ArenaObstaclesAndSpeedsFollowThePaper) {
   EXPECT_NEAR(cfg.sim.agents.seeker_speed, 2 * kPi * 0.05 * 65 / 60, 0.001);  // 65 rpm on 50 mm wheels
   EXPECT_NEAR(cfg.sim.agents.hider_speed, 2 * cfg.sim.agents.seeker_speed, 0.002);
   EXPECT_EQ(cfg.observation.frames, 3);
-  EXPECT_EQ(cfg.train.targets, "direction");
+  EXPECT_EQ(cfg.train.targets, Targets::Direction);
   EXPECT_EQ(cfg.train.horizon_long, 15);
   for (uint64_t seed = 0; seed < 50; ++seed) {
     World world(cfg.sim, {3, 3}, seed);

@@ -66,7 +66,7 @@ TEST(Obstacles, PlacementOnePerQuadrantAndOneAtTheCentre) {
 
 TEST(Obstacles, UniformPlacementStaysInRange) {
   SimConfig cfg;
-  cfg.obstacles.placement = "uniform";
+  cfg.obstacles.placement = ObstaclePlacement::Uniform;
   for (uint64_t seed = 0; seed < 100; ++seed) {
     Rng rng(seed);
     const MapLayout map = generate_map(cfg, rng);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hns/config/choices.hpp"
 #include "hns/config/fields.hpp"
 
 namespace hns {
@@ -25,11 +26,11 @@ struct ObstacleConfig {
   // quadrants: one random obstacle per quadrant plus one near the centre (simulation);
   // scatter: exactly the obstacles of scatter_kinds, anywhere in the scatter square
   // (the paper's real arena: a cross and a rectangle).
-  std::string layout = "quadrants";
+  ObstacleLayout layout = ObstacleLayout::Quadrants;
   std::string scatter_kinds = "cross,wall";
   double scatter_extent = 1.2;      // centres in [-extent, extent]^2
   double scatter_separation = 1.4;  // between obstacle centres
-  std::string placement = "grid";  // grid: 1 m cell centres (public code); uniform: continuous
+  ObstaclePlacement placement = ObstaclePlacement::Grid;  // grid: 1 m cell centres (public code); uniform: continuous
   double quadrant_min = 8.5;       // each coordinate of a quadrant obstacle, from the origin
   double quadrant_max = 11.5;
   double centre_extent = 1.5;  // centre obstacle coordinates in [-extent, extent]
@@ -43,13 +44,12 @@ struct ObstacleConfig {
   double cross_bar_thickness = 0.26;
   template <class V>
   void visit(V& v) {
-    v.choice("layout", layout, {"quadrants", "scatter"},
+    v.choice("layout", layout,
              "quadrants: 4 quadrant obstacles + a centre one (simulation); scatter: the scatter_kinds anywhere (real arena)");
     v.text("scatter_kinds", scatter_kinds, "scatter: comma list of obstacle kinds, each placed once (wall, cylinder, l, cross)");
     v.number("scatter_extent", scatter_extent, 0.0, 500.0, "m, scatter: centres in [-e, e] in x and y");
     v.number("scatter_separation", scatter_separation, 0.0, 500.0, "m, scatter: least distance between centres");
-    v.choice("placement", placement, {"grid", "uniform"},
-             "grid: cell centres 8.5..11.5 (public code); uniform: any value in the range");
+    v.choice("placement", placement, "grid: cell centres 8.5..11.5 (public code); uniform: any value in the range");
     v.number("quadrant_min", quadrant_min, 0.0, 100.0, "m, min |x|,|y| of a quadrant obstacle centre");
     v.number("quadrant_max", quadrant_max, 0.0, 100.0, "m, max |x|,|y| of a quadrant obstacle centre");
     v.number("centre_extent", centre_extent, 0.0, 100.0, "m, centre obstacle coordinates in [-e, e]");
@@ -109,7 +109,7 @@ struct NoiseConfig {
   double pose_position_std = 0.0;  // m
   double pose_yaw_std = 0.0;       // deg
   double pose_dropout = 0.0;       // chance per agent and frame
-  std::string pose_agents = "all";  // whose poses are measured: all, seekers or hiders (the others: true)
+  PoseAgents pose_agents = PoseAgents::All;  // whose poses are measured: all, seekers or hiders (the others: true)
   // Actuation: each decision step every agent's speed is scaled by 1 + N(0, speed_std)
   // and its heading offset by N(0, heading_std); the velocity follows the command
   // through a first-order lag of time constant `lag`.
@@ -123,7 +123,7 @@ struct NoiseConfig {
     v.number("pose_position_std", pose_position_std, 0.0, 10.0, "m, motion-capture position jitter (Gaussian std)");
     v.number("pose_yaw_std", pose_yaw_std, 0.0, 180.0, "deg, motion-capture yaw jitter (Gaussian std)");
     v.number("pose_dropout", pose_dropout, 0.0, 1.0, "chance per agent and motion-capture frame (physics step) that the last pose is held");
-    v.choice("pose_agents", pose_agents, {"all", "seekers", "hiders"},
+    v.choice("pose_agents", pose_agents,
              "whose poses the motion capture measures (the others are read true): all, seekers or hiders");
     v.number("actuation_speed_std", actuation_speed_std, 0.0, 1.0, "speed error per decision step, fraction (Gaussian std)");
     v.number("actuation_heading_std", actuation_heading_std, 0.0, 180.0, "deg, heading error per decision step (Gaussian std)");
@@ -246,7 +246,7 @@ struct SimConfig {
 struct ObservationConfig {
   int size = 156;           // pixels, square image of the whole arena
   double view_half = 14.5;  // m, half-size of the square refreshed around a seeker
-  std::string reveal = "square";
+  Reveal reveal = Reveal::Square;
   bool teammates = true;    // draw the other seekers (off: the teammate ablation)
   int frames = 5;           // stacked frames
   int frame_spacing = 5;    // decision steps between stacked frames
@@ -256,8 +256,7 @@ struct ObservationConfig {
   void visit(V& v) {
     v.number("size", size, 32, 2048, "pixels, width = height of a seeker's map");
     v.number("view_half", view_half, 0.5, 500.0, "m, half-size of the refreshed square");
-    v.choice("reveal", reveal, {"square", "line_of_sight"},
-             "square: all of the square (paper); line_of_sight: only what obstacles do not hide");
+    v.choice("reveal", reveal, "square: all of the square (paper); line_of_sight: only what obstacles do not hide");
     v.flag("teammates", teammates, "draw the other seekers on each map (false: teammate ablation)");
     v.number("frames", frames, 1, 32, "frames stacked into the policy input");
     v.number("frame_spacing", frame_spacing, 1, 100, "decision steps between stacked frames");
@@ -278,7 +277,7 @@ struct CollectConfig {
   double perturb_angle_max = 180.0;
   // none: the recorded poses are the labels (paper); rollout: every decision step
   // also stores where the heuristic team would put each seeker (dataset aggregation).
-  std::string label = "none";
+  CollectLabel label = CollectLabel::None;
   std::string policy = "heuristic";  // who drives the seekers: heuristic, or a run folder
   std::string team = "";             // k+m split when policy names several runs (as eval.team)
   // scripts/pipeline: rounds of dataset aggregation (0: plain imitation, the paper),
@@ -299,7 +298,7 @@ struct CollectConfig {
     v.number("perturb_steps", perturb_steps, 1, 1000, "decision steps a perturbation lasts");
     v.number("perturb_angle_min", perturb_angle_min, 0.0, 180.0, "deg, smallest heading offset of a perturbation");
     v.number("perturb_angle_max", perturb_angle_max, 0.0, 180.0, "deg, largest heading offset of a perturbation");
-    v.choice("label", label, {"none", "rollout"},
+    v.choice("label", label,
              "none: recorded poses are the labels; rollout: also the heuristic team's rollout from every state");
     v.text("policy", policy, "who drives the seekers: heuristic, a run folder, or name=run,... (as eval.policy)");
     v.text("team", team, "k+m split of a mixed team of learned policies, empty for one policy");
@@ -326,7 +325,7 @@ struct EvalConfig {
   // fp32 (as trained), bf16 on the CPU (oneDNN; about 1.9x faster with AMX), or
   // int8 on the CPU (the encoders' convolutions quantised after training, calibrated
   // on D_heuristic samples; learn/int8.hpp).
-  std::string precision = "fp32";
+  ActPrecision precision = ActPrecision::Fp32;
   // int8's calibration set: a dataset (empty: the first D_heuristic the policy's run
   // trained on, from its stages' inputs.txt) and how many of its samples.
   std::string calibration = "";
@@ -335,7 +334,7 @@ struct EvalConfig {
   // at 32 x 32): dense matrix products (~1.45x faster inference here, the same sums
   // rounded in another order) or oneDNN's kernels (as every build before this
   // option acted: its results replay bit for bit). train.small_convs is training's.
-  std::string small_convs = "dense";
+  SmallConvs small_convs = SmallConvs::Dense;
   template <class V>
   void visit(V& v) {
     v.setting("setting", setting, "NvM: N seekers against M hiders");
@@ -344,19 +343,18 @@ struct EvalConfig {
     v.number("episodes", episodes, 1, 100000000, "episodes per seed");
     v.text("policy", policy, "heuristic, a run folder, or name=path,... for a mixed team");
     v.text("team", team, "k+m split of a mixed team, empty for a single policy");
-    v.choice("precision", precision, {"fp32", "bf16", "int8"},
-             "learned policies' arithmetic when they act (bf16, int8: cpu only)");
+    v.choice("precision", precision, "learned policies' arithmetic when they act (bf16, int8: cpu only)");
     v.text("calibration", calibration,
            "int8: the dataset its activation ranges are measured on (empty: the run's first D_heuristic)");
     v.number("calibration_samples", calibration_samples, 16, 1000000, "int8: samples of the calibration dataset");
-    v.choice("small_convs", small_convs, {"dense", "kernels"},
+    v.choice("small_convs", small_convs,
              "learned policies' convolutions on inputs of 2 x 2 pixels or less: dense (matrix products, faster) or kernels (oneDNN's, as builds before the option)");
   }
 };
 
 // Training (learning.md "Training", the public code's values) and the devices.
 struct TrainConfig {
-  std::string method = "pe-t";
+  Method method = Method::PeT;
   int epochs = 150;          // stages on D_heuristic
   int finetune_epochs = 50;  // stages on D_human
   int batch = 128;
@@ -371,7 +369,7 @@ struct TrainConfig {
   int max_seekers = 4;         // team targets are padded to this many seekers
   // world: targets are world positions (paper); relative: the same positions minus
   // the seeker's own position at t (world axes), added back when acting.
-  std::string targets = "world";
+  Targets targets = Targets::World;
   double direction_step = 0.5;  // m, targets = direction: waypoint distance along it
   bool mask_padding = true;    // leave absent seekers' padded pairs out of the loss
   double team_own_weight = 1.0;  // weight of the seeker's own pair in the team loss (paper: 1)
@@ -379,47 +377,47 @@ struct TrainConfig {
   // seeker's own position now (reference, the paper's shared frame: a teammate's
   // entry is tens of metres, the seeker's own a few), or each teammate's own
   // position now (own: every entry a seeker's move, on one scale).
-  std::string team_frame = "reference";
+  TeamFrame team_frame = TeamFrame::Reference;
   // What PE-T's acting head reads (beyond the paper): the encoder's features
   // (features, the paper's), or those and the team head's predictions of the
   // teammates' moves, as PE-N's head reads its network A's (team).
-  std::string pet_head = "features";
+  PetHead pet_head = PetHead::Features;
   // PE-T's and PE-H's new head: on frozen encoders (paper) or training them too.
-  std::string head_encoders = "frozen";
+  HeadEncoders head_encoders = HeadEncoders::Frozen;
   int bn_recalibrate = 50;     // batches; after each epoch BatchNorm statistics are re-estimated (0: off)
-  std::string lr_schedule = "constant";
+  LrSchedule lr_schedule = LrSchedule::Constant;
   // Beyond the paper: each training batch of a full-network stage moved by one of the
   // arena's 8 symmetries per sample (none: the paper's samples as recorded).
-  std::string augment = "none";
+  Augment augment = Augment::None;
   double guidance_fraction = 1.0;  // share of D_human episodes used for fine-tuning
   double guidance_minutes = 0.0;   // or: whole guided episodes up to this many minutes (0: use the fraction)
-  std::string device = "cpu";
+  DeviceKind device = DeviceKind::Cpu;
   int threads = 0;             // intra-op threads, 0 = all cores
   // The same for training on the CPU (gathered from the weights each step; ~1.3x
   // faster steps at 40 x 40, ~2x at 32 x 32 here) or oneDNN's kernels (builds
   // before the option). CUDA training always runs the kernels.
-  std::string small_convs = "dense";
+  SmallConvs small_convs = SmallConvs::Dense;
   // Training's arithmetic: fp32 (the paper's), bf16 mixed precision on the CPU
   // (convolutions and matrix products in bfloat16, weights, optimiser state,
   // BatchNorm statistics and the loss in fp32), or auto: bf16 where the CPU has
   // bf16 hardware (avx512_bf16 or AMX), fp32 elsewhere.
-  std::string precision = "fp32";
+  TrainPrecision precision = TrainPrecision::Fp32;
   // D_heuristic's frame stacks held in memory, or streamed from the datasets through
   // a shuffle buffer (memory bounded by the buffer); auto: memory when it fits.
-  std::string samples = "auto";
+  SampleMode samples = SampleMode::Auto;
   int buffer_samples = 4096;
   int stream_workers = 1;
   bool keep_epochs = false;  // every epoch's checkpoint kept (stages/NAME/epoch_N.pt)
   // The own targets of human-controlled steps: where the seeker went (future, the
   // paper's) or the waypoint the operator clicked (waypoint, beyond the paper).
-  std::string human_target = "future";
+  HumanTarget human_target = HumanTarget::Future;
   // Fine-tuning trains the head only (none, the paper's), the encoder's top block
   // too (layer4) or the whole encoder (all); BatchNorm statistics stay as trained.
-  std::string finetune_encoder = "none";
+  FinetuneEncoder finetune_encoder = FinetuneEncoder::None;
   double human_share = 0.5;  // weight of the human-controlled half of a fine-tuning batch's loss
   template <class V>
   void visit(V& v) {
-    v.choice("method", method, {"il", "il-long", "il-ft", "il-long-ft", "pe-n", "pe-h", "pe-t"}, "the method");
+    v.choice("method", method, "the method");
     v.number("epochs", epochs, 1, 100000, "epochs of each stage on D_heuristic");
     v.number("finetune_epochs", finetune_epochs, 1, 100000, "epochs of fine-tuning on D_human");
     v.number("batch", batch, 1, 65536, "batch size (fine-tuning: per half)");
@@ -432,53 +430,53 @@ struct TrainConfig {
     v.number("horizon_long", horizon_long, 1, 100, "decision steps ahead for IL-Long and team targets");
     v.number("pad_sentinel", pad_sentinel, -1000.0, 1000.0, "m, padding of absent seekers in team targets");
     v.number("max_seekers", max_seekers, 1, 8, "team targets padded to this many seekers");
-    v.choice("targets", targets, {"world", "relative", "direction"},
+    v.choice("targets", targets,
              "world positions (paper's simulation), offsets from the seeker's position, or the unit direction to the "
              "position (paper's robots; acted on as a waypoint direction_step along it)");
     v.number("direction_step", direction_step, 0.01, 100.0, "m, targets=direction: how far along the direction the waypoint is");
     v.flag("mask_padding", mask_padding, "leave absent seekers' padded pairs out of the team losses");
     v.number("team_own_weight", team_own_weight, 0.0, 1000.0,
              "weight of the seeker's own pair in PE-T's team loss (1: the paper's plain MSE)");
-    v.choice("team_frame", team_frame, {"reference", "own"},
+    v.choice("team_frame", team_frame,
              "targets=relative: the teammates' team targets (PE-T's team stage, PE-N's and PE-H's teammate network) "
              "as offsets from the seeker's position now (reference, the paper's) or each teammate's move from its own "
              "position now (own: every entry on one scale)");
-    v.choice("pet_head", pet_head, {"features", "team"},
+    v.choice("pet_head", pet_head,
              "PE-T's acting head reads the encoder's features (features, the paper's) or those and the team head's "
              "predictions of the teammates' moves from the team stage's frozen network (team, as PE-N's head reads "
              "its network A)");
-    v.choice("head_encoders", head_encoders, {"frozen", "trained"},
+    v.choice("head_encoders", head_encoders,
              "PE-T/PE-H head stage: encoders frozen (paper) or trained with the new head from their pretrained weights");
     v.number("bn_recalibrate", bn_recalibrate, 0, 100000,
              "training batches over which BatchNorm statistics are re-estimated after each epoch (0: off)");
-    v.choice("lr_schedule", lr_schedule, {"constant", "cosine"}, "learning rate over a stage: constant (paper) or cosine to 0");
-    v.choice("augment", augment, {"none", "dihedral"},
+    v.choice("lr_schedule", lr_schedule, "learning rate over a stage: constant (paper) or cosine to 0");
+    v.choice("augment", augment,
              "full-network stages on D_heuristic: none (paper) or dihedral (each sample of a batch rotated or "
              "reflected by one of the square arena's 8 symmetries, its targets alike)");
     v.number("guidance_fraction", guidance_fraction, 0.01, 1.0, "share of D_human episodes for fine-tuning");
     v.number("guidance_minutes", guidance_minutes, 0.0, 100000.0,
              "min of guidance for fine-tuning: whole D_human episodes, in turn from each dataset, up to this session "
              "length in all (0: guidance_fraction)");
-    v.choice("device", device, {"cpu", "cuda"}, "torch device");
+    v.choice("device", device, "torch device");
     v.number("threads", threads, 0, 1024, "intra-op threads, 0 = all cores");
-    v.choice("small_convs", small_convs, {"dense", "kernels"},
+    v.choice("small_convs", small_convs,
              "training's convolutions on inputs of 2 x 2 pixels or less, on the CPU: dense (matrix products, faster; the "
              "same sums in another order) or kernels (oneDNN's, as builds before the option trained)");
-    v.choice("precision", precision, {"fp32", "bf16", "auto"},
+    v.choice("precision", precision,
              "training's arithmetic: fp32, bf16 (mixed precision on the CPU: convolutions and matrix products in "
              "bfloat16, weights, optimiser state, BatchNorm statistics and the loss in fp32) or auto (bf16 where the "
              "CPU has avx512_bf16 or AMX, fp32 elsewhere)");
-    v.choice("samples", samples, {"auto", "memory", "stream"},
+    v.choice("samples", samples,
              "D_heuristic's frame stacks: memory (rendered once and held; fastest where they fit), stream (rendered each "
              "epoch by worker threads into a shuffle buffer; memory set by buffer_samples), auto (memory when the "
              "estimate fits in 60% of the available memory)");
     v.number("buffer_samples", buffer_samples, 1, 100000000,
              "samples=stream: shuffle buffer size in samples (its memory: this x the stack's bytes)");
     v.number("stream_workers", stream_workers, 1, 256, "samples=stream: threads that read and render episodes");
-    v.choice("human_target", human_target, {"future", "waypoint"},
+    v.choice("human_target", human_target,
              "own targets of human-controlled steps: where the seeker went (future, the paper's) or the waypoint the "
              "operator clicked (waypoint)");
-    v.choice("finetune_encoder", finetune_encoder, {"none", "layer4", "all"},
+    v.choice("finetune_encoder", finetune_encoder,
              "what fine-tuning on D_human trains besides the head: none (the paper's), the encoder's top block "
              "(layer4) or the whole encoder (all); BatchNorm statistics are kept as trained");
     v.number("human_share", human_share, 0.0, 1.0,
@@ -491,7 +489,7 @@ struct TrainConfig {
 
 // Single-human guidance (environment.md "Single-human guidance") and the headless operators.
 struct GuideConfig {
-  std::string operator_kind = "human";  // human (window), scripted or planner (headless)
+  OperatorKind operator_kind = OperatorKind::Human;  // human (window), scripted or planner (headless)
   Setting setting{3, 3};
   int episodes = 10;
   int seed = 0;
@@ -507,10 +505,10 @@ struct GuideConfig {
   double planner_flank = 6.0;       // m, planner: points beside a hider's escape line (0: none)
   double planner_margin = 0.05;     // planner: score gain a click must bring over doing nothing
   double planner_distance_weight = 0.5;  // planner: cost of a free hider's distance to the nearest seeker
-  std::string planner_view = "full";     // planner: plans on the world (full) or on what the seekers have seen (team)
+  PlannerView planner_view = PlannerView::Full;  // planner: plans on the world (full) or on what the seekers saw (team)
   template <class V>
   void visit(V& v) {
-    v.choice("operator", operator_kind, {"human", "scripted", "planner"},
+    v.choice("operator", operator_kind,
              "who guides: a person in the window, the scripted play, or the planner (the expert stand-in)");
     v.setting("setting", setting, "NvM");
     v.number("episodes", episodes, 1, 100000, "episodes to record");
@@ -528,7 +526,7 @@ struct GuideConfig {
     v.number("planner_margin", planner_margin, 0.0, 100.0, "planner: score gain a click must bring over doing nothing");
     v.number("planner_distance_weight", planner_distance_weight, 0.0, 100.0,
              "planner: score cost of a free hider's distance to its nearest seeker (per 20 m)");
-    v.choice("planner_view", planner_view, {"full", "team"},
+    v.choice("planner_view", planner_view,
              "planner: plans on the world as it is (full, the paper's operator sees the whole arena) or as the seekers "
              "have seen it (team: a hider in a seeker's view square now is where it is, else where last seen, unseen "
              "ones unknown; beyond the paper)");

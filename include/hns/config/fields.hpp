@@ -5,7 +5,6 @@
 // YamlReader (parsing with key/type/range checks), YamlWriter (the resolved config)
 // and FieldCollector (the schema, used by tests) all walk that one list, so the
 // three cannot drift apart.
-#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,7 +35,8 @@ class FieldCollector {
     add(key, std::is_integral_v<T> ? "integer" : "number", doc);
   }
   void flag(const char* key, bool&, const char* doc) { add(key, "flag", doc); }
-  void choice(const char* key, std::string&, std::initializer_list<const char*>, const char* doc) {
+  template <class E>
+  void choice(const char* key, E&, const char* doc) {
     add(key, "choice", doc);
   }
   void text(const char* key, std::string&, const char* doc) { add(key, "text", doc); }

@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include "hns/config/choices.hpp"
 #include "hns/config/fields.hpp"
 
 namespace hns {
@@ -21,8 +22,9 @@ class YamlReader {
   template <class T>
   void number(const char* key, T& value, double lo, double hi, const char* doc);
   void flag(const char* key, bool& value, const char* doc);
-  void choice(const char* key, std::string& value, std::initializer_list<const char*> options,
-              const char* doc);
+  // One of the enum's names (choices.hpp), parsed here once.
+  template <class E>
+  void choice(const char* key, E& value, const char* doc);
   void text(const char* key, std::string& value, const char* doc);
   // "NvM", parsed here once: every command gets a valid Setting.
   void setting(const char* key, Setting& value, const char* doc);
@@ -59,8 +61,9 @@ class YamlWriter {
   void flag(const char* key, bool& value, const char* doc) {
     out_ << YAML::Key << key << YAML::Value << value << YAML::Comment(doc);
   }
-  void choice(const char* key, std::string& value, std::initializer_list<const char*>, const char* doc) {
-    out_ << YAML::Key << key << YAML::Value << value << YAML::Comment(doc);
+  template <class E>
+  void choice(const char* key, E& value, const char* doc) {
+    out_ << YAML::Key << key << YAML::Value << choice_name(value) << YAML::Comment(doc);
   }
   void text(const char* key, std::string& value, const char* doc) {
     out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << value << YAML::Comment(doc);
@@ -111,6 +114,16 @@ void YamlReader::number(const char* key, T& value, double lo, double hi, const c
                   YAML::Node(hi).as<std::string>() + "]");
   }
   value = static_cast<T>(parsed);
+}
+
+template <class E>
+void YamlReader::choice(const char* key, E& value, const char*) {
+  YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsScalar()) fail(key, "expected one of its choices");
+  const std::optional<E> parsed = parse_choice<E>(n.Scalar());
+  if (!parsed) fail(key, "'" + n.Scalar() + "' is not one of: " + choice_list<E>());
+  value = *parsed;
 }
 
 template <class S>

@@ -27,6 +27,8 @@ std::unique_ptr<Operator> make_operator(Episode& episode, const GuideConfig& cfg
 DeciderFactory operator_factory(const GuideConfig& cfg, const ObservationConfig& view = {});
 
 // Whether guide.operator is one that plays without a person.
-inline bool headless_operator(const std::string& kind) { return kind == "scripted" || kind == "planner"; }
+inline bool headless_operator(OperatorKind kind) {
+  return kind == OperatorKind::Scripted || kind == OperatorKind::Planner;
+}
 
 }  // namespace hns

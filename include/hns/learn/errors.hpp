@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "hns/config/choices.hpp"
+
 namespace hns {
 
 // A request the learning module cannot carry out (bad input, a wrong checkpoint, a
@@ -12,7 +14,7 @@ struct TrainError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Throws TrainError unless the device can be used ("cpu", or "cuda" with CUDA).
-void check_device(const std::string& device);
+// Throws TrainError unless the device can be used (cpu, or cuda with CUDA).
+void check_device(DeviceKind device);
 
 }  // namespace hns

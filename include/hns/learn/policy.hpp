@@ -15,7 +15,7 @@ namespace hns {
 
 // The waypoint a network output means: a world position (targets = world), an offset
 // from the seeker (relative), or a direction followed direction_step metres (direction).
-Vec2 waypoint_of(const Vec2& output, const Vec2& position, const std::string& targets, double direction_step);
+Vec2 waypoint_of(const Vec2& output, const Vec2& position, Targets targets, double direction_step);
 
 class LearnedPolicy : public SeekerPolicy {
  public:

@@ -5,6 +5,8 @@
 // No LibTorch here: the CLI asks it too.
 #include <string>
 
+#include "hns/config/choices.hpp"
+
 namespace hns {
 
 // Whether this CPU computes bf16 dot products in hardware (avx512_bf16 or AMX):
@@ -12,10 +14,10 @@ namespace hns {
 bool cpu_has_bf16();
 
 // fp32 or bf16 for train.precision: auto is bf16 where the CPU has bf16 hardware.
-std::string resolve_precision(const std::string& precision);
+TrainPrecision resolve_precision(TrainPrecision precision);
 
 // The one line said when bf16 is asked for on a CPU that would emulate it (empty
 // where the CPU has the hardware, or for fp32).
-std::string bf16_emulation_warning(const std::string& resolved);
+std::string bf16_emulation_warning(TrainPrecision resolved);
 
 }  // namespace hns

@@ -45,7 +45,7 @@ struct TrainRequest {
 };
 
 // The stage names of a method (with or without fine-tuning data).
-std::vector<std::string> method_stages(const std::string& method, bool with_human);
+std::vector<std::string> method_stages(Method method, bool with_human);
 
 // Throws TrainError when the request cannot make the method's result (a fine-tuning
 // method without D_human, ...); train() checks it too, before writing anything.
