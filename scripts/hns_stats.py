@@ -36,18 +36,19 @@ def read_eval(path):
     if version > FORMAT_VERSION or "episodes" not in data:
         sys.exit(f"{path}: not an eval JSON this script reads (format_version {version}; "
                  f"per-episode outcomes under 'episodes')")
+    plays, precision = None, None  # a JSON of outcomes only (a test's) has no metadata
     if version >= 2:
         plays, precision = [p["run"] for p in data["policies"]], data["precision"]
-    else:
+    elif "config" in data:
         import yaml  # python3-yaml: format 1 keeps its policies in the config text
         ev = yaml.safe_load(data["config"])["eval"]
         plays = [p.split("=", 1)[-1] for p in str(ev["policy"]).split(",")]
         precision = ev.get("precision", "fp32")
-    games = data["episodes"]
-    return dict(setting=data["setting"], team=data.get("team", "single"), plays=plays,
-                eval_seeds=tuple(s["seed"] for s in data["seeds"]), episodes=data["seeds"][0]["episodes"],
-                precision=precision, success=data["success_mean"], guided="human_share" in data,
-                config=data["config"],
+    games, seeds = data["episodes"], data.get("seeds", [])
+    return dict(setting=data.get("setting"), team=data.get("team", "single"), plays=plays,
+                eval_seeds=tuple(s["seed"] for s in seeds), episodes=seeds[0]["episodes"] if seeds else None,
+                precision=precision, success=data.get("success_mean"), guided="human_share" in data,
+                config=data.get("config", ""),
                 outcomes={(e["seed"], e["episode"]): 1.0 if e["success"] else 0.0 for e in games},
                 last_capture={(e["seed"], e["episode"]): e.get("last_capture_s") for e in games})
 
