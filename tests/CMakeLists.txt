@@ -6,6 +6,7 @@ add_executable(hns_tests
   policy/policy_test.cpp
   policy/rollout_test.cpp
   eval/runner_test.cpp
+  eval/eval_json_test.cpp
   data/dataset_test.cpp
   cli/cli_test.cpp
   cli/shard_test.cpp

@@ -1,12 +1,17 @@
 #include "hns/eval/evaluate.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "hns/eval/collect.hpp"
 #include "hns/eval/runner.hpp"
+#include "hns/util/files.hpp"
+#include "hns/util/hash.hpp"
 #include "hns/util/progress.hpp"
 
 namespace hns {
@@ -59,6 +64,10 @@ EvalResult evaluate(const Config& cfg, const TeamSpec& team, const DeciderFactor
   result.setting = cfg.eval.setting;
   result.policy = team.label;
   result.team = team.team;
+  result.precision = cfg.eval.precision;
+  result.first_seed = cfg.eval.first_seed;
+  result.episodes_per_seed = cfg.eval.episodes;
+  if (!team.members.empty()) result.policies = eval_policies(team);
   result.shard = shard;
   // The episodes of every seed (of the shard), seed by seed; job_seed[j] is job j's seed.
   const int per_seed = cfg.eval.episodes;
@@ -93,11 +102,82 @@ EvalResult evaluate(const Config& cfg, const TeamSpec& team, const DeciderFactor
   return result;
 }
 
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+// The config.yaml of a policy's run: in the run folder, or in the nearest of the
+// three folders above a checkpoint file (RUN/policy.pt, RUN/stages/NAME/best.pt).
+std::optional<std::string> run_config(const std::string& run) {
+  std::error_code ec;
+  fs::path dir = fs::is_directory(run, ec) ? fs::path(run) : fs::path(run).parent_path();
+  for (int up = 0; up < 3; ++up, dir = dir.parent_path()) {
+    const fs::path file = (dir.empty() ? fs::path(".") : dir) / "config.yaml";
+    if (fs::is_regular_file(file, ec)) return read_file(file.string());
+    if (dir.empty()) break;
+  }
+  return std::nullopt;
+}
+
+// A learned policy's metadata from its run's config (method and seed only where
+// this build reads that config).
+EvalPolicy eval_policy(const TeamMember& member) {
+  EvalPolicy p{member.name, member.run, {}, {}, {}};
+  if (member.run == "heuristic") return p;
+  const std::optional<std::string> yaml = run_config(member.run);
+  if (!yaml) return p;
+  char digest[17];
+  std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(fnv1a(*yaml)));
+  p.config_digest = digest;
+  try {
+    Config cfg;
+    apply_yaml(cfg, *yaml, member.run + "'s config");
+    p.method = choice_name(cfg.train.method);
+    p.train_seed = cfg.train.seed;
+  } catch (const ConfigError&) {
+  }
+  return p;
+}
+
+Json policy_json(const EvalPolicy& p) {
+  Json j;
+  j["name"] = p.name;
+  j["run"] = p.run;
+  if (p.method) j["method"] = *p.method;
+  if (p.train_seed) j["train_seed"] = *p.train_seed;
+  if (p.config_digest) j["config_digest"] = *p.config_digest;
+  return j;
+}
+
+}  // namespace
+
+std::vector<EvalPolicy> eval_policies(const TeamSpec& team) {
+  std::vector<EvalPolicy> policies;
+  std::vector<TeamMember> seen;
+  for (const TeamMember& m : team.members) {
+    if (std::find(seen.begin(), seen.end(), m) != seen.end()) continue;
+    seen.push_back(m);
+    policies.push_back(eval_policy(m));
+  }
+  return policies;
+}
+
 std::string to_json(const EvalResult& r, const std::string& config_yaml) {
   nlohmann::ordered_json j;
+  j["format"] = "hns-eval";
+  j["format_version"] = kEvalFormatVersion;
   j["setting"] = r.setting.name();
   j["policy"] = r.policy;
   j["team"] = r.team;
+  // What was evaluated: the arithmetic, the seeds, and each policy's run.
+  if (r.precision) j["precision"] = choice_name(*r.precision);
+  if (r.first_seed) j["first_seed"] = *r.first_seed;
+  if (r.episodes_per_seed) j["episodes_per_seed"] = *r.episodes_per_seed;
+  if (r.policies) {
+    j["policies"] = Json::array();
+    for (const EvalPolicy& p : *r.policies) j["policies"].push_back(policy_json(p));
+  }
   j["seeds"] = nlohmann::ordered_json::array();
   double share = 0.0;
   for (const auto& s : r.seeds) {
@@ -131,6 +211,99 @@ std::string to_json(const EvalResult& r, const std::string& config_yaml) {
     }
   j["config"] = config_yaml;
   return j.dump(2) + "\n";
+}
+
+namespace {
+
+// A policy object of the eval JSON.
+EvalPolicy read_policy(const Json& j) {
+  EvalPolicy p{j.at("name").get<std::string>(), j.at("run").get<std::string>(), {}, {}, {}};
+  if (j.contains("method")) p.method = j["method"].get<std::string>();
+  if (j.contains("train_seed")) p.train_seed = j["train_seed"].get<int>();
+  if (j.contains("config_digest")) p.config_digest = j["config_digest"].get<std::string>();
+  return p;
+}
+
+// The fields format version 2 adds, where the file has them.
+void read_metadata(const Json& j, EvalResult& r) {
+  if (j.contains("precision")) {
+    r.precision = parse_choice<ActPrecision>(j["precision"].get<std::string>());
+    if (!r.precision)
+      throw EvalFormatError("precision '" + j["precision"].get<std::string>() + "' is not one of " +
+                            choice_list<ActPrecision>());
+  }
+  if (j.contains("first_seed")) r.first_seed = j["first_seed"].get<int>();
+  if (j.contains("episodes_per_seed")) r.episodes_per_seed = j["episodes_per_seed"].get<int>();
+  if (!j.contains("policies")) return;
+  r.policies.emplace();
+  for (const Json& p : j["policies"]) r.policies->push_back(read_policy(p));
+}
+
+// The seed summaries and the episode list.
+void read_outcomes(const Json& j, EvalReport& report) {
+  EvalResult& r = report.result;
+  for (const Json& s : j.value("seeds", Json::array())) {
+    SeedResult seed;
+    seed.seed = s.at("seed").get<int>();
+    seed.episodes = s.at("episodes").get<int>();
+    seed.success_rate = s.at("success_rate").get<double>();
+    seed.mean_last_capture_s = s.at("mean_last_capture_s").get<double>();
+    seed.human_share = s.value("human_share", 0.0);
+    r.seeds.push_back(seed);
+  }
+  for (const Json& e : j["episodes"]) {
+    EpisodeOutcome o;
+    o.episode = e.at("episode").get<int>();
+    o.success = e.at("success").get<bool>();
+    o.last_capture_s = e.at("last_capture_s").get<double>();
+    o.human_steps = e.value("human_steps", size_t{0});
+    o.seeker_steps = e.value("seeker_steps", size_t{0});
+    report.episodes.emplace_back(e.at("seed").get<int>(), o);
+  }
+}
+
+// The whole document; json and parse errors become the caller's one line.
+EvalReport read_eval(const Json& j) {
+  EvalReport report;
+  if (!j.is_object()) throw EvalFormatError("not an hns eval result (not a JSON object)");
+  if (j.contains("format") && j["format"] != "hns-eval")
+    throw EvalFormatError("not an hns eval result (format '" + j["format"].dump() + "')");
+  report.format_version = j.value("format_version", 1);
+  if (report.format_version < 1 || report.format_version > kEvalFormatVersion)
+    throw EvalFormatError("eval JSON format_version " + std::to_string(report.format_version) +
+                          ", this hns reads versions 1 to " + std::to_string(kEvalFormatVersion));
+  for (const char* key : {"setting", "policy", "team", "config", "episodes"})
+    if (!j.contains(key)) throw EvalFormatError(std::string("not an hns eval result (no '") + key + "')");
+  EvalResult& r = report.result;
+  r.setting = parse_setting(j["setting"].get<std::string>());
+  r.policy = j["policy"].get<std::string>();
+  r.team = j["team"].get<std::string>();
+  read_metadata(j, r);
+  read_outcomes(j, report);
+  r.success_mean = j.value("success_mean", 0.0);
+  r.success_std = j.value("success_std", 0.0);
+  r.guided = j.contains("human_share");
+  const std::string shard = j.value("shard", "0/1");
+  if (std::sscanf(shard.c_str(), "%d/%d", &r.shard.index, &r.shard.count) != 2 || r.shard.count < 1)
+    throw EvalFormatError("shard '" + shard + "' is not K/N");
+  report.config_yaml = j["config"].get<std::string>();
+  return report;
+}
+
+}  // namespace
+
+EvalReport read_eval_json(const std::string& path) {
+  const std::optional<std::string> text = read_file(path);
+  if (!text) throw EvalFormatError(path + ": cannot read");
+  try {
+    return read_eval(Json::parse(*text));
+  } catch (const Json::exception& e) {
+    throw EvalFormatError(path + ": not a readable eval JSON (" + std::string(e.what()) + ")");
+  } catch (const EvalFormatError& e) {
+    throw EvalFormatError(path + ": " + e.what());
+  } catch (const std::invalid_argument& e) {  // a bad setting
+    throw EvalFormatError(path + ": " + e.what());
+  }
 }
 
 std::string format_table(const std::vector<EvalResult>& results) {

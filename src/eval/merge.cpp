@@ -1,10 +1,7 @@
 #include "hns/eval/merge.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "hns/config/compare.hpp"
 #include "hns/config/config.hpp"
@@ -66,50 +63,56 @@ DatasetMergeSummary merge_datasets(const std::vector<std::string>& inputs, const
   return summary;
 }
 
+namespace {
+
+// What every part must share: the setting, team, config and what was evaluated.
+void check_same_eval(const EvalReport& part, const EvalReport& first, const std::string& path,
+                     const std::string& first_path) {
+  const EvalResult &a = part.result, &b = first.result;
+  auto differ = [&](const std::string& what, const std::string& why = "") {
+    throw MergeError(path + ": another " + what + " than " + first_path + why);
+  };
+  if (a.setting.name() != b.setting.name()) differ("setting");
+  if (a.policy != b.policy) differ("policy");
+  if (a.team != b.team) differ("team");
+  if (part.config_yaml != first.config_yaml)
+    differ("config", " (" + why_different(first.config_yaml, part.config_yaml) + ")");
+  if (a.policies != b.policies) differ("policies (a run changed between the parts?)");
+}
+
+}  // namespace
+
 std::string merge_eval_json(const std::vector<std::string>& inputs) {
   if (inputs.empty()) throw MergeError("merge: give the eval JSON parts");
-  using json = nlohmann::ordered_json;
-  std::vector<json> parts;
+  std::vector<EvalReport> parts;
   for (const auto& path : inputs) {
-    std::ifstream in(path);
-    if (!in) throw MergeError(path + ": cannot read");
-    try {
-      parts.push_back(json::parse(in));
-    } catch (const json::exception& e) {
-      throw MergeError(path + ": not JSON (" + std::string(e.what()) + ")");
-    }
-    for (const char* key : {"setting", "policy", "team", "config", "episodes"})
-      if (!parts.back().contains(key)) throw MergeError(path + ": not an hns eval result (no '" + key + "')");
-    for (const char* key : {"setting", "policy", "team", "config"})
-      if (parts.back()[key] != parts[0][key])
-        throw MergeError(path + ": another " + key + " than " + inputs[0] +
-                         (std::string(key) == "config" ? " (" + why_different(parts[0]["config"], parts.back()["config"]) + ")"
-                                                       : ""));
+    parts.push_back(read_eval_json(path));
+    check_same_eval(parts.back(), parts[0], path, inputs[0]);
   }
   Config cfg;
-  apply_yaml(cfg, parts[0]["config"].get<std::string>(), inputs[0] + "'s config");
+  apply_yaml(cfg, parts[0].config_yaml, inputs[0] + "'s config");
   // (seed, episode) -> outcome, each from one part only.
   std::map<std::pair<int, int>, std::pair<EpisodeOutcome, size_t>> outcomes;
   bool guided = false;
   for (size_t p = 0; p < parts.size(); ++p) {
-    guided |= parts[p].contains("human_share");
-    for (const auto& e : parts[p]["episodes"]) {
-      EpisodeOutcome o;
-      o.episode = e.at("episode").get<int>();
-      o.success = e.at("success").get<bool>();
-      o.last_capture_s = e.at("last_capture_s").get<double>();
-      o.human_steps = e.value("human_steps", size_t{0});
-      o.seeker_steps = e.value("seeker_steps", size_t{0});
-      const std::pair<int, int> id{e.at("seed").get<int>(), o.episode};
+    guided |= parts[p].result.guided;
+    for (const auto& [seed, o] : parts[p].episodes) {
+      const std::pair<int, int> id{seed, o.episode};
       if (const auto [it, fresh] = outcomes.emplace(id, std::make_pair(o, p)); !fresh)
         throw MergeError(inputs[p] + ": seed " + std::to_string(id.first) + " episode " + std::to_string(id.second) +
                          " is also in " + inputs[it->second.second]);
     }
   }
+  // The parts' metadata; version-1 parts take theirs from the config they ran with.
   EvalResult result;
-  result.setting = parse_setting(parts[0]["setting"].get<std::string>());
-  result.policy = parts[0]["policy"].get<std::string>();
-  result.team = parts[0]["team"].get<std::string>();
+  const EvalResult& first = parts[0].result;
+  result.setting = first.setting;
+  result.policy = first.policy;
+  result.team = first.team;
+  result.precision = first.precision.value_or(cfg.eval.precision);
+  result.first_seed = first.first_seed.value_or(cfg.eval.first_seed);
+  result.episodes_per_seed = first.episodes_per_seed.value_or(cfg.eval.episodes);
+  result.policies = first.policies;
   result.guided = guided;
   for (int k = 0; k < cfg.eval.seeds; ++k) {
     const int seed = cfg.eval.first_seed + k;
@@ -126,7 +129,7 @@ std::string merge_eval_json(const std::vector<std::string>& inputs) {
   if (outcomes.size() != static_cast<size_t>(cfg.eval.seeds) * cfg.eval.episodes)
     throw MergeError("merge: the parts hold episodes outside the config's seeds");
   summarise_seeds(result);
-  return to_json(result, parts[0]["config"].get<std::string>());
+  return to_json(result, parts[0].config_yaml);
 }
 
 }  // namespace hns

@@ -11,6 +11,7 @@ TeamSpec heuristic_team(const Setting& setting, const std::string& label) {
   TeamSpec spec;
   spec.label = label;
   spec.per_seeker.assign(setting.seekers, nullptr);
+  spec.members = {{label, "heuristic"}};
   return spec;
 }
 
@@ -57,6 +58,7 @@ TeamSpec parse_team(const std::string& policy, const std::string& team, const Se
   spec.team = team.empty() ? "single" : team;
   for (size_t g = 0; g < parts.size(); ++g) {
     spec.label += (g ? "+" : "") + parts[g].first;
+    spec.members.push_back({parts[g].first, parts[g].second});
     const auto loaded = parts[g].second == "heuristic" ? nullptr : load(parts[g].second);
     for (int k = 0; k < counts[g]; ++k) spec.per_seeker.push_back(loaded);
   }

@@ -2,6 +2,8 @@
 // Success rates over evaluation seeds, the paper's protocol (3 seeds x 150 episodes).
 #include <functional>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -29,10 +31,25 @@ struct SeedResult {
   std::vector<EpisodeOutcome> outcomes;  // in episode order
 };
 
+// One distinct policy of an evaluated team, as the eval JSON lists it: a learned
+// one with its run's train.method, train.seed and a digest of its config.yaml (all
+// absent for the heuristic, or where no config.yaml is found).
+struct EvalPolicy {
+  std::string name, run;  // its label, and its run folder or checkpoint as given ("heuristic")
+  std::optional<std::string> method;
+  std::optional<int> train_seed;
+  std::optional<std::string> config_digest;  // 16 hex digits, FNV-1a 64 of config.yaml's bytes
+  bool operator==(const EvalPolicy&) const = default;
+};
+
 struct EvalResult {
   Setting setting;
   std::string policy;
   std::string team;
+  // What was evaluated, beyond the setting (format version 2; absent in version 1).
+  std::optional<ActPrecision> precision;
+  std::optional<int> first_seed, episodes_per_seed;
+  std::optional<std::vector<EvalPolicy>> policies;
   std::vector<SeedResult> seeds;
   double success_mean = 0.0;  // over seeds
   double success_std = 0.0;   // population std over seeds (numpy's default)
@@ -69,7 +86,31 @@ struct EvalStats {
 EvalResult evaluate(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider = {},
                     const Shard& shard = {}, const EpisodeSink& keep = {}, EvalStats* stats = nullptr);
 
+// The eval JSON (format "hns-eval", kEvalFormatVersion) and its one reader.
+inline constexpr int kEvalFormatVersion = 2;
 std::string to_json(const EvalResult& result, const std::string& config_yaml);
+
+// An eval JSON file as read: its result (seed summaries as written, their outcomes
+// empty), every listed episode with its seed, and the config it ran with. A file
+// without format_version is version 1 (the metadata fields absent).
+struct EvalReport {
+  int format_version = 1;
+  EvalResult result;
+  std::vector<std::pair<int, EpisodeOutcome>> episodes;  // (seed, outcome), as listed
+  std::string config_yaml;
+};
+
+struct EvalFormatError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+// Throws EvalFormatError, one line naming the file, for an unreadable or malformed
+// file or a format_version newer than this build's.
+EvalReport read_eval_json(const std::string& path);
+
+// The distinct policies of a team, in team order, with their runs' metadata.
+std::vector<EvalPolicy> eval_policies(const TeamSpec& team);
+
 // A human-readable table of one or more results.
 std::string format_table(const std::vector<EvalResult>& results);
 

@@ -25,10 +25,18 @@ class SeekerPolicy {
 };
 
 // A team: per seeker, the policy that drives it (nullptr: its own heuristic).
+// A named policy of a team: its label and the run folder or checkpoint as given
+// ("heuristic" for the seekers' own), as the eval JSON lists it.
+struct TeamMember {
+  std::string name, run;
+  bool operator==(const TeamMember&) const = default;
+};
+
 struct TeamSpec {
   std::string label = "heuristic";  // e.g. "il-long+pe-t", as the eval JSON names it
   std::string team = "single";      // "single" or the k+m split, e.g. "2+1"
   std::vector<std::shared_ptr<SeekerPolicy>> per_seeker;
+  std::vector<TeamMember> members;  // each group's policy, in team order
 
   bool learned() const {
     for (const auto& p : per_seeker)
