@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -104,28 +103,15 @@ EvalResult evaluate(const Config& cfg, const TeamSpec& team, const DeciderFactor
 
 namespace {
 
-namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-// The config.yaml of a policy's run: in the run folder, or in the nearest of the
-// three folders above a checkpoint file (RUN/policy.pt, RUN/stages/NAME/best.pt).
-std::optional<std::string> run_config(const std::string& run) {
-  std::error_code ec;
-  fs::path dir = fs::is_directory(run, ec) ? fs::path(run) : fs::path(run).parent_path();
-  for (int up = 0; up < 3; ++up, dir = dir.parent_path()) {
-    const fs::path file = (dir.empty() ? fs::path(".") : dir) / "config.yaml";
-    if (fs::is_regular_file(file, ec)) return read_file(file.string());
-    if (dir.empty()) break;
-  }
-  return std::nullopt;
-}
 
 // A learned policy's metadata from its run's config (method and seed only where
 // this build reads that config).
 EvalPolicy eval_policy(const TeamMember& member) {
   EvalPolicy p{member.name, member.run, {}, {}, {}};
   if (member.run == "heuristic") return p;
-  const std::optional<std::string> yaml = run_config(member.run);
+  const std::optional<std::string> run = run_folder_of(member.run);
+  const std::optional<std::string> yaml = run ? read_file(*run + "/config.yaml") : std::nullopt;
   if (!yaml) return p;
   char digest[17];
   std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(fnv1a(*yaml)));

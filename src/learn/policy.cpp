@@ -13,6 +13,7 @@
 #include "hns/learn/errors.hpp"
 #include "hns/learn/precision.hpp"
 #include "hns/learn/samples.hpp"
+#include "hns/util/files.hpp"
 #include "int8.hpp"
 #include "int8_calibration.hpp"
 
@@ -37,10 +38,9 @@ namespace {
 // dataset a stage of the policy's run trained on (its stages' inputs.txt).
 std::string calibration_data(const Config& cfg, const std::string& where) {
   if (!cfg.eval.calibration.empty()) return cfg.eval.calibration;
-  const fs::path at = fs::is_directory(where) ? fs::path(where) : fs::path(where).parent_path();
-  // A run folder (its policy.pt), or a checkpoint in the run's stages/<stage>/.
-  for (const fs::path& run : {at, at.parent_path().parent_path()}) {
-    if (!fs::is_directory(run / "stages")) continue;
+  // The policy's run: a run folder (its policy.pt), or a checkpoint in its stages/<stage>/.
+  const std::optional<std::string> run_folder = run_folder_of(where);
+  if (const fs::path run = run_folder.value_or(""); run_folder && fs::is_directory(run / "stages")) {
     std::vector<fs::path> stages;
     for (const auto& e : fs::directory_iterator(run / "stages")) stages.push_back(e.path());
     std::sort(stages.begin(), stages.end());

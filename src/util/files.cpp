@@ -64,6 +64,17 @@ std::optional<std::string> read_file(const std::string& path) {
   return buffer.str();
 }
 
+std::optional<std::string> run_folder_of(const std::string& policy_path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path at = fs::is_directory(policy_path, ec) ? fs::path(policy_path) : fs::path(policy_path).parent_path();
+  for (const fs::path& run : {at, at.parent_path().parent_path()}) {
+    const fs::path dir = run.empty() ? fs::path(".") : run;
+    if (fs::is_regular_file(dir / "config.yaml", ec)) return dir.string();
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 // Writes and flushes "<path>.tmp"; on failure removes it and throws.

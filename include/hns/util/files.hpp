@@ -40,6 +40,11 @@ struct RemoveOnFailure {
 // The whole file, or nothing when it cannot be opened.
 std::optional<std::string> read_file(const std::string& path);
 
+// The train run folder a policy path belongs to (the folder holding its config.yaml):
+// the path itself (RUN), the checkpoint's folder (RUN/policy.pt), or the run above a
+// stage's checkpoint (RUN/stages/NAME/best.pt); nothing for any other path.
+std::optional<std::string> run_folder_of(const std::string& policy_path);
+
 // Writes `bytes` to "<path>.tmp", fsyncs it and renames it over `path`; on any
 // failure removes the temporary and throws WriteError (`path` keeps what it held).
 void write_file_atomically(const std::string& path, std::string_view bytes);
