@@ -20,13 +20,8 @@ import sys
 FORMAT_VERSION = 2  # the newest eval JSON this module reads (src/eval/evaluate.cpp writes it)
 
 
-def read_eval(path):
-    """One `hns eval` JSON as a dict: setting, team ('single' or 'K+M'), plays (each distinct
-    policy's run as given, in team order: 'heuristic', a run folder or a checkpoint), eval_seeds
-    (the seeds, in order), episodes (per seed), precision, success (the mean), guided (an operator
-    played beside the seekers), config (the resolved config's text), outcomes
-    {(seed, episode): 1.0 won, 0.0 lost} and last_capture {(seed, episode): s}. Format 1 (no
-    format_version) keeps the plays and precision only in its config text."""
+def load(path):
+    """An `hns eval` JSON's document, checked to be one this module reads."""
     with open(path) as f:
         try:
             data = json.load(f)
@@ -36,27 +31,41 @@ def read_eval(path):
     if version > FORMAT_VERSION or "episodes" not in data:
         sys.exit(f"{path}: not an eval JSON this script reads (format_version {version}; "
                  f"per-episode outcomes under 'episodes')")
-    plays, precision = None, None  # a JSON of outcomes only (a test's) has no metadata
-    if version >= 2:
+    return data
+
+
+def episode_outcomes(data):
+    """{(seed, episode): 1.0 won, 0.0 lost}."""
+    return {(e["seed"], e["episode"]): 1.0 if e["success"] else 0.0 for e in data["episodes"]}
+
+
+def read_eval(path):
+    """One `hns eval` JSON as a dict: setting, team ('single' or 'K+M'), plays (each distinct
+    policy's run as given, in team order: 'heuristic', a run folder or a checkpoint), eval_seeds
+    (the seeds, in order), episodes (per seed), precision, success (the mean), guided (an operator
+    played beside the seekers), config (the resolved config's text) and outcomes. Format 1 (no
+    format_version) keeps the plays and precision only in its config text; a JSON of outcomes
+    only (a test's) has neither."""
+    data = load(path)
+    plays, precision = None, None
+    if data.get("format_version", 1) >= 2:
         plays, precision = [p["run"] for p in data["policies"]], data["precision"]
     elif "config" in data:
         import yaml  # python3-yaml: format 1 keeps its policies in the config text
         ev = yaml.safe_load(data["config"])["eval"]
         plays = [p.split("=", 1)[-1] for p in str(ev["policy"]).split(",")]
         precision = ev.get("precision", "fp32")
-    games, seeds = data["episodes"], data.get("seeds", [])
+    seeds = data.get("seeds", [])
     return dict(setting=data.get("setting"), team=data.get("team", "single"), plays=plays,
                 eval_seeds=tuple(s["seed"] for s in seeds), episodes=seeds[0]["episodes"] if seeds else None,
                 precision=precision, success=data.get("success_mean"), guided="human_share" in data,
-                config=data.get("config", ""),
-                outcomes={(e["seed"], e["episode"]): 1.0 if e["success"] else 0.0 for e in games},
-                last_capture={(e["seed"], e["episode"]): e.get("last_capture_s") for e in games})
+                config=data.get("config", ""), outcomes=episode_outcomes(data))
 
 
 def outcomes(path):
-    """An eval JSON's setting and its per-episode outcomes: {(seed, episode): 1.0 won, 0.0 lost}."""
-    game = read_eval(path)
-    return game["setting"], game["outcomes"]
+    """An eval JSON's setting and its per-episode outcomes (no config parsed: the tables' hot path)."""
+    data = load(path)
+    return data.get("setting"), episode_outcomes(data)
 
 
 def pair_of(path_a, path_b, common):
