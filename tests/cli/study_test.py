@@ -46,7 +46,7 @@ train_seeds: [42, 43]
 runs:
   il-long: {method: il-long, human: false}
   pe-t: {method: pe-t}
-  pe-t-future: {method: pe-t, from: [pe-t], set: [train.human_target=future]}
+  pe-t-future: {method: pe-t, from: [pe-t], set: [train.human_target=future], folder: "pe-t_future{at}_40min"}
 rows:
   - {setting: 3v3, label: heuristic, play: heuristic}
   - {setting: 3v3, label: il-long, play: il-long}
@@ -94,12 +94,12 @@ with tempfile.TemporaryDirectory() as tmp:
     calls = (root / "calls").read_text().splitlines()
     trains = [c for c in calls if c.startswith("train")]
     check(code == 0 and len(trains) == 6, f"run trains 6 runs: {out} {calls}")
-    future43 = [c for c in trains if "w/runs/pe-t-future@43" in c]
+    future43 = [c for c in trains if "--out w/runs/pe-t_future@43_40min " in c]
     check(future43 and "--from w/runs/pe-t@43" in future43[0] and "train.human_target=future" in future43[0]
           and "--human d/human_2v1.h5,d/human_3v3.h5" in future43[0], f"pe-t-future@43 reuses pe-t@43: {future43}")
     check(all("--human" not in c for c in trains if "--method il-long" in c), "il-long gets no D_human")
     mix = [c for c in calls if c.startswith("eval") and "--team 2+1" in c and "@43" in c]
-    check(mix and "--policy il-long=w/runs/il-long@43,pe-t-future=w/runs/pe-t-future@43" in mix[0], f"mix: {mix}")
+    check(mix and "--policy il-long=w/runs/il-long@43,pe-t-future=w/runs/pe-t_future@43_40min" in mix[0], f"mix: {mix}")
     before = [c for c in calls if "w/runs/pe-t/stages/pe-t-head/best.pt" in c]
     check(before and "--first-seed 1000 --seeds 1" in before[0], f"the stage row plays its checkpoint: {before}")
     check(sum(c.startswith("eval") and "--policy heuristic" in c for c in calls) == 1, "the heuristic row plays once")
@@ -110,6 +110,11 @@ with tempfile.TemporaryDirectory() as tmp:
     code, out = study(root, "run", str(path))
     check(code == 0 and "nothing missing" in out and len((root / "calls").read_text().splitlines()) == len(calls),
           f"a rerun does nothing: {out}")
+    # Games are matched on the run folders' names: the same games, run folders elsewhere (another machine's).
+    path.write_text(STUDY.replace("runs_dir: w/runs", "runs_dir: elsewhere/runs"))
+    code, out = study(root, "status", str(path))
+    check(code == 0 and "0 steps missing" in out, f"games match the runs by name: {out}")
+    path.write_text(STUDY)
 
     code, out = study(root, "tables", str(path))
     table = (root / "results/t/table.csv").read_text().splitlines()
