@@ -1,7 +1,7 @@
 """The paired statistics every table uses, in one place (standard library only): two `hns eval`
 JSONs of the same episodes paired game by game, the difference in success with its paired 95%
 interval, its pooling over training seeds and the claim rule. scripts/paired_diff.py is its
-command-line face; scripts/study, guidance_table.py and scale_table.py import it:
+command-line face; scripts/study imports it:
 
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import hns_stats
@@ -111,10 +111,3 @@ def sign_agrees(own, diff):
 def claim(diff, half, own):
     """The claim rule: resolved, every seed's sign agreeing, and at least two training seeds."""
     return resolved(diff, half) and sign_agrees(own, diff) and len(own) > 1
-
-
-def signs_alike(own):
-    """Whether the seeds' own differences all fall on one side: all > 0, or all <= 0. The learning
-    curve's sign_agrees column (scale_table.py) as committed; it differs from sign_agrees only where
-    a seed's difference is exactly 0 (counted with the negative ones; one such seed agrees)."""
-    return len({x > 0 for x in own}) == 1

@@ -6,7 +6,7 @@ profile: configs/profiles/cpu.yaml
 data:  # the pipeline's datasets; make: what writes them where heuristic is missing
   heuristic: work/cpu/d_heuristic.h5,work/cpu/d_aggregate_1.h5
   human: work/cpu/d_human_*.h5
-  make: METHODS=' ' EVAL_SETTINGS=none scripts/pipeline cpu work/cpu
+  make: bash scripts/pipeline cpu work/cpu
 runs_dir: work/cpu/runs
 train_seeds: [42, 43, 44]
 runs:  # NAME: method, from (runs whose finished stages it reuses), set (overrides), human (false: no D_human)

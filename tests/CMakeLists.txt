@@ -37,10 +37,10 @@ if(HNS_WITH_TORCH)
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/learn/cluster_test.sh $<TARGET_FILE:hns> ${PROJECT_SOURCE_DIR})
     set_tests_properties(cluster_train_rank PROPERTIES TIMEOUT 400)
   endif()
-  # The whole pipeline on the smoke profile: collect, guide, train every method, evaluate a mixed team.
+  # The whole path on the smoke profile through studies/smoke.yaml: collect, guide, aggregate,
+  # train every method, play every row and the mixed team, make the table.
   add_test(NAME smoke_pipeline
-    COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/smoke' && bash '${PROJECT_SOURCE_DIR}/scripts/pipeline' smoke '${CMAKE_BINARY_DIR}/smoke'"
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/smoke_study.sh $<TARGET_FILE:hns> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/smoke)
   set_tests_properties(smoke_pipeline PROPERTIES TIMEOUT 900)
   # The mutation fuzzer (scripts/fuzz SECONDS runs it); its saved crashers and a short
   # run of each target are tests.
