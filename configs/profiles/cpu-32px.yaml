@@ -2,7 +2,7 @@
 # 32 x 32 maps, the aggregation driver at the same size, learned policies in fp32.
 # Compose it after the profile:
 #   hns eval --config configs/profiles/cpu.yaml --config configs/profiles/cpu-32px.yaml ...
-# (scripts/scale_curve's baseline is this: the learning curve started from it.)
+# (studies/scale.yaml's baseline is this: the learning curve started from it.)
 observation:
   size: 32
 collect:

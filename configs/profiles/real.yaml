@@ -1,7 +1,7 @@
 # domain: configs/domains/real.yaml
-# The robot domain's study (scripts/reproduce --profile real) in about an hour on a
+# The robot domain's study (scripts/study run studies/real.yaml) in about an hour on a
 # 2-core CPU, on top of configs/domains/real.yaml (which scripts/pipeline composes
-# first, from the line above). The paper's data amounts: 50 heuristic episodes and
+# first, from the line above; the study lists both). The paper's data amounts: 50 heuristic episodes and
 # 20 guided episodes (scripted operator) per setting of 2v1, 2v2, 3v2, 3v3.
 #
 # Scaled for the CPU as the cpu profile is: 32 x 32 maps (0.16 m per pixel, a robot
