@@ -35,16 +35,7 @@ namespace hns::cli {
 
 int run_collect(const CollectOptions& o) {
   return guarded([&]() -> int {
-    std::vector<std::string> flags;
-    if (o.setting && o.settings) return fail("give --setting or --settings, not both");
-    if (o.setting) flags.push_back("collect.settings=" + *o.setting);
-    if (o.settings) flags.push_back("collect.settings=" + *o.settings);
-    if (o.episodes) flags.push_back("collect.episodes=" + std::to_string(*o.episodes));
-    if (o.seed) flags.push_back("collect.seed=" + std::to_string(*o.seed));
-    if (o.policy) flags.push_back("collect.policy=" + *o.policy);
-    if (o.label) flags.push_back("collect.label=" + *o.label);
-    if (o.team) flags.push_back("collect.team=" + *o.team);
-    const Config cfg = resolve(o.common, flags);
+    const Config cfg = resolve(o.common);
     Shard shard;
     try {
       if (o.shard) shard = parse_shard(*o.shard);
@@ -109,13 +100,7 @@ int serve_study(const Config& cfg, const GuideOptions& o, const std::vector<std:
 
 int run_guide(const GuideOptions& o) {
   return guarded([&]() -> int {
-    std::vector<std::string> flags;
-    if (o.setting) flags.push_back("guide.setting=" + *o.setting);
-    if (o.episodes) flags.push_back("guide.episodes=" + std::to_string(*o.episodes));
-    if (o.seed) flags.push_back("guide.seed=" + std::to_string(*o.seed));
-    if (o.op) flags.push_back("guide.operator=" + *o.op);
-    if (o.time_scale) flags.push_back("guide.time_scale=" + std::to_string(*o.time_scale));
-    const Config cfg = resolve(o.common, flags);
+    const Config cfg = resolve(o.common);
     if (o.serve && o.replay) return fail("--serve and --replay: one at a time");
     if ((o.serve || o.replay) && cfg.guide.operator_kind != OperatorKind::Human)
       return fail(std::string(o.serve ? "--serve" : "--replay") + " is a person's session: guide.operator must be human");
@@ -150,22 +135,13 @@ int run_guide(const GuideOptions& o) {
 
 int run_eval(const EvalOptions& o) {
   return guarded([&]() -> int {
-    std::vector<std::string> flags;
-    if (o.setting) flags.push_back("eval.setting=" + *o.setting);
-    if (o.seeds) flags.push_back("eval.seeds=" + std::to_string(*o.seeds));
-    if (o.first_seed) flags.push_back("eval.first_seed=" + std::to_string(*o.first_seed));
-    if (o.episodes) flags.push_back("eval.episodes=" + std::to_string(*o.episodes));
-    if (o.policy) flags.push_back("eval.policy=" + *o.policy);
-    if (o.team) flags.push_back("eval.team=" + *o.team);
-    if (o.device) flags.push_back("train.device=" + *o.device);
-    if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
-    if (o.precision) flags.push_back("eval.precision=" + *o.precision);
-    const auto op = o.op ? parse_choice<OperatorKind>(*o.op) : std::nullopt;
-    if (o.op && !(op && headless_operator(*op)))
-      return fail("--operator '" + *o.op + "': eval takes scripted or planner");
-    if (o.op) flags.push_back("guide.operator=" + *o.op);
-    const Config cfg = resolve(o.common, flags);
-    if (o.op && o.oracle) return fail("give --operator or --oracle, not both");
+    // --operator is guide.operator, and more: eval takes only the headless operators.
+    const std::optional<std::string>& op_text = flag_text(o.common, "--operator");
+    const auto op = op_text ? parse_choice<OperatorKind>(*op_text) : std::nullopt;
+    if (op_text && !(op && headless_operator(*op)))
+      return fail("--operator '" + *op_text + "': eval takes scripted or planner");
+    const Config cfg = resolve(o.common);
+    if (op_text && o.oracle) return fail("give --operator or --oracle, not both");
     Shard shard;
     try {
       if (o.shard) shard = parse_shard(*o.shard);
@@ -173,7 +149,7 @@ int run_eval(const EvalOptions& o) {
       return fail(e.what());
     }
     if (!shard.whole() && !o.out) return fail("--shard: give --out for the part (hns merge joins the parts)");
-    DeciderFactory guided = o.op ? operator_factory(cfg.guide, cfg.observation) : DeciderFactory{};
+    DeciderFactory guided = op_text ? operator_factory(cfg.guide, cfg.observation) : DeciderFactory{};
     // The oracle drives every seeker through the learned-control path: heuristic team only.
     if (o.oracle) {
       if (cfg.eval.policy != "heuristic" || !cfg.eval.team.empty()) return fail("--oracle drives every seeker: leave out --policy/--team");
@@ -213,12 +189,13 @@ int run_eval(const EvalOptions& o) {
     if (team.learned())
       std::printf("learned decisions: %ld in %.1f s = %.0f decisions/s\n", stats.decisions, stats.seconds,
                   stats.decisions / stats.seconds);
-    result.guided = o.op.has_value();
+    result.guided = op_text.has_value();
     std::cout << format_table({result});
     if (result.guided) {
       double share = 0;
       for (const auto& s : result.seeds) share += s.human_share / result.seeds.size();
-      std::printf("guided by the %s operator: human-controlled share of seeker-steps %.1f%%\n", o.op->c_str(), 100 * share);
+      std::printf("guided by the %s operator: human-controlled share of seeker-steps %.1f%%\n", op_text->c_str(),
+                  100 * share);
     }
     if (o.out) write_file_atomically(*o.out, to_json(result, to_yaml(cfg)));
     if (rollout_writer) {
@@ -359,7 +336,7 @@ int run_info(const InfoOptions& o) {
 
 int run_bench_serve(const BenchServeOptions& o) {
   return guarded([&]() -> int {
-    Config cfg = resolve(o.common, {});
+    Config cfg = resolve(o.common);
     cfg.guide.setting = setting_option(o.setting);
     if (o.seconds <= 0 || o.sessions.empty()) return fail("--seconds must be positive and --sessions not empty");
     std::vector<int> sessions;
@@ -374,7 +351,7 @@ int run_bench_serve(const BenchServeOptions& o) {
 
 int run_bench_sim(const BenchSimOptions& o) {
   return guarded([&]() -> int {
-    const Config cfg = resolve(o.common, {});
+    const Config cfg = resolve(o.common);
     if (o.episodes <= 0) return fail("--episodes must be positive");
     const SimBenchResult r = bench_sim(cfg.sim, setting_option(o.setting), static_cast<int>(o.episodes), static_cast<int>(o.seed));
     std::printf("bench sim: setting %s, %ld episodes, 1 thread\n", o.setting.c_str(), o.episodes);
@@ -445,7 +422,7 @@ int run_export(const ExportOptions& o) {
 
 int run_bench_env(const BenchEnvOptions& o) {
   return guarded([&]() -> int {
-    const Config cfg = resolve(o.common, {});
+    const Config cfg = resolve(o.common);
     const Setting setting = setting_option(o.setting);
     if (o.steps <= 0) return fail("--steps must be positive");
     std::printf("bench env: setting %s, %ldx%ld maps, %d-frame stacks, %ld decision steps per arena\n", o.setting.c_str(),
@@ -463,12 +440,12 @@ int run_bench_env(const BenchEnvOptions& o) {
 
 int run_bench_render(const BenchRenderOptions& o) {
   return guarded([&]() -> int {
-    const Config cfg = resolve(o.common, {"observation.size=" + std::to_string(o.size)});
+    const Config cfg = resolve(o.common);  // --size is observation.size
     if (o.episodes <= 0) return fail("--episodes must be positive");
     const RenderBenchResult r = bench_render(cfg, setting_option(o.setting), static_cast<int>(o.episodes));
     const double total = r.sim_seconds + r.render_seconds;
-    std::printf("bench render: setting %s, %ld episodes, %ldx%ld maps, %d-frame stacks, 1 thread\n", o.setting.c_str(),
-                o.episodes, o.size, o.size, cfg.observation.frames);
+    std::printf("bench render: setting %s, %ld episodes, %dx%d maps, %d-frame stacks, 1 thread\n", o.setting.c_str(),
+                o.episodes, cfg.observation.size, cfg.observation.size, cfg.observation.frames);
     std::printf("observations=%ld\nsim_seconds=%.3f (%.1f%%)\nrender_seconds=%.3f (%.1f%%)\n", r.observations,
                 r.sim_seconds, 100 * r.sim_seconds / total, r.render_seconds, 100 * r.render_seconds / total);
     std::printf("render_only_obs_per_s=%.0f\nobs_per_s=%.0f\n", r.render_only_per_second(), r.obs_per_second());
@@ -478,7 +455,7 @@ int run_bench_render(const BenchRenderOptions& o) {
 
 int run_config(const CommonOptions& o) {
   return guarded([&]() -> int {
-    std::cout << to_yaml(resolve(o, {}));
+    std::cout << to_yaml(resolve(o));
     return 0;
   });
 }

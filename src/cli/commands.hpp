@@ -1,32 +1,37 @@
 #pragma once
 // The subcommands of `hns`. Each returns the process exit status.
+#include <list>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace hns::cli {
 
-// Options every command shares: --config FILE and trailing key.path=value overrides.
+// A flag bound to a config key (bind_key in support.hpp): given, its text is the override KEY=TEXT.
+struct KeyFlag {
+  std::string flag, key;
+  std::optional<std::string> text;  // the user's own, or the command's fallback
+};
+
+// Options every command shares: --config FILE, the flags bound to config keys (--jobs
+// and the command's) and trailing key.path=value overrides.
 struct CommonOptions {
   std::vector<std::string> configs;  // --config, repeatable: composed in order
   std::vector<std::string> overrides;
-  int jobs = -1;  // -1: keep the config's run.jobs
-  bool overwrite = false;  // an existing output may be replaced (commands that write one)
+  std::list<KeyFlag> key_flags;  // in the order bound; a list, as CLI11 holds each text's address
+  bool overwrite = false;        // an existing output may be replaced (commands that write one)
 };
 
 struct CollectOptions {
   CommonOptions common;
-  std::optional<std::string> setting, settings, policy, label, team, shard;
-  std::optional<long> episodes, seed;
+  std::optional<std::string> shard;
   std::string out;
   bool resume = false;
 };
 
 struct GuideOptions {
   CommonOptions common;
-  std::optional<std::string> setting, op, policy, serve, replay;
-  std::optional<long> episodes, seed;
-  std::optional<double> time_scale;
+  std::optional<std::string> policy, serve, replay;
   long practice = 0;
   double minutes = 0;
   long max_participants = 32;
@@ -36,10 +41,7 @@ struct GuideOptions {
 
 struct EvalOptions {
   CommonOptions common;
-  std::optional<std::string> setting, policy, team, device, op, oracle, shard, save_rollouts, precision;
-  std::optional<long> threads;
-  std::optional<long> seeds, episodes, first_seed;
-  std::optional<std::string> out;
+  std::optional<std::string> oracle, shard, save_rollouts, out;
 };
 
 struct BenchSimOptions {
@@ -72,17 +74,14 @@ struct BenchRenderOptions {
   CommonOptions common;
   std::string setting = "3v3";
   long episodes = 3;
-  long size = 156;
 };
 
 struct TrainOptions {
   CommonOptions common;
-  std::optional<std::string> method, device, profile;
+  std::optional<std::string> profile;
   std::vector<std::string> data, human;
   std::optional<std::string> from;
   std::string out;
-  std::optional<long> threads, epochs, batch, finetune_epochs;
-  std::optional<double> lr;
   bool resume = false;
   bool no_finetune = false;
   // Distributed training (else from torchrun's WORLD_SIZE, RANK, MASTER_ADDR, MASTER_PORT).
@@ -97,7 +96,6 @@ struct BenchTrainOptions {
   std::vector<long> sizes{32, 48, 64};
   long steps = 5;
   long episodes = 4;
-  std::optional<long> threads;
   std::string samples = "memory";
   std::string precisions = "fp32,bf16";  // a comma list: each size in each, in turn
 };
@@ -114,7 +112,6 @@ struct BenchInferOptions {
   std::string policy, data;
   long batch = 128;
   long episodes = 4;
-  std::optional<long> threads;
 };
 
 struct GradcamOptions {

@@ -89,23 +89,9 @@ DistSpec distributed_spec(const TrainOptions& o) {
 
 int run_train(const TrainOptions& o) {
   return guarded([&]() -> int {
-    std::vector<std::string> flags;
-    if (o.method) flags.push_back("train.method=" + *o.method);
-    if (o.device) flags.push_back("train.device=" + *o.device);
-    if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
-    if (o.epochs) flags.push_back("train.epochs=" + std::to_string(*o.epochs));
-    if (o.finetune_epochs) flags.push_back("train.finetune_epochs=" + std::to_string(*o.finetune_epochs));
-    if (o.batch) flags.push_back("train.batch=" + std::to_string(*o.batch));
-    if (o.lr) {
-      std::ostringstream lr;
-      lr.precision(17);
-      lr << *o.lr;
-      flags.push_back("train.lr=" + lr.str());
-    }
     TrainRequest request;
-    request.cfg = resolve(o.common, flags);
-    request.overrides = flags;
-    request.overrides.insert(request.overrides.end(), o.common.overrides.begin(), o.common.overrides.end());
+    request.cfg = resolve(o.common);
+    request.overrides = command_overrides(o.common);
     request.heuristic = o.data;
     request.human = o.human;
     request.out = o.out;
@@ -153,7 +139,7 @@ int run_train(const TrainOptions& o) {
 
 int run_quantize(const QuantizeOptions& o) {
   return guarded([&]() -> int {
-    const Config cfg = resolve(o.common, {});
+    const Config cfg = resolve(o.common);
     if (!fs::is_directory(o.run)) return fail(o.run + ": no such run folder");
     OutputLock lock(o.run);
     const auto kept = write_int8_calibrations(o.run, cfg);
@@ -196,9 +182,7 @@ void print_bench_train(const TrainBenchResult& r, TrainPrecision precision, cons
 
 int run_bench_train(const BenchTrainOptions& o) {
   return guarded([&]() -> int {
-    std::vector<std::string> flags;
-    if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
-    const Config cfg = resolve(o.common, flags);
+    const Config cfg = resolve(o.common);
     // Checked before a dataset is collected: a bad list costs nothing.
     std::vector<TrainPrecision> precisions;
     for (const std::string& p : split_list(o.precisions)) {
@@ -243,9 +227,7 @@ int run_bench_train(const BenchTrainOptions& o) {
 
 int run_bench_infer(const BenchInferOptions& o) {
   return guarded([&]() -> int {
-    std::vector<std::string> flags;
-    if (o.threads) flags.push_back("train.threads=" + std::to_string(*o.threads));
-    const Config cfg = resolve(o.common, flags);
+    const Config cfg = resolve(o.common);
     if (o.batch < 1) return fail("--batch must be at least 1");
     const InferBenchResult r =
         bench_infer(cfg, o.policy, o.data, static_cast<int>(o.batch), static_cast<int>(o.episodes));
@@ -292,7 +274,7 @@ int run_gradcam(const GradcamOptions& o) {
 
 int run_analyze_targets(const AnalyzeTargetsOptions& o) {
   return guarded([&]() -> int {
-    const Config cfg = resolve(o.common, {});
+    const Config cfg = resolve(o.common);
     const TargetReport r = analyze_targets(o.policy, o.data, cfg, o.all_episodes);
     std::printf("targets: %ld samples of %d %s episodes\n", r.samples, r.episodes, o.all_episodes ? "" : "held-out");
     std::printf(
@@ -305,7 +287,7 @@ int run_analyze_targets(const AnalyzeTargetsOptions& o) {
 
 int run_analyze_guidance(const AnalyzeGuidanceOptions& o) {
   return guarded([&]() -> int {
-    const Config cfg = resolve(o.common, {});
+    const Config cfg = resolve(o.common);
     const GuidanceReport r = analyze_guidance({o.before, o.after, o.data, o.fit, o.course}, cfg);
     std::printf("guidance: %ld human-controlled seeker-steps (of %ld) in %d episodes\n", r.human_samples, r.steps,
                 r.episodes);

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "openmp_policy.hpp"
+#include "support.hpp"
 
 using namespace hns::cli;
 
@@ -21,7 +22,7 @@ void add_common(CLI::App* cmd, CommonOptions& c) {
       ->expected(1)
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--jobs", c.jobs, "worker threads (0 = all cores)");
+  bind_key(*cmd, "--jobs", "run.jobs", c, "worker threads (0 = all cores)");
 }
 
 // --overwrite, for the commands that write an output file.
@@ -95,48 +96,56 @@ std::vector<Command> command_table() {
       command<CollectOptions>(
           "", "collect", "collect heuristic-team episodes into an hns dataset", kStandard | kOverwrite,
           [](CLI::App& c, CollectOptions& o) {
-            c.add_option("--setting", o.setting, "one setting, e.g. 3v3");
-            c.add_option("--settings", o.settings, "comma list (2v1,3v3) or 'all' (the 10 settings)");
-            c.add_option("--episodes", o.episodes, "episodes per setting (collect.episodes; eval's --episodes counts per seed)");
-            c.add_option("--seed", o.seed, "run seed");
+            bind_key(c, "--setting", "collect.settings", o.common, "one setting, e.g. 3v3");
+            bind_key(c, "--settings", "collect.settings", o.common, "comma list (2v1,3v3) or 'all' (the 10 settings)");
+            bind_key(c, "--episodes", "collect.episodes", o.common,
+                     "episodes per setting (collect.episodes; eval's --episodes counts per seed)");
+            bind_key(c, "--seed", "collect.seed", o.common, "run seed");
             c.add_option("--out", o.out, "output .h5")->required();
             c.add_flag("--resume", o.resume, "complete an interrupted dataset");
-            c.add_option("--policy", o.policy, "heuristic, or a run folder whose policy drives every seeker (aggregation)");
-            c.add_option("--team", o.team, "k+m split when --policy names several runs");
-            c.add_option("--label", o.label, "none, or rollout: store the heuristic team's rollout from every state");
+            bind_key(c, "--policy", "collect.policy", o.common,
+                     "heuristic, or a run folder whose policy drives every seeker (aggregation)");
+            bind_key(c, "--team", "collect.team", o.common, "k+m split when --policy names several runs");
+            bind_key(c, "--label", "collect.label", o.common,
+                     "none, or rollout: store the heuristic team's rollout from every state");
             c.add_option("--shard", o.shard, "K/N: only the episodes of shard K of N (K in 0..N-1); hns merge joins them");
           },
           run_collect),
       command<EvalOptions>(
           "", "eval", "success rates over evaluation seeds", kStandard | kOverwrite,
           [](CLI::App& e, EvalOptions& o) {
-            e.add_option("--setting", o.setting, "NvM");
-            e.add_option("--seeds", o.seeds, "number of seeds");
-            e.add_option("--first-seed", o.first_seed, "first evaluation seed");
-            e.add_option("--episodes", o.episodes, "episodes per seed (eval.episodes; collect's --episodes counts per setting)");
-            e.add_option("--policy", o.policy, "heuristic");
-            e.add_option("--team", o.team, "k+m split of a mixed team");
+            bind_key(e, "--setting", "eval.setting", o.common, "NvM");
+            bind_key(e, "--seeds", "eval.seeds", o.common, "number of seeds");
+            bind_key(e, "--first-seed", "eval.first_seed", o.common, "first evaluation seed");
+            bind_key(e, "--episodes", "eval.episodes", o.common,
+                     "episodes per seed (eval.episodes; collect's --episodes counts per setting)");
+            bind_key(e, "--policy", "eval.policy", o.common, "heuristic");
+            bind_key(e, "--team", "eval.team", o.common, "k+m split of a mixed team");
             e.add_option("--out", o.out, "output .json");
-            e.add_option("--device", o.device, "cpu or cuda (learned policies)");
-            e.add_option("--precision", o.precision, "fp32, bf16 or int8 forward passes of learned policies (eval.precision, fp32)");
-            e.add_option("--operator", o.op, "scripted or planner: guided teams (that headless operator intervenes)");
+            bind_key(e, "--device", "train.device", o.common, "cpu or cuda (learned policies)");
+            bind_key(e, "--precision", "eval.precision", o.common,
+                     "fp32, bf16 or int8 forward passes of learned policies (eval.precision, fp32)");
+            // Read by eval too: only the headless operators, and a guided evaluation's report.
+            bind_key(e, "--operator", "guide.operator", o.common,
+                     "scripted or planner: guided teams (that headless operator intervenes)");
             e.add_option("--save-rollouts", o.save_rollouts,
                          "write the evaluated episodes as an hns dataset (learned seekers: controller 2) for hns replay");
             e.add_option("--shard", o.shard, "K/N: only the episodes of shard K of N (K in 0..N-1); hns merge joins the JSONs");
             e.add_option("--oracle", o.oracle,
                          "rollout:K: every seeker is sent where the heuristic team would be K decision steps later");
-            e.add_option("--threads", o.threads, "torch intra-op threads (0 = all cores)");
+            bind_key(e, "--threads", "train.threads", o.common, "torch intra-op threads (0 = all cores)");
           },
           run_eval),
       command<GuideOptions>(
           "", "guide", "record single-human guidance (D_human) in a real-time window", kStandard | kOverwrite,
           [](CLI::App& g, GuideOptions& o) {
-            g.add_option("--setting", o.setting, "NvM");
-            g.add_option("--episodes", o.episodes, "episodes to record, of the one setting (guide.episodes)");
-            g.add_option("--seed", o.seed, "run seed");
-            g.add_option("--operator", o.op, "human (the window), scripted or planner (headless)");
+            bind_key(g, "--setting", "guide.setting", o.common, "NvM");
+            bind_key(g, "--episodes", "guide.episodes", o.common,
+                     "episodes to record, of the one setting (guide.episodes)");
+            bind_key(g, "--seed", "guide.seed", o.common, "run seed");
+            bind_key(g, "--operator", "guide.operator", o.common, "human (the window), scripted or planner (headless)");
             g.add_option("--policy", o.policy, "the other seekers' policy: heuristic (default) or a run folder");
-            g.add_option("--time-scale", o.time_scale, "window speed, 1 = real time");
+            bind_key(g, "--time-scale", "guide.time_scale", o.common, "window speed, 1 = real time");
             g.add_option("--out", o.out, "output .h5 (--serve: a folder, one file per participant)")->required();
             g.add_flag("--resume", o.resume, "complete an interrupted recording (--serve: participants continue their files)");
             g.add_option("--serve", o.serve,
@@ -154,19 +163,21 @@ std::vector<Command> command_table() {
       command<TrainOptions>(
           "", "train", "train a method's stages (IL, IL-Long, PE-N, PE-H, PE-T, fine-tuning)", kStandard,
           [](CLI::App& t, TrainOptions& o) {
-            t.add_option("--method", o.method, "il, il-long, il-ft, il-long-ft, pe-n, pe-h, pe-t");
+            bind_key(t, "--method", "train.method", o.common, "il, il-long, il-ft, il-long-ft, pe-n, pe-h, pe-t");
             t.add_option("--data", o.data, "D_heuristic dataset(s)")->delimiter(',');
             t.add_option("--human", o.human, "D_human dataset(s) (fine-tuning)")->delimiter(',');
             t.add_option("--out", o.out, "run folder")->required();
             t.add_option("--from", o.from, "reuse finished stages of other run folders (comma-separated, first match wins)");
             t.add_flag("--resume", o.resume, "continue a killed run");
             t.add_flag("--no-finetune", o.no_finetune, "a PE method's D_heuristic stages only (no --human)");
-            t.add_option("--device", o.device, "cpu or cuda");
-            t.add_option("--threads", o.threads, "torch intra-op threads (0 = all cores)");
-            t.add_option("--epochs", o.epochs, "epochs of the D_heuristic stages (train.epochs, 150)");
-            t.add_option("--finetune-epochs", o.finetune_epochs, "epochs of the fine-tuning stage (train.finetune_epochs, 50)");
-            t.add_option("--lr", o.lr, "Adam learning rate (train.lr, 0.001)");
-            t.add_option("--batch", o.batch, "global batch size; fine-tuning: per half (train.batch, 128)");
+            bind_key(t, "--device", "train.device", o.common, "cpu or cuda");
+            bind_key(t, "--threads", "train.threads", o.common, "torch intra-op threads (0 = all cores)");
+            bind_key(t, "--epochs", "train.epochs", o.common, "epochs of the D_heuristic stages (train.epochs, 150)");
+            bind_key(t, "--finetune-epochs", "train.finetune_epochs", o.common,
+                     "epochs of the fine-tuning stage (train.finetune_epochs, 50)");
+            bind_key(t, "--lr", "train.lr", o.common, "Adam learning rate (train.lr, 0.001)");
+            bind_key(t, "--batch", "train.batch", o.common,
+                     "global batch size; fine-tuning: per half (train.batch, 128)");
             t.add_option("--world-size", o.world_size, "processes of a distributed run (default: $WORLD_SIZE, else 1)");
             t.add_option("--rank", o.rank, "this process's rank, 0 writes the run folder (default: $RANK, else 0)");
             t.add_option("--master", o.master,
@@ -193,7 +204,8 @@ std::vector<Command> command_table() {
           [](CLI::App& b, BenchRenderOptions& o) {
             b.add_option("--setting", o.setting, "NvM");
             b.add_option("--episodes", o.episodes, "episodes to run");
-            b.add_option("--size", o.size, "map size in pixels");
+            // The bench's own default, over the config's.
+            bind_key(b, "--size", "observation.size", o.common, "map size in pixels", "156");
           },
           run_bench_render),
       command<BenchEnvOptions>(
@@ -212,7 +224,7 @@ std::vector<Command> command_table() {
             b.add_option("--sizes", o.sizes, "frame sizes")->delimiter(',');
             b.add_option("--steps", o.steps, "optimizer steps per size");
             b.add_option("--episodes", o.episodes, "episodes rendered per size");
-            b.add_option("--threads", o.threads, "torch intra-op threads (0 = all cores)");
+            bind_key(b, "--threads", "train.threads", o.common, "torch intra-op threads (0 = all cores)");
             b.add_option("--samples", o.samples,
                          "memory, or stream: also the same steps on batches from a stream of the dataset (train.samples), "
                          "and the stream's render rate alone")
@@ -228,7 +240,7 @@ std::vector<Command> command_table() {
             b.add_option("--data", o.data, "dataset whose frame stacks it acts on")->required();
             b.add_option("--batch", o.batch, "stacks per forward pass");
             b.add_option("--episodes", o.episodes, "episodes of the dataset used");
-            b.add_option("--threads", o.threads, "torch intra-op threads (0 = all cores)");
+            bind_key(b, "--threads", "train.threads", o.common, "torch intra-op threads (0 = all cores)");
           },
           run_bench_infer),
       command<BenchServeOptions>(

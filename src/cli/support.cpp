@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include "hns/config/config.hpp"
 #include "hns/data/dataset.hpp"
@@ -28,12 +30,71 @@ Setting setting_option(const std::string& text) {
   }
 }
 
-// Flags are overrides of config keys, applied after the file and before trailing ones.
-Config resolve(const CommonOptions& common, std::vector<std::string> flag_overrides) {
-  if (common.jobs >= 0) flag_overrides.push_back("run.jobs=" + std::to_string(common.jobs));
-  flag_overrides.insert(flag_overrides.end(), common.overrides.begin(), common.overrides.end());
-  return load_configs(Config{}, common.configs, flag_overrides);
+namespace {
+
+// A config key's values as CLI11 names a bound variable's type in help; an unknown key is
+// a mistake in the command table.
+std::string value_name(const std::string& key) {
+  static const std::vector<FieldInfo> schema = config_schema();
+  for (const FieldInfo& field : schema)
+    if (field.path == key) return field.kind == "integer" ? "INT" : field.kind == "number" ? "FLOAT" : "TEXT";
+  throw std::logic_error("bind_key: '" + key + "' is not a config key");
 }
+
+// The parser names an override's problem after its source, "override 'KEY=TEXT': ...": a
+// bound flag's is said as the user wrote it, "--episodes abc: key 'eval.episodes': ...".
+std::string said_as_flag(const std::string& message, const CommonOptions& common) {
+  for (const KeyFlag& bound : common.key_flags) {
+    if (!bound.text) continue;
+    const std::string source = "override '" + bound.key + "=" + *bound.text + "'";
+    if (message.rfind(source + ":", 0) == 0) return bound.flag + " " + *bound.text + message.substr(source.size());
+  }
+  return message;
+}
+
+// The files on `base`, then the command's overrides; a bad flag's error names the flag.
+Config load_command_config(Config base, const CommonOptions& common) {
+  try {
+    return load_configs(std::move(base), common.configs, command_overrides(common));
+  } catch (const ConfigError& e) {
+    throw ConfigError(said_as_flag(e.what(), common));
+  }
+}
+
+}  // namespace
+
+// FLAG as the shorthand of config KEY: its text, held in the command's list, is the override.
+CLI::Option* bind_key(CLI::App& app, const std::string& flag, const std::string& key, CommonOptions& common,
+                      const std::string& help, const std::optional<std::string>& fallback) {
+  KeyFlag& bound = common.key_flags.emplace_back(KeyFlag{flag, key, fallback});
+  CLI::Option* option = app.add_option(flag, bound.text, help)->type_name(value_name(key));
+  if (fallback) option->default_str(*fallback);
+  return option;
+}
+
+// The text a bound flag was given; a flag not bound is a mistake in the command.
+const std::optional<std::string>& flag_text(const CommonOptions& common, const std::string& flag) {
+  for (const KeyFlag& bound : common.key_flags)
+    if (bound.flag == flag) return bound.text;
+  throw std::logic_error("flag_text: " + flag + " is not bound to a config key");
+}
+
+// The bound flags' overrides in their order, then the trailing ones.
+std::vector<std::string> command_overrides(const CommonOptions& common) {
+  std::vector<std::string> items;
+  std::map<std::string, std::string> flag_of_key;
+  for (const KeyFlag& bound : common.key_flags) {
+    if (!bound.text) continue;
+    const auto [first, fresh] = flag_of_key.emplace(bound.key, bound.flag);
+    if (!fresh) throw std::invalid_argument("give " + first->second + " or " + bound.flag + ", not both");
+    items.push_back(bound.key + "=" + *bound.text);
+  }
+  items.insert(items.end(), common.overrides.begin(), common.overrides.end());
+  return items;
+}
+
+// The config files, then the command's overrides.
+Config resolve(const CommonOptions& common) { return load_command_config(Config{}, common); }
 
 // Fails before any work if the output's folder cannot be made or written.
 void check_writable(const std::string& out) {
@@ -76,7 +137,7 @@ std::vector<std::string> spec_inputs(const CommonOptions& common, const std::str
 Config dataset_config(const DatasetReader& reader, const CommonOptions& common) {
   Config base;
   apply_yaml(base, reader.config_yaml(), "the dataset's config");
-  return load_configs(base, common.configs, common.overrides);
+  return load_command_config(std::move(base), common);
 }
 
 Shard parse_shard(const std::string& text) {

@@ -19,6 +19,11 @@
 #include "learning.hpp"
 #include "outputs.hpp"
 
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
+
 namespace hns::cli {
 
 constexpr int kBadInput = 2;
@@ -29,8 +34,22 @@ int fail(const std::string& message, int status = kBadInput);
 // A command's own --setting (the benches'; others set a config key), parsed once here.
 Setting setting_option(const std::string& text);
 
-// Flags are overrides of config keys, applied after the file and before trailing ones.
-Config resolve(const CommonOptions& common, std::vector<std::string> flag_overrides);
+// FLAG as the shorthand of config KEY, said once: given, the user's text becomes the override
+// KEY=TEXT, which the config parser converts and checks as it does every override (its help
+// placeholder, INT, FLOAT or TEXT, is the key's type). `fallback`: the command's own default,
+// applied when the flag is not given and shown in help.
+CLI::Option* bind_key(CLI::App& app, const std::string& flag, const std::string& key, CommonOptions& common,
+                      const std::string& help, const std::optional<std::string>& fallback = std::nullopt);
+
+// The text a bound flag was given (nothing when it was not), for a command that also reads it.
+const std::optional<std::string>& flag_text(const CommonOptions& common, const std::string& flag);
+
+// The command's overrides: its bound flags' in the order they were bound, then the trailing
+// ones (which so win). Two given flags of one key (--setting, --settings) are an error.
+std::vector<std::string> command_overrides(const CommonOptions& common);
+
+// The config files, then the command's overrides.
+Config resolve(const CommonOptions& common);
 
 // Fails before any work if the output's folder cannot be made or written.
 void check_writable(const std::string& out);

@@ -62,6 +62,51 @@ TEST(Cli, BadEpisodeCounts) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A flag bound to a config key hands the config parser the user's text: a bad value is one
+// line naming the flag, the text and the key, and status 2.
+TEST(Cli, BadFlagValuesNameTheFlagAndTheKey) {
+  const fs::path out = scratch() / "f.h5";
+  const auto expect_line = [](const std::string& args, const std::string& line) {
+    const CliRun r = hns(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_EQ(r.err, "hns: error: " + line + "\n") << args;
+  };
+  expect_line("eval --episodes abc", "--episodes abc: key 'eval.episodes': expected a number, got 'abc'");
+  expect_line("eval --episodes -3", "--episodes -3: key 'eval.episodes': value -3 is out of range [1, 100000000]");
+  expect_line("eval --episodes 2.5", "--episodes 2.5: key 'eval.episodes': expected an integer, got '2.5'");
+  expect_line("eval --precision fp64",
+              "--precision fp64: key 'eval.precision': 'fp64' is not one of: fp32, bf16, int8");
+  expect_line("collect --jobs -1 --out " + out.string(),
+              "--jobs -1: key 'run.jobs': value -1 is out of range [0, 1024]");
+  expect_line("guide --time-scale fast --out " + out.string(),
+              "--time-scale fast: key 'guide.time_scale': expected a number, got 'fast'");
+  expect_line("bench render --size 8", "--size 8: key 'observation.size': value 8 is out of range [32, 2048]");
+  // Two flags of one key, and a trailing override's own problem named as the parser names it.
+  expect_line("collect --setting 3v3 --settings all --out " + out.string(), "give --setting or --settings, not both");
+  expect_line("eval --episodes 2 eval.episodes=abc",
+              "override 'eval.episodes=abc': key 'eval.episodes': expected a number, got 'abc'");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Flags apply after the --config files and before the trailing overrides.
+TEST(Cli, FlagsComeAfterTheConfigAndBeforeTrailingOverrides) {
+  const fs::path config = scratch() / "jobs.yaml";
+  std::ofstream(config) << "run:\n  jobs: 2\n";
+  const auto resolved_jobs = [](const std::string& args) {
+    const std::string cmd = std::string(HNS_BINARY) + " config " + args + " 2>/dev/null";
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    std::string text;
+    for (std::array<char, 4096> buffer; pipe && std::fgets(buffer.data(), buffer.size(), pipe);) text += buffer.data();
+    if (pipe) ::pclose(pipe);
+    const auto at = text.find("\n  jobs: ");
+    return at == std::string::npos ? std::string("?") : text.substr(at + 9, text.find_first_of(" \n", at + 9) - at - 9);
+  };
+  EXPECT_EQ(resolved_jobs("--config " + config.string()), "2");
+  EXPECT_EQ(resolved_jobs("--config " + config.string() + " --jobs 3"), "3");
+  EXPECT_EQ(resolved_jobs("--jobs 3 --config " + config.string()), "3");
+  EXPECT_EQ(resolved_jobs("--config " + config.string() + " --jobs 3 run.jobs=5"), "5");
+}
+
 TEST(Cli, ConfigFileProblems) {
   const fs::path dir = scratch(), out = dir / "c.h5";
   expect_one_line_error(hns("collect --config " + (dir / "nope.yaml").string() + " --out " + out.string()),
