@@ -100,6 +100,7 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - [guided among PE-T share 0.1 over before, 3v3, guided among PE-T share 0.1, pe-t before fine-tuning]
   - [HG-DAgger round 1 over the profile, 3v3, HG-DAgger round 1 share 0.1, pe-t (profile)]
   - [HG-DAgger round 1 over share 0.1, 3v3, HG-DAgger round 1 share 0.1, human_share 0.1]
+  - [HG-DAgger round 1 over before, 3v3, HG-DAgger round 1 share 0.1, pe-t before fine-tuning]
   - [HG-DAgger round 2 over the profile, 3v3, HG-DAgger round 2 share 0.1, pe-t (profile)]
   - [HG-DAgger round 2 over round 1, 3v3, HG-DAgger round 2 share 0.1, HG-DAgger round 1 share 0.1]
   - [HG-DAgger round 2 over one round of 30 episodes, 3v3, HG-DAgger round 2 share 0.1, guided among PE-T share 0.1]

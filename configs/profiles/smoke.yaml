@@ -1,5 +1,5 @@
-# The CI smoke test of the whole pipeline (collect, guide, train every method,
-# evaluate a mixed team) in a few minutes: tiny maps, 20 s episodes, 1 epoch,
+# The CI smoke test of the whole path (studies/smoke.yaml: collect, guide, train every method,
+# evaluate each and a mixed team) in a few minutes: tiny maps, 20 s episodes, 1 epoch,
 # perturbed and rollout-labelled collection and one round of aggregation.
 sim:
   time:
