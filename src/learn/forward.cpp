@@ -74,6 +74,14 @@ torch::Tensor Forward::operator()(const std::vector<size_t>& idx) {
   return as_fp32(net->forward(x));
 }
 
+std::pair<torch::Tensor, torch::Tensor> Forward::own_and_mates(const std::vector<size_t>& idx) {
+  const torch::Tensor x = gather_input(*set, idx, device, channels_last);
+  const TrainAutocast autocast(bf16);
+  const torch::Tensor mates = net->mates_head(net->mates_encoder(x));
+  const torch::Tensor own = net->head_forward(net->features_given(x, mates.detach()));
+  return {as_fp32(own), as_fp32(mates)};
+}
+
 double mean_loss(Forward& f, const std::vector<size_t>& all, Target t, int batch, bool mask_padding,
                  ProcessGroup* group) {
   if (all.empty()) return std::nan("");

@@ -39,6 +39,10 @@ struct Forward {
   torch::Tensor mate_predictions;  // defined in PE-N's full stage
   bool bf16 = false;               // train.precision = bf16: the pass under CPU autocast, its output in fp32
   torch::Tensor operator()(const std::vector<size_t>& idx);
+  // PE-N's kind, fine-tuned with train.finetune_team: the acting output and network
+  // A's teammate predictions from one pass; the acting head reads them detached, so
+  // only the teammates' loss trains A's head.
+  std::pair<torch::Tensor, torch::Tensor> own_and_mates(const std::vector<size_t>& idx);
 };
 
 // The mean loss over a pool. In a distributed run each rank takes every W-th

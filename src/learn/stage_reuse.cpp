@@ -17,7 +17,7 @@ namespace {
 
 std::vector<std::string> stage_free_keys(StageId stage) {
   std::vector<std::string> keys = resume_free_keys();
-  keys.insert(keys.end(), {"train.method", "train.finetune_epochs", "train.finetune_lr", "train.human_target", "train.finetune_encoder", "train.human_share", "train.guidance_fraction", "train.guidance_minutes",
+  keys.insert(keys.end(), {"train.method", "train.finetune_epochs", "train.finetune_lr", "train.human_target", "train.finetune_encoder", "train.human_share", "train.finetune_team", "train.guidance_fraction", "train.guidance_minutes",
                            "collect.", "eval.", "guide."});
   // What PE-T's acting head reads shapes pe-t-head (and fine-tuning) only; the
   // teammates' targets' frame does not shape the stages that never read them.

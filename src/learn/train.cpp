@@ -90,7 +90,8 @@ std::optional<std::vector<size_t>> local_batch(const std::vector<size_t>& batch,
 // Whether a stage trains encoder weights: a full stage, or fine-tuning with part of
 // the encoder (its features cannot be cached then).
 bool trains_encoder(const TrainConfig& t, const StageDef& s) {
-  return s.mode == Mode::Full || (s.mode == Mode::FineTune && t.finetune_encoder != FinetuneEncoder::None);
+  const bool finetune = s.mode == Mode::FineTune;
+  return s.mode == Mode::Full || (finetune && (t.finetune_encoder != FinetuneEncoder::None || t.finetune_team));
 }
 
 // Builds a stage's network from the stages before it.
@@ -121,6 +122,9 @@ PolicyNet initial_net(Context& c, const StageDef& s) {
     copy_parameters(*net, *need(c.last_stage));
     net->freeze_encoders();
     unfreeze_for_finetune(*net->encoder, c.cfg.train.finetune_encoder);
+    // train.finetune_team: network A's head (the team head's teammate rows) trains too.
+    if (c.cfg.train.finetune_team)
+      for (auto& p : net->mates_head->parameters()) p.set_requires_grad(true);
   }
   net->to(c.device);
   return net;
@@ -206,18 +210,33 @@ Loss weigh_halves(const TrainConfig& t, const Loss& human, const Loss& heuristic
 torch::Tensor step_loss(Context& c, Forward& forward, const SampleSet& set, const StageDef& s,
                         const std::vector<size_t>& mine, const std::vector<size_t>* mine_other) {
   const bool mask = c.cfg.train.mask_padding;
-  const SquaredError a = squared_error(forward(mine), set, mine, s.target, mask, c.cfg.train.team_own_weight);
-  SquaredError b{torch::zeros({}), 0};
-  if (mine_other) b = squared_error(forward(*mine_other), set, *mine_other, s.target, mask);
-  double count_a = a.count, count_b = b.count;
+  // train.finetune_team: each half's error on its own target and, from the same pass,
+  // network A's teammate rows against the teammates' moves.
+  const bool mates_too = s.mode == Mode::FineTune && c.cfg.train.finetune_team;
+  std::vector<SquaredError> parts;  // the first half's errors, then the other half's
+  const auto add_half = [&](const std::vector<size_t>& idx, double own_weight) {
+    if (!mates_too) return parts.push_back(squared_error(forward(idx), set, idx, s.target, mask, own_weight));
+    const auto [own, mates] = forward.own_and_mates(idx);
+    parts.push_back(squared_error(own, set, idx, s.target, mask));
+    parts.push_back(squared_error(mates, set, idx, Target::Mates, mask));
+  };
+  add_half(mine, c.cfg.train.team_own_weight);
+  if (mine_other) add_half(*mine_other, 1.0);
+  std::vector<double> counts;
+  for (const auto& p : parts) counts.push_back(p.count);
   if (c.group) {
-    torch::Tensor counts = torch::tensor({count_a, count_b}, torch::kFloat64);
-    c.group->allreduce_sum(counts);
-    count_a = counts[0].item<double>();
-    count_b = counts[1].item<double>();
+    torch::Tensor all = torch::tensor(counts, torch::kFloat64);
+    c.group->allreduce_sum(all);
+    for (size_t k = 0; k < counts.size(); ++k) counts[k] = all[k].item<double>();
   }
-  torch::Tensor loss = a.sum / std::max(1.0, count_a);
-  if (mine_other) loss = weigh_halves(c.cfg.train, loss, b.sum / std::max(1.0, count_b));
+  const size_t per_half = mates_too ? 2 : 1;
+  const auto half_loss = [&](size_t first) {
+    torch::Tensor loss = parts[first].sum / std::max(1.0, counts[first]);
+    for (size_t k = first + 1; k < first + per_half; ++k) loss = loss + parts[k].sum / std::max(1.0, counts[k]);
+    return loss;
+  };
+  torch::Tensor loss = half_loss(0);
+  if (mine_other) loss = weigh_halves(c.cfg.train, loss, half_loss(per_half));
   return loss;
 }
 
@@ -609,6 +628,9 @@ void check_train_request(const TrainRequest& r) {
                      " fine-tunes on D_human: give --human, or --no-finetune for its D_heuristic stages only");
   if (r.no_finetune && !r.human.empty()) throw TrainError("--no-finetune and --human: give one of them");
   run_precision(r.cfg.train.precision, std::nullopt, r.cfg.train.device == DeviceKind::Cpu, r.dist.active());  // throws
+  if (r.cfg.train.finetune_team && (r.cfg.train.method != Method::PeT || r.cfg.train.pet_head != PetHead::Team))
+    throw TrainError("train.finetune_team trains the team head PE-T acts on: it needs train.method=pe-t and "
+                     "train.pet_head=team");
   if (r.cfg.train.team_frame == TeamFrame::Own && r.cfg.train.targets != Targets::Relative)
     throw TrainError("train.team_frame=own measures teammates' moves from their own positions: it needs "
                      "train.targets=relative (not " + choice_name(r.cfg.train.targets) + ")");

@@ -873,12 +873,43 @@ TEST(Training, PeTHeadKeepsOrTrainsTheTeamEncoder) {
   EXPECT_TRUE(same_encoder(team, acting));  // head_encoders frozen, as the paper's
   auto a = acting->mates_encoder->named_parameters(), t = team->encoder->named_parameters();
   for (const auto& p : t) EXPECT_TRUE(torch::equal(p.value(), a[p.key()])) << p.key();
-  torch::NoGradGuard no_grad;
-  acting->eval();
-  team->eval();
-  const torch::Tensor x = torch::rand({4, 20, 32, 32});
-  EXPECT_TRUE(torch::allclose(acting->mate_predictions(x), team->forward(x).slice(1, 2, 8), 1e-5, 1e-5));
-  EXPECT_EQ(acting->forward(x).size(1), 2);
+  {
+    torch::NoGradGuard no_grad;
+    acting->eval();
+    team->eval();
+    const torch::Tensor x = torch::rand({4, 20, 32, 32});
+    EXPECT_TRUE(torch::allclose(acting->mate_predictions(x), team->forward(x).slice(1, 2, 8), 1e-5, 1e-5));
+    EXPECT_EQ(acting->forward(x).size(1), 2);
+  }
+
+  // train.finetune_team: fine-tuning trains network A's head (the team head's teammate
+  // rows) beside the acting head; A's encoder stays the team network's. Without it A
+  // is untouched. Only with pet_head=team.
+  const std::string human = scratch("head_team_human.h5");
+  Config guided = cfg;
+  guided.guide.operator_kind = OperatorKind::Scripted;
+  guided.guide.setting = {2, 1};
+  guided.guide.episodes = 1;
+  record_guidance(guided, human, false);
+  TrainRequest plain = aware;
+  plain.no_finetune = false;
+  plain.human = {human};
+  plain.from = {aware.out};
+  plain.out = scratch("run_ft_plain");
+  TrainRequest mates_too = plain;
+  mates_too.cfg.train.finetune_team = true;
+  mates_too.out = scratch("run_ft_team");
+  train(plain);
+  train(mates_too);
+  PolicyNet kept = load_checkpoint(plain.out + "/policy.pt"), tuned = load_checkpoint(mates_too.out + "/policy.pt");
+  EXPECT_TRUE(torch::equal(kept->mates_head->fc3->weight, acting->mates_head->fc3->weight));
+  EXPECT_FALSE(torch::equal(tuned->mates_head->fc3->weight, acting->mates_head->fc3->weight));
+  auto tuned_a = tuned->mates_encoder->named_parameters();
+  for (const auto& p : t) EXPECT_TRUE(torch::equal(p.value(), tuned_a[p.key()])) << p.key();
+  TrainRequest no_team = mates_too;
+  no_team.cfg.train.pet_head = PetHead::Features;
+  no_team.out = scratch("run_ft_team_bad");
+  EXPECT_THROW(train(no_team), TrainError);
 }
 
 }  // namespace

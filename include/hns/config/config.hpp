@@ -415,6 +415,10 @@ struct TrainConfig {
   // too (layer4) or the whole encoder (all); BatchNorm statistics stay as trained.
   FinetuneEncoder finetune_encoder = FinetuneEncoder::None;
   double human_share = 0.5;  // weight of the human-controlled half of a fine-tuning batch's loss
+  // Beyond the paper, with pet_head = team: fine-tuning also trains the team head's
+  // teammate rows (network A's head) on the teammates' moves at the same instant,
+  // so what the acting head reads of its team is the guided team's future.
+  bool finetune_team = false;
   template <class V>
   void visit(V& v) {
     v.choice("method", method, "the method");
@@ -482,6 +486,9 @@ struct TrainConfig {
     v.number("human_share", human_share, 0.0, 1.0,
              "weight of the human-controlled half of each fine-tuning batch in its loss, the heuristic-controlled "
              "half the rest (0.5: the paper's balanced batches)");
+    v.flag("finetune_team", finetune_team,
+           "pet_head=team: fine-tuning on D_human also trains the team head's teammate rows on the teammates' moves "
+           "at the same instant (beside the acting head on the own target; beyond the paper)");
     v.flag("keep_epochs", keep_epochs,
            "keep every epoch's checkpoint as stages/NAME/epoch_N.pt (hns analyze guidance --course reads them)");
   }
