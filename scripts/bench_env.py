@@ -9,24 +9,17 @@ map refreshed and its 20-channel frame stack handed over.
 import argparse
 import time
 
-import numpy as np
-
 import hns
 
 
-def python_loop(n, steps, setting, overrides, threads, actions):
+def python_loop(n, steps, setting, overrides, threads):
     env = hns.VecEnv(n, setting=setting, seed=0, overrides=overrides, threads=threads)
     for _ in range(5):  # warm-up, as hns.bench_env
         env.step(None)
-    move = None
-    if actions == "random":
-        rng = np.random.default_rng(0)
-        move = rng.uniform(-20, 20, (steps, n, env.num_agents, 2)).astype(np.float32)
     start = time.perf_counter()
-    for k in range(steps):
-        env.step(None if move is None else move[k])
-    seconds = time.perf_counter() - start
-    return n * env.num_agents * steps / seconds
+    for _ in range(steps):
+        env.step(None)
+    return n * env.num_agents * steps / (time.perf_counter() - start)
 
 
 def main():
@@ -41,7 +34,7 @@ def main():
     print(f"bench env (python): setting {args.setting}, {args.size}x{args.size} maps, {args.steps} steps per arena")
     for n in [int(v) for v in args.envs.split(",")]:
         cpp = hns.bench_env(n, args.steps, setting=args.setting, overrides=overrides, threads=args.threads)
-        py = python_loop(n, args.steps, args.setting, overrides, args.threads, "heuristic")
+        py = python_loop(n, args.steps, args.setting, overrides, args.threads)
         print(f"envs={n} threads={cpp['threads']} cpp_agent_steps_per_s={cpp['agent_steps_per_s']:.0f} "
               f"agent_steps_per_s={py:.0f} python_over_cpp={py / cpp['agent_steps_per_s']:.3f}")
 

@@ -5,7 +5,6 @@ Prints samples/s of the whole data path + optimizer steps, and of the network al
 (pre-built batches), as key=value lines. --precision bf16 runs each forward pass under
 torch.autocast("cpu", dtype=torch.bfloat16), the loss in fp32 (PyTorch's CPU mixed precision).
 """
-import contextlib
 import argparse
 import time
 
@@ -95,15 +94,10 @@ def main():
     data = StackDataset(a.frames_h5)
     loader = torch.utils.data.DataLoader(data, batch_size=a.batch, shuffle=True, num_workers=a.workers, drop_last=True)
     net = Policy()
-    opt = torch.optim.Adam(net.parameters(), lr=1e-3)
-    net.train()
-    def autocast():
-        if a.precision == "bf16":
-            return torch.autocast("cpu", dtype=torch.bfloat16)
-        return contextlib.nullcontext()
+    opt = torch.optim.Adam(net.parameters(), lr=1e-3)  # net in training mode, as built
 
     def step(x, y):
-        with autocast():
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=a.precision == "bf16"):
             out = net(x)
         loss = nn.functional.mse_loss(out.float(), y)
         opt.zero_grad()
@@ -115,9 +109,8 @@ def main():
     t0 = time.perf_counter()
     batches = []
     for _ in range(a.steps):
-        x, y = next(it)
-        batches.append((x, y))
-        step(x, y)
+        batches.append(next(it))
+        step(*batches[-1])
     end_to_end = a.steps * a.batch / (time.perf_counter() - t0)
     t0 = time.perf_counter()
     for x, y in batches:

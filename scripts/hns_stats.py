@@ -1,10 +1,7 @@
 """The paired statistics every table uses, in one place (standard library only): two `hns eval`
 JSONs of the same episodes paired game by game, the difference in success with its paired 95%
 interval, its pooling over training seeds and the claim rule. scripts/paired_diff.py is its
-command-line face; scripts/study imports it:
-
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    import hns_stats
+command-line face; scripts/study imports it.
 
 Each episode (seed, index) is one pair; the interval is mean(d) +- 1.96 * sd(d) / sqrt(n) over the
 per-episode differences d in {-1, 0, 1}. Several training seeds pool their paired games (each
@@ -62,15 +59,9 @@ def read_eval(path):
                 config=data.get("config", ""), outcomes=episode_outcomes(data))
 
 
-def outcomes(path):
-    """An eval JSON's setting and its per-episode outcomes (no config parsed: the tables' hot path)."""
-    data = load(path)
-    return data.get("setting"), episode_outcomes(data)
-
-
 def pair_of(path_a, path_b, common):
     """The two evaluations' outcomes, checked to be of the same episodes (common: those both hold)."""
-    (sa, a), (sb, b) = outcomes(path_a), outcomes(path_b)
+    (sa, a), (sb, b) = [(d.get("setting"), episode_outcomes(d)) for d in (load(path_a), load(path_b))]
     if sa != sb:
         sys.exit(f"{path_a} is {sa} and {path_b} is {sb}: not the same episodes")
     if not set(a) & set(b) or (set(a) != set(b) and not common):

@@ -12,7 +12,6 @@ Prints one line per epoch and, at the end, key=value lines (best_val, ...) to se
 beside the `best validation` of `hns info RUN` for the same data and settings.
 """
 import argparse
-import os
 import sys
 import time
 
@@ -21,8 +20,7 @@ import numpy as np
 import torch
 import torch.nn as nn
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_pytorch import Policy  # noqa: E402  (the same ResNet-18 and head)
+from bench_pytorch import Policy  # the same ResNet-18 and head (scripts/bench_pytorch.py)
 
 
 def demo_stacks(obs):
@@ -30,11 +28,7 @@ def demo_stacks(obs):
     [T, frames*4, N, N]: frame f's three colours then its own-disc mask."""
     frames = sorted((k for k in obs if k.startswith("frame_") and not k.endswith("_self")),
                     key=lambda k: int(k.split("_")[1]))
-    parts = []
-    for key in frames:
-        parts.append(np.moveaxis(obs[key][()], -1, 1))            # [T, 3, N, N]
-        parts.append(np.moveaxis(obs[key + "_self"][()], -1, 1))  # [T, 1, N, N]
-    return np.concatenate(parts, axis=1)
+    return np.concatenate([np.moveaxis(obs[k][()], -1, 1) for f in frames for k in (f, f + "_self")], axis=1)
 
 
 def load_split(path, mask):
@@ -72,13 +66,12 @@ def to_input(stacks):
 def mean_loss(net, stacks, targets, batch):
     """Mean squared error over every value of the split, in eval mode."""
     net.eval()
-    total, count = 0.0, 0
+    total = 0.0
     with torch.no_grad():
         for k in range(0, len(stacks), batch):
             pred = net(to_input(stacks[k:k + batch]))
             total += float(((pred - torch.from_numpy(targets[k:k + batch])) ** 2).sum())
-            count += pred.numel()
-    return total / max(1, count)
+    return total / max(1, targets.size)
 
 
 def recalibrate(net, stacks, batch, batches_used, rng):
@@ -116,10 +109,9 @@ def main():
     val_x, val_y = load_split(args.export, "valid")
     if len(train_x) == 0:
         sys.exit(f"{args.export}: mask/train names no samples")
-    channels = train_x.shape[1]
     print(f"train_pytorch: {len(train_x)} train / {len(val_x)} valid samples of {train_x.shape[1:]}", flush=True)
 
-    net = Policy(channels)
+    net = Policy(train_x.shape[1])
     he_init(net)
     optimizer = torch.optim.Adam(net.parameters(), lr=args.lr)
     best, best_epoch, best_state = float("inf"), -1, None
