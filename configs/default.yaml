@@ -147,6 +147,7 @@ train:  # hns train (learning.md)
   human_target: future  # own targets of human-controlled steps: where the seeker went (future, the paper's) or the waypoint the operator clicked (waypoint)
   finetune_encoder: none  # what fine-tuning on D_human trains besides the head: none (the paper's), the encoder's top block (layer4) or the whole encoder (all); BatchNorm statistics are kept as trained
   human_share: 0.5  # weight of the human-controlled half of each fine-tuning batch in its loss, the heuristic-controlled half the rest (0.5: the paper's balanced batches)
+  finetune_team: false  # pet_head=team: fine-tuning on D_human also trains the team head's teammate rows on the teammates' moves at the same instant (beside the acting head on the own target; beyond the paper)
   keep_epochs: false  # keep every epoch's checkpoint as stages/NAME/epoch_N.pt (hns analyze guidance --course reads them)
 guide:  # hns guide and its headless operators
   operator: human  # who guides: a person in the window, the scripted play, or the planner (the expert stand-in)
