@@ -5,7 +5,7 @@
 # datasets of the hg, hgr and teamview runs are `hns guide` recordings (their commands in the README).
 title: PE-T levers on tuning seeds (issue 54), bf16 runs, AVX-512 machine
 profile: configs/profiles/cpu.yaml
-hns: work/bin/hns-s5
+hns: work/bin/hns-s7  # train.finetune_team is 70e67ea's
 data:
   heuristic: work/cpu/d_heuristic.h5,work/cpu/d_aggregate_1.h5
   human: work/cpu/d_human_*.h5
@@ -30,6 +30,13 @@ runs:
   pe-t-bf16-teamview-share01: {method: pe-t, from: [pe-t-bf16], human: "work/cpu/teamview/d_human_*.h5",
                                set: [train.precision=bf16, train.human_share=0.1]}
   pe-t-bf16-teamhead: {method: pe-t, from: [pe-t-bf16], set: [train.precision=bf16, train.pet_head=team]}
+  pe-t-bf16-teamhead-share01: {method: pe-t, from: [pe-t-bf16-teamhead],
+                               set: [train.precision=bf16, train.pet_head=team, train.human_share=0.1]}
+  pe-t-bf16-teamhead-ftteam: {method: pe-t, from: [pe-t-bf16-teamhead],
+                              set: [train.precision=bf16, train.pet_head=team, train.finetune_team=true]}
+  pe-t-bf16-teamhead-ftteam-share01: {method: pe-t, from: [pe-t-bf16-teamhead],
+                                      set: [train.precision=bf16, train.pet_head=team, train.finetune_team=true,
+                                            train.human_share=0.1]}
   pe-t-bf16-ownframe: {method: pe-t, set: [train.precision=bf16, train.team_frame=own]}
   pe-t-bf16-ownframe-frozen: {method: pe-t, from: [pe-t-bf16-ownframe],
                               set: [train.precision=bf16, train.team_frame=own, train.head_encoders=frozen]}
@@ -48,6 +55,10 @@ rows:
   - {setting: 3v3, label: team-view clicks, play: pe-t-bf16-teamview}
   - {setting: 3v3, label: team-view clicks share 0.1, play: pe-t-bf16-teamview-share01}
   - {setting: 3v3, label: pet_head team, play: pe-t-bf16-teamhead}
+  - {setting: 3v3, label: pet_head team before fine-tuning, play: "pe-t-bf16-teamhead:pe-t-head"}
+  - {setting: 3v3, label: pet_head team share 0.1, play: pe-t-bf16-teamhead-share01}
+  - {setting: 3v3, label: team head fine-tuned too, play: pe-t-bf16-teamhead-ftteam}
+  - {setting: 3v3, label: team head fine-tuned too share 0.1, play: pe-t-bf16-teamhead-ftteam-share01}
   - {setting: 3v3, label: team_frame own, play: pe-t-bf16-ownframe}
   - {setting: 3v3, label: team_frame own before fine-tuning, play: "pe-t-bf16-ownframe:pe-t-head"}
   - {setting: 3v3, label: team_frame own frozen encoder before fine-tuning, play: "pe-t-bf16-ownframe-frozen:pe-t-head"}
@@ -66,7 +77,9 @@ tables:
     rows: ["3v3 il-long", "3v3 pe-t (profile)", "3v3 pe-t before fine-tuning", "3v3 human_share 0.2",
            "3v3 human_share 0.1", "3v3 human_share 0", "3v3 paper's label (future)", "3v3 guided among PE-T",
            "3v3 guided among PE-T share 0.1", "3v3 HG-DAgger round 1 share 0.1", "3v3 HG-DAgger round 2 share 0.1",
-           "3v3 team-view clicks", "3v3 team-view clicks share 0.1", "3v3 pet_head team", "3v3 team_frame own",
+           "3v3 team-view clicks", "3v3 team-view clicks share 0.1", "3v3 pet_head team", "3v3 pet_head team before fine-tuning",
+           "3v3 pet_head team share 0.1", "3v3 team head fine-tuned too", "3v3 team head fine-tuned too share 0.1",
+           "3v3 team_frame own",
            "3v3 team_frame own before fine-tuning", "3v3 team_frame own frozen encoder before fine-tuning",
            "3v3 IL-Long + PE-T (profile)", "3v3 IL-Long + PE-T before fine-tuning", "3v3 IL-Long + PE-T share 0.2",
            "3v3 IL-Long + PE-T share 0.1", "3v3 IL-Long + PE-T team-view clicks"]
@@ -111,6 +124,11 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - [team-view clicks share 0.1 over share 0.1, 3v3, team-view clicks share 0.1, human_share 0.1]
   - [pet_head team over the profile, 3v3, pet_head team, pe-t (profile)]
   - [pet_head team over before, 3v3, pet_head team, pe-t before fine-tuning]
+  - [team head fine-tuned too over pet_head team, 3v3, team head fine-tuned too, pet_head team]
+  - [team head fine-tuned too over before, 3v3, team head fine-tuned too, pet_head team before fine-tuning]
+  - [team head fine-tuned too share 0.1 over pet_head team share 0.1, 3v3, team head fine-tuned too share 0.1, pet_head team share 0.1]
+  - [team head fine-tuned too share 0.1 over before, 3v3, team head fine-tuned too share 0.1, pet_head team before fine-tuning]
+  - [pet_head team before over the profile's before, 3v3, pet_head team before fine-tuning, pe-t before fine-tuning]
   - [team_frame own before over the profile's before, 3v3, team_frame own before fine-tuning, pe-t before fine-tuning]
   - [team_frame own over the profile, 3v3, team_frame own, pe-t (profile)]
   - [team_frame own before over IL-Long, 3v3, team_frame own before fine-tuning, il-long]
