@@ -38,6 +38,8 @@ runs:
                                       set: [train.precision=bf16, train.pet_head=team, train.finetune_team=true,
                                             train.human_share=0.1]}
   pe-t-bf16-ownframe: {method: pe-t, set: [train.precision=bf16, train.team_frame=own]}
+  pe-t-bf16-ownframe-share01: {method: pe-t, from: [pe-t-bf16-ownframe],
+                               set: [train.precision=bf16, train.team_frame=own, train.human_share=0.1]}
   pe-t-bf16-ownframe-frozen: {method: pe-t, from: [pe-t-bf16-ownframe],
                               set: [train.precision=bf16, train.team_frame=own, train.head_encoders=frozen]}
 rows:
@@ -61,6 +63,7 @@ rows:
   - {setting: 3v3, label: team head fine-tuned too share 0.1, play: pe-t-bf16-teamhead-ftteam-share01}
   - {setting: 3v3, label: team_frame own, play: pe-t-bf16-ownframe}
   - {setting: 3v3, label: team_frame own before fine-tuning, play: "pe-t-bf16-ownframe:pe-t-head"}
+  - {setting: 3v3, label: team_frame own share 0.1, play: pe-t-bf16-ownframe-share01}
   - {setting: 3v3, label: team_frame own frozen encoder before fine-tuning, play: "pe-t-bf16-ownframe-frozen:pe-t-head"}
   - {setting: 3v3, label: IL-Long + PE-T (profile), play: "il-long-bf16,pe-t-bf16", team: 2+1}
   - {setting: 3v3, label: IL-Long + PE-T before fine-tuning, play: "il-long-bf16,pe-t-bf16:pe-t-head", team: 2+1}
@@ -80,14 +83,14 @@ tables:
            "3v3 team-view clicks", "3v3 team-view clicks share 0.1", "3v3 pet_head team", "3v3 pet_head team before fine-tuning",
            "3v3 pet_head team share 0.1", "3v3 team head fine-tuned too", "3v3 team head fine-tuned too share 0.1",
            "3v3 team_frame own",
-           "3v3 team_frame own before fine-tuning", "3v3 team_frame own frozen encoder before fine-tuning",
+           "3v3 team_frame own before fine-tuning", "3v3 team_frame own share 0.1", "3v3 team_frame own frozen encoder before fine-tuning",
            "3v3 IL-Long + PE-T (profile)", "3v3 IL-Long + PE-T before fine-tuning", "3v3 IL-Long + PE-T share 0.2",
            "3v3 IL-Long + PE-T share 0.1", "3v3 IL-Long + PE-T team-view clicks"]
   evaluation:  # the evaluation seeds: the chosen lever against IL-Long, results only
     first_seed: 1000
     seeds: 3
     episodes: 150
-    rows: ["3v3 il-long", "3v3 human_share 0.1"]
+    rows: ["3v3 il-long", "3v3 human_share 0.1", "3v3 team_frame own before fine-tuning", "3v3 team_frame own share 0.1"]
   planner:  # the team-view operator beside the heuristic team
     first_seed: 1000
     seeds: 3
@@ -132,6 +135,9 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - [team_frame own before over the profile's before, 3v3, team_frame own before fine-tuning, pe-t before fine-tuning]
   - [team_frame own over the profile, 3v3, team_frame own, pe-t (profile)]
   - [team_frame own before over IL-Long, 3v3, team_frame own before fine-tuning, il-long]
+  - [team_frame own share 0.1 over IL-Long, 3v3, team_frame own share 0.1, il-long]
+  - [team_frame own share 0.1 over before, 3v3, team_frame own share 0.1, team_frame own before fine-tuning]
+  - [team_frame own share 0.1 over share 0.1, 3v3, team_frame own share 0.1, human_share 0.1]
   - ["frozen encoder over trained (team_frame own, before)", 3v3, team_frame own frozen encoder before fine-tuning, team_frame own before fine-tuning]
   - [2+1 profile over before, 3v3, IL-Long + PE-T (profile), IL-Long + PE-T before fine-tuning]
   - [2+1 profile over IL-Long, 3v3, IL-Long + PE-T (profile), il-long]
