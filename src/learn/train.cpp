@@ -87,11 +87,11 @@ std::optional<std::vector<size_t>> local_batch(const std::vector<size_t>& batch,
   return rank_slice(batch, group->rank(), group->size());
 }
 
-// Whether a stage trains encoder weights: a full stage, or fine-tuning with part of
-// the encoder (its features cannot be cached then).
+// Whether a stage trains more than the acting head on cached features: a full stage,
+// or fine-tuning with part of the encoder or network A's head (train.finetune_team).
 bool trains_encoder(const TrainConfig& t, const StageDef& s) {
-  const bool finetune = s.mode == Mode::FineTune;
-  return s.mode == Mode::Full || (finetune && (t.finetune_encoder != FinetuneEncoder::None || t.finetune_team));
+  return s.mode == Mode::Full ||
+         (s.mode == Mode::FineTune && (t.finetune_encoder != FinetuneEncoder::None || t.finetune_team));
 }
 
 // Builds a stage's network from the stages before it.
