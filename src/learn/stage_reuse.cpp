@@ -12,7 +12,7 @@ namespace hns {
 
 // The keys a finished D_heuristic stage does not depend on: the method that ran
 // it, the fine-tuning settings, the other commands' sections, and what a resume may
-// change. Every other key (epochs, subset, head_encoders, observation, ...) must match.
+// change. Every other key (epochs, subset, observation, ...) must match.
 namespace {
 
 std::vector<std::string> stage_free_keys(StageId stage) {
@@ -22,6 +22,10 @@ std::vector<std::string> stage_free_keys(StageId stage) {
   // What PE-T's acting head reads shapes pe-t-head (and fine-tuning) only; the
   // teammates' targets' frame does not shape the stages that never read them.
   if (stage != StageId::PeTHead) keys.push_back("train.pet_head");
+  // Whether a head stage trains its encoders shapes only the head stages (and the
+  // fine-tuning that starts from them).
+  if (stage != StageId::PeTHead && stage != StageId::PeHHead && stage != StageId::FineTune)
+    keys.push_back("train.head_encoders");
   if (stage == StageId::Il || stage == StageId::IlLong) keys.push_back("train.team_frame");
   return keys;
 }

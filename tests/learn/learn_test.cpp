@@ -850,8 +850,11 @@ TEST(Training, PeTHeadKeepsOrTrainsTheTeamEncoder) {
   trained.from = {frozen.out};
   trained.out = scratch("run_head_trained");
   train(trained);
-  std::ifstream note(trained.out + "/stages/pe-t-head/done");
   std::string word;
+  std::ifstream reused(trained.out + "/stages/team/done");
+  reused >> word;
+  EXPECT_EQ(word, "from");
+  std::ifstream note(trained.out + "/stages/pe-t-head/done");
   note >> word;
   EXPECT_NE(word, "from");
   PolicyNet moved = load_checkpoint(trained.out + "/stages/pe-t-head/best.pt");
