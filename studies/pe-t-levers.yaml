@@ -70,12 +70,6 @@ rows:
   - {setting: 3v3, label: IL-Long + PE-T share 0.2, play: "il-long-bf16,pe-t-bf16-share02", team: 2+1}
   - {setting: 3v3, label: IL-Long + PE-T share 0.1, play: "il-long-bf16,pe-t-bf16-share01", team: 2+1}
   - {setting: 3v3, label: IL-Long + PE-T team-view clicks, play: "il-long-bf16,pe-t-bf16-teamview", team: 2+1}
-  - {setting: 3v3, label: IL-Long + PE-T team_frame own before fine-tuning, play: "il-long-bf16,pe-t-bf16-ownframe:pe-t-head", team: 2+1}
-  - {setting: 3v3, label: IL-Long + PE-T team_frame own share 0.1, play: "il-long-bf16,pe-t-bf16-ownframe-share01", team: 2+1}
-  - {setting: 2v1, label: il-long, play: il-long-bf16}
-  - {setting: 2v1, label: team_frame own before fine-tuning, play: "pe-t-bf16-ownframe:pe-t-head"}
-  - {setting: 2v1, label: team_frame own share 0.1, play: pe-t-bf16-ownframe-share01}
-  - {setting: 2v1, label: IL-Long + PE-T team_frame own share 0.1, play: "il-long-bf16,pe-t-bf16-ownframe-share01", team: 1+1}
   - {setting: 3v3, label: heuristic + planner (full view), play: heuristic, operator: planner, set: [guide.planner_view=full]}
   - {setting: 3v3, label: heuristic + planner (team view), play: heuristic, operator: planner, set: [guide.planner_view=team]}
 tables:
@@ -96,10 +90,7 @@ tables:
     first_seed: 1000
     seeds: 3
     episodes: 150
-    rows: ["3v3 il-long", "3v3 human_share 0.1", "3v3 team_frame own before fine-tuning", "3v3 team_frame own share 0.1",
-           "3v3 IL-Long + PE-T team_frame own before fine-tuning", "3v3 IL-Long + PE-T team_frame own share 0.1",
-           "2v1 il-long", "2v1 team_frame own before fine-tuning", "2v1 team_frame own share 0.1",
-           "2v1 IL-Long + PE-T team_frame own share 0.1"]
+    rows: ["3v3 il-long", "3v3 human_share 0.1", "3v3 team_frame own before fine-tuning", "3v3 team_frame own share 0.1"]
   planner:  # the team-view operator beside the heuristic team
     first_seed: 1000
     seeds: 3

@@ -84,9 +84,7 @@ void reject_duplicate_keys(const YAML::Node& node, const std::string& path, cons
   }
 }
 
-}  // namespace
-
-void apply_yaml(Config& cfg, const std::string& yaml_text, const std::string& source) {
+YAML::Node parse_yaml(const std::string& yaml_text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -94,7 +92,42 @@ void apply_yaml(Config& cfg, const std::string& yaml_text, const std::string& so
     throw ConfigError(source + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   reject_duplicate_keys(root, "", source);
-  apply_node(cfg, root, source);
+  return root;
+}
+
+// A config file's `methods:` block: keys that hold only for runs of one method
+// (train.method), so a profile can tune one method without moving the others.
+struct MethodKeys {
+  Method method;
+  YAML::Node keys;
+  std::string source;
+};
+
+// Takes the file's `methods:` block out of root and checks it: each entry a known
+// method whose keys are config keys, none of them train.method itself.
+std::vector<MethodKeys> take_method_blocks(YAML::Node& root, const std::string& source) {
+  std::vector<MethodKeys> blocks;
+  if (!root.IsMap() || !root["methods"]) return blocks;
+  const YAML::Node methods = root["methods"];
+  root.remove("methods");
+  if (!methods.IsMap()) throw ConfigError(source + ": key 'methods': expected a mapping of method names");
+  for (const auto& entry : methods) {
+    const std::string name = entry.first.Scalar(), key = "methods." + name;
+    const std::optional<Method> method = parse_choice<Method>(name);
+    if (!method) throw ConfigError(source + ": key '" + key + "': not a method (" + choice_list<Method>() + ")");
+    if (entry.second.IsMap() && entry.second["train"].IsMap() && entry.second["train"]["method"])
+      throw ConfigError(source + ": key '" + key + ".train.method': a method's block cannot change the method");
+    Config scratch;  // its keys are checked now, whichever method runs
+    apply_node(scratch, entry.second, source + " (" + key + ")");
+    blocks.push_back({*method, entry.second, source + " (" + key + ")"});
+  }
+  return blocks;
+}
+
+}  // namespace
+
+void apply_yaml(Config& cfg, const std::string& yaml_text, const std::string& source) {
+  apply_node(cfg, parse_yaml(yaml_text, source), source);
 }
 
 Config load_config(const std::optional<std::string>& file, const std::vector<std::string>& overrides) {
@@ -102,15 +135,32 @@ Config load_config(const std::optional<std::string>& file, const std::vector<std
 }
 
 Config load_config(Config cfg, const std::optional<std::string>& file, const std::vector<std::string>& overrides) {
-  if (file) apply_yaml(cfg, read_text_file(*file), *file);
-  for (const auto& item : overrides) apply_node(cfg, override_node(item), "override '" + item + "'");
-  validate(cfg, file ? *file : std::string("config"));
-  return cfg;
+  return load_configs(std::move(cfg), file ? std::vector<std::string>{*file} : std::vector<std::string>{}, overrides);
 }
 
-Config load_configs(Config cfg, const std::vector<std::string>& files, const std::vector<std::string>& overrides) {
-  for (const auto& file : files) apply_yaml(cfg, read_text_file(file), file);
-  for (const auto& item : overrides) apply_node(cfg, override_node(item), "override '" + item + "'");
+// The files' keys in order, then the `methods:` blocks of the method the run ends up
+// with (its train.method after the overrides: `hns train --method`), then the
+// overrides again: a method's block wins over every file's plain keys, an override
+// over everything.
+Config load_configs(Config base, const std::vector<std::string>& files, const std::vector<std::string>& overrides) {
+  std::vector<MethodKeys> blocks;
+  for (const auto& file : files) {
+    YAML::Node root = parse_yaml(read_text_file(file), file);
+    for (MethodKeys& block : take_method_blocks(root, file)) blocks.push_back(std::move(block));
+    apply_node(base, root, file);
+  }
+  const auto with_overrides = [&](Config cfg) {
+    for (const auto& item : overrides) apply_node(cfg, override_node(item), "override '" + item + "'");
+    return cfg;
+  };
+  Config cfg = with_overrides(base);
+  bool taken = false;
+  for (const MethodKeys& block : blocks)
+    if (block.method == cfg.train.method) {
+      apply_node(base, block.keys, block.source);
+      taken = true;
+    }
+  if (taken) cfg = with_overrides(base);
   validate(cfg, files.empty() ? std::string("config") : files.back());
   return cfg;
 }

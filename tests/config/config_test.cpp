@@ -116,6 +116,45 @@ TEST(Config, OverridesApplyAfterFileAndAreChecked) {
   EXPECT_THROW(load_config(std::string("/nonexistent/x.yaml"), {}), ConfigError);
 }
 
+// A profile's `methods:` block holds for one method's runs only; an override still wins.
+TEST(Config, AMethodsBlockHoldsForThatMethodOnly) {
+  const std::string profile = ::testing::TempDir() + "/methods_profile.yaml";
+  std::ofstream(profile) << "train:\n  human_share: 0.3\n"
+                            "methods:\n  pe-t:\n    train:\n      team_frame: own\n      human_share: 0.1\n";
+  const std::string later = ::testing::TempDir() + "/methods_later.yaml";
+  std::ofstream(later) << "train:\n  human_share: 0.4\n";
+  const Config pet = load_configs(Config{}, {profile, later}, {"train.method=pe-t"});
+  EXPECT_EQ(pet.train.team_frame, TeamFrame::Own);
+  EXPECT_EQ(pet.train.human_share, 0.1);  // over a later file's plain key too
+  const Config other = load_configs(Config{}, {profile, later}, {"train.method=pe-n"});
+  EXPECT_EQ(other.train.team_frame, TeamFrame::Reference);
+  EXPECT_EQ(other.train.human_share, 0.4);
+  const Config told = load_configs(Config{}, {profile}, {"train.method=pe-t", "train.human_share=0.5"});
+  EXPECT_EQ(told.train.human_share, 0.5);
+  EXPECT_EQ(told.train.team_frame, TeamFrame::Own);
+  EXPECT_EQ(to_yaml(told).find("methods"), std::string::npos);  // a run's config says what it ran with
+}
+
+TEST(Config, AMethodsBlockNamesItsMistakes) {
+  const auto error_of_file = [](const std::string& text) {
+    const std::string path = ::testing::TempDir() + "/methods_bad.yaml";
+    std::ofstream(path) << text;
+    try {
+      load_configs(Config{}, {path}, {});
+    } catch (const ConfigError& e) {
+      return std::string(e.what()).substr(path.size());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error_of_file("methods:\n  pe-x:\n    train:\n      epochs: 2\n"),
+            ": key 'methods.pe-x': not a method (il, il-long, il-ft, il-long-ft, pe-n, pe-h, pe-t)");
+  EXPECT_EQ(error_of_file("methods:\n  pe-t:\n    train:\n      epoch: 2\n"),
+            " (methods.pe-t): unknown key 'train.epoch'");
+  EXPECT_EQ(error_of_file("methods:\n  pe-t:\n    train:\n      method: il\n"),
+            ": key 'methods.pe-t.train.method': a method's block cannot change the method");
+  EXPECT_EQ(error_of_file("methods: 3\n"), ": key 'methods': expected a mapping of method names");
+}
+
 TEST(Config, CrossFieldChecks) {
   EXPECT_THROW(load_config(std::nullopt, {"sim.spawn.ring_inner=19"}), ConfigError);
   EXPECT_THROW(load_config(std::nullopt, {"sim.obstacles.quadrant_min=12"}), ConfigError);
