@@ -455,7 +455,7 @@ int run_bench_render(const BenchRenderOptions& o) {
 
 int run_config(const CommonOptions& o) {
   return guarded([&]() -> int {
-    std::cout << to_yaml(resolve(o));
+    std::cout << to_yaml(resolve_run(o));
     return 0;
   });
 }

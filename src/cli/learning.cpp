@@ -90,7 +90,7 @@ DistSpec distributed_spec(const TrainOptions& o) {
 int run_train(const TrainOptions& o) {
   return guarded([&]() -> int {
     TrainRequest request;
-    request.cfg = resolve(o.common);
+    request.cfg = resolve_run(o.common);
     request.overrides = command_overrides(o.common);
     request.heuristic = o.data;
     request.human = o.human;

@@ -53,9 +53,9 @@ std::string said_as_flag(const std::string& message, const CommonOptions& common
 }
 
 // The files on `base`, then the command's overrides; a bad flag's error names the flag.
-Config load_command_config(Config base, const CommonOptions& common) {
+Config load_command_config(Config base, const CommonOptions& common, MethodBlocks blocks = MethodBlocks::Check) {
   try {
-    return load_configs(std::move(base), common.configs, command_overrides(common));
+    return load_configs(std::move(base), common.configs, command_overrides(common), blocks);
   } catch (const ConfigError& e) {
     throw ConfigError(said_as_flag(e.what(), common));
   }
@@ -95,6 +95,11 @@ std::vector<std::string> command_overrides(const CommonOptions& common) {
 
 // The config files, then the command's overrides.
 Config resolve(const CommonOptions& common) { return load_command_config(Config{}, common); }
+
+// A run's config: the files' methods: block of the run's method applies too.
+Config resolve_run(const CommonOptions& common) {
+  return load_command_config(Config{}, common, MethodBlocks::Apply);
+}
 
 // Fails before any work if the output's folder cannot be made or written.
 void check_writable(const std::string& out) {

@@ -48,8 +48,10 @@ const std::optional<std::string>& flag_text(const CommonOptions& common, const s
 // ones (which so win). Two given flags of one key (--setting, --settings) are an error.
 std::vector<std::string> command_overrides(const CommonOptions& common);
 
-// The config files, then the command's overrides.
+// The config files, then the command's overrides (methods: blocks checked, not applied).
 Config resolve(const CommonOptions& common);
+// The same for a run of a method (hns train, hns config): its methods: block applies.
+Config resolve_run(const CommonOptions& common);
 
 // Fails before any work if the output's folder cannot be made or written.
 void check_writable(const std::string& out);

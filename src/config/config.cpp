@@ -110,11 +110,14 @@ std::vector<MethodKeys> take_method_blocks(YAML::Node& root, const std::string& 
   if (!root.IsMap() || !root["methods"]) return blocks;
   const YAML::Node methods = root["methods"];
   root.remove("methods");
+  if (methods.IsNull()) return blocks;
   if (!methods.IsMap()) throw ConfigError(source + ": key 'methods': expected a mapping of method names");
   for (const auto& entry : methods) {
     const std::string name = entry.first.Scalar(), key = "methods." + name;
     const std::optional<Method> method = parse_choice<Method>(name);
     if (!method) throw ConfigError(source + ": key '" + key + "': not a method (" + choice_list<Method>() + ")");
+    if (!entry.second.IsNull() && !entry.second.IsMap())
+      throw ConfigError(source + ": key '" + key + "': expected a mapping of config sections");
     if (entry.second.IsMap() && entry.second["train"].IsMap() && entry.second["train"]["method"])
       throw ConfigError(source + ": key '" + key + ".train.method': a method's block cannot change the method");
     Config scratch;  // its keys are checked now, whichever method runs
@@ -138,11 +141,12 @@ Config load_config(Config cfg, const std::optional<std::string>& file, const std
   return load_configs(std::move(cfg), file ? std::vector<std::string>{*file} : std::vector<std::string>{}, overrides);
 }
 
-// The files' keys in order, then the `methods:` blocks of the method the run ends up
-// with (its train.method after the overrides: `hns train --method`), then the
-// overrides again: a method's block wins over every file's plain keys, an override
-// over everything.
-Config load_configs(Config base, const std::vector<std::string>& files, const std::vector<std::string>& overrides) {
+// The files' keys in order, then (MethodBlocks::Apply) the `methods:` blocks of the
+// method the run ends up with (its train.method after the overrides: `hns train
+// --method`), then the overrides again: a method's block wins over every file's plain
+// keys, an override over everything.
+Config load_configs(Config base, const std::vector<std::string>& files, const std::vector<std::string>& overrides,
+                    MethodBlocks apply) {
   std::vector<MethodKeys> blocks;
   for (const auto& file : files) {
     YAML::Node root = parse_yaml(read_text_file(file), file);
@@ -156,7 +160,7 @@ Config load_configs(Config base, const std::vector<std::string>& files, const st
   Config cfg = with_overrides(base);
   bool taken = false;
   for (const MethodKeys& block : blocks)
-    if (block.method == cfg.train.method) {
+    if (apply == MethodBlocks::Apply && block.method == cfg.train.method) {
       apply_node(base, block.keys, block.source);
       taken = true;
     }

@@ -123,16 +123,20 @@ TEST(Config, AMethodsBlockHoldsForThatMethodOnly) {
                             "methods:\n  pe-t:\n    train:\n      team_frame: own\n      human_share: 0.1\n";
   const std::string later = ::testing::TempDir() + "/methods_later.yaml";
   std::ofstream(later) << "train:\n  human_share: 0.4\n";
-  const Config pet = load_configs(Config{}, {profile, later}, {"train.method=pe-t"});
+  const Config pet = load_configs(Config{}, {profile, later}, {"train.method=pe-t"}, MethodBlocks::Apply);
   EXPECT_EQ(pet.train.team_frame, TeamFrame::Own);
   EXPECT_EQ(pet.train.human_share, 0.1);  // over a later file's plain key too
-  const Config other = load_configs(Config{}, {profile, later}, {"train.method=pe-n"});
+  const Config other = load_configs(Config{}, {profile, later}, {"train.method=pe-n"}, MethodBlocks::Apply);
   EXPECT_EQ(other.train.team_frame, TeamFrame::Reference);
   EXPECT_EQ(other.train.human_share, 0.4);
-  const Config told = load_configs(Config{}, {profile}, {"train.method=pe-t", "train.human_share=0.5"});
+  const Config told = load_configs(Config{}, {profile}, {"train.method=pe-t", "train.human_share=0.5"}, MethodBlocks::Apply);
   EXPECT_EQ(told.train.human_share, 0.5);
   EXPECT_EQ(told.train.team_frame, TeamFrame::Own);
   EXPECT_EQ(to_yaml(told).find("methods"), std::string::npos);  // a run's config says what it ran with
+  // Collecting or playing is no method's run: the block is checked, not applied.
+  const Config played = load_configs(Config{}, {profile}, {"train.method=pe-t"});
+  EXPECT_EQ(played.train.team_frame, TeamFrame::Reference);
+  EXPECT_EQ(played.train.human_share, 0.3);
 }
 
 TEST(Config, AMethodsBlockNamesItsMistakes) {
@@ -153,6 +157,7 @@ TEST(Config, AMethodsBlockNamesItsMistakes) {
   EXPECT_EQ(error_of_file("methods:\n  pe-t:\n    train:\n      method: il\n"),
             ": key 'methods.pe-t.train.method': a method's block cannot change the method");
   EXPECT_EQ(error_of_file("methods: 3\n"), ": key 'methods': expected a mapping of method names");
+  EXPECT_EQ(error_of_file("methods:\n  pe-t: [1]\n"), ": key 'methods.pe-t': expected a mapping of config sections");
 }
 
 TEST(Config, CrossFieldChecks) {

@@ -573,9 +573,15 @@ Config load_config(const std::optional<std::string>& file, const std::vector<std
 // The same on top of a given base config (e.g. the one stored in a dataset).
 Config load_config(Config base, const std::optional<std::string>& file, const std::vector<std::string>& overrides);
 
+// Whether the files' `methods:` blocks take effect (hns train, and hns config, which
+// prints what a run gets) or are only checked (every other command: collecting or
+// playing is not a run of a method, and its recorded config stays the files').
+enum class MethodBlocks { Check, Apply };
+
 // Several files in order (a later file's keys win, as Hydra composes), then the
 // overrides; validated once, at the end.
-Config load_configs(Config base, const std::vector<std::string>& files, const std::vector<std::string>& overrides);
+Config load_configs(Config base, const std::vector<std::string>& files, const std::vector<std::string>& overrides,
+                    MethodBlocks blocks = MethodBlocks::Check);
 
 // Applies one YAML document (text) on top of cfg; `source` names it in errors.
 void apply_yaml(Config& cfg, const std::string& yaml_text, const std::string& source);
