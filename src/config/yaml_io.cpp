@@ -70,6 +70,10 @@ void YamlReader::settings(const char* key, SettingList& value, const char*) {
 void YamlReader::reject_unknown() const {
   if (!node_ || !node_.IsMap()) return;
   for (const auto& item : node_) {
+    // A key that is a list or mapping ({[a]: 1}) names nothing a config has.
+    if (!item.first.IsScalar())
+      throw ConfigError(source_ + ": a key " + (prefix_.empty() ? "at the top level" : "under '" + prefix_ + "'") +
+                        " is not a plain name");
     const std::string key = item.first.as<std::string>();
     if (!seen_.count(key)) throw ConfigError(source_ + ": unknown key '" + path(key.c_str()) + "'");
   }

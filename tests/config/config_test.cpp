@@ -75,6 +75,11 @@ TEST(Config, UnknownKeyNamesKeyAndFile) {
   EXPECT_EQ(error_of("sim:\n  agents:\n    sped: 3\n"), "exp.yaml: unknown key 'sim.agents.sped'");
 }
 
+TEST(Config, AKeyThatIsNotANameIsAConfigError) {
+  EXPECT_EQ(error_of("train:\n  ? [a, b]\n  : 3\n"), "exp.yaml: a key under 'train' is not a plain name");
+  EXPECT_EQ(error_of("? {a: 1}\n: 3\n"), "exp.yaml: a key at the top level is not a plain name");
+}
+
 TEST(Config, AKeyWrittenTwiceNamesKeyFileAndLine) {
   EXPECT_EQ(error_of("train:\n  epochs: 5\n  lr: 0.1\n  epochs: 7\n"),
             "exp.yaml: key 'train.epochs' is written twice (again at line 4)");
