@@ -5,7 +5,7 @@
 # fine-tuned on the clicks and on the paper's label. The `hns analyze guidance` reports beside the
 # games: results/guidance48/reports/.
 title: The guidance curve at 48 x 48, training seeds 42-44 (AVX2 machine)
-profile: configs/profiles/cpu.yaml
+profile: [configs/profiles/cpu.yaml, configs/profiles/cpu-paper-pe-t.yaml]  # the paper's PE-T
 data:
   heuristic: work/cpu/d_heuristic.h5,work/cpu/d_aggregate_1.h5
   human: work/cpu/d_human_*.h5

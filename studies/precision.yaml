@@ -4,7 +4,7 @@
 # avx512_bf16: the bf16 runs on commit 5614999's build; the fp32 games are the AVX-512 study's
 # (results/second-machine), which IL-Long seed 42 trained here in fp32 replays exactly.
 title: bf16 against fp32 training, in play (issue 53)
-profile: configs/profiles/cpu.yaml
+profile: [configs/profiles/cpu.yaml, configs/profiles/cpu-paper-pe-t.yaml]  # the paper's PE-T
 data:
   heuristic: work/cpu/d_heuristic.h5,work/cpu/d_aggregate_1.h5
   human: work/cpu/d_human_*.h5

@@ -2,7 +2,8 @@
 # AVX-512, trained from an empty folder with the build of commit 9d52c2c (results/second-machine/README.md);
 # today's kind of machine: README's headline table is this study's. Its games: results/second-machine/games/.
 title: The 48 x 48 cpu profile, training seeds 42-44 (AVX-512 machine, README's headline)
-profile: configs/profiles/cpu.yaml
+profile: [configs/profiles/cpu.yaml, configs/profiles/cpu-paper-pe-t.yaml]  # the paper's PE-T
+hns: work/bin/hns-s9  # 8411547 (methods: blocks); the own-frame PE-T runs and their games: 45be41d and 8411547 (training code alike); every other row ran on 9d52c2c's build
 data:  # the pipeline's datasets; make: what writes them where heuristic is missing
   heuristic: work/cpu/d_heuristic.h5,work/cpu/d_aggregate_1.h5
   human: work/cpu/d_human_*.h5
@@ -22,6 +23,7 @@ runs:  # NAME: method, from (runs whose finished stages it reuses), set (overrid
   pe-h: {method: pe-h, from: [il-long, pe-n]}
   pe-h-future: {method: pe-h, from: [pe-h, il-long, pe-n], set: [train.human_target=future]}
   pe-t-future: {method: pe-t, from: [pe-t], set: [train.human_target=future]}
+  pe-t-own01: {method: pe-t, set: [train.team_frame=own, train.human_share=0.1]}  # issue 54's best lever, fp32
 readme:  # README.md's headline table: [setting, row label, as README shows it, the paper's figure]
   table: table
   rows:
@@ -32,6 +34,11 @@ readme:  # README.md's headline table: [setting, row label, as README shows it, 
     - [2v1, heuristic, heuristic, 31.6 ± 3.6]
     - [2v1, il-long, IL-Long, 71.8 ± 3.1]
 rows:  # SETTING and LABEL name a row; play: the policies (RUN or RUN:STAGE, heuristic), team: K+M
+  - {setting: 3v3, label: "pe-t (own frame, share 0.1)", play: pe-t-own01}
+  - {setting: 3v3, label: "pe-t (own frame, before fine-tuning)", play: "pe-t-own01:pe-t-head"}
+  - {setting: 2v1, label: "pe-t (own frame, share 0.1)", play: pe-t-own01}
+  - {setting: 3v3, label: "il-long+pe-t (own frame, share 0.1)", play: "il-long,pe-t-own01", team: "2+1"}
+  - {setting: 2v1, label: "il-long+pe-t (own frame, share 0.1)", play: "il-long,pe-t-own01", team: "1+1"}
   - {setting: 3v3, label: heuristic, play: heuristic}
   - {setting: 3v3, label: il-long, play: il-long}
   - {setting: 3v3, label: pe-t, play: pe-t}
@@ -95,6 +102,11 @@ tables:
       - "2v1 heuristic"
       - "2v1 il-long"
       - "2v1 pe-t"
+      - "3v3 pe-t (own frame, share 0.1)"
+      - "3v3 pe-t (own frame, before fine-tuning)"
+      - "3v3 il-long+pe-t (own frame, share 0.1)"
+      - "2v1 pe-t (own frame, share 0.1)"
+      - "2v1 il-long+pe-t (own frame, share 0.1)"
       - "3v3 il-long+pe-t (before fine-tuning)"
       - "3v3 il-long+pe-t"
       - "3v3 il-long+pe-t (future)"
@@ -270,3 +282,11 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - ["IL-Long + PE-T 2+1, PE-T on the paper's label over IL-Long + IL-Long-FT 2+1", 3v3, "il-long+pe-t (future)", "il-long+il-long-ft"]
   - ["IL-Long + PE-T 1+1 over IL-Long + IL-Long-FT 1+1", 2v1, "il-long+pe-t", "il-long+il-long-ft"]
   - ["IL-Long + PE-T 1+1, PE-T on the paper's label over IL-Long + IL-Long-FT 1+1", 2v1, "il-long+pe-t (future)", "il-long+il-long-ft"]
+  - ["PE-T own frame, share 0.1 over IL-Long", 3v3, "pe-t (own frame, share 0.1)", il-long]
+  - ["PE-T own frame, share 0.1 over the profile's PE-T", 3v3, "pe-t (own frame, share 0.1)", pe-t]
+  - ["PE-T own frame, share 0.1 over before fine-tuning", 3v3, "pe-t (own frame, share 0.1)", "pe-t (own frame, before fine-tuning)"]
+  - ["PE-T own frame before fine-tuning over IL-Long", 3v3, "pe-t (own frame, before fine-tuning)", il-long]
+  - ["PE-T own frame, share 0.1 over IL-Long", 2v1, "pe-t (own frame, share 0.1)", il-long]
+  - ["IL-Long + PE-T 2+1, own frame and share 0.1, over IL-Long", 3v3, "il-long+pe-t (own frame, share 0.1)", il-long]
+  - ["IL-Long + PE-T 2+1, own frame and share 0.1, over the profile's 2+1", 3v3, "il-long+pe-t (own frame, share 0.1)", "il-long+pe-t"]
+  - ["IL-Long + PE-T 1+1, own frame and share 0.1, over IL-Long", 2v1, "il-long+pe-t (own frame, share 0.1)", il-long]

@@ -2,7 +2,7 @@
 # only, the builds of results/seeds48/README.md. Its runs are not on this machine; its games are
 # committed (results/seeds48/games/), so `tables` regenerates every figure from them.
 title: The 48 x 48 cpu profile, training seeds 42-44 (AVX2 machine)
-profile: configs/profiles/cpu.yaml
+profile: [configs/profiles/cpu.yaml, configs/profiles/cpu-paper-pe-t.yaml]  # the paper's PE-T
 data:  # the pipeline's datasets; make: what writes them where heuristic is missing
   heuristic: work/cpu/d_heuristic.h5,work/cpu/d_aggregate_1.h5
   human: work/cpu/d_human_*.h5

@@ -32,3 +32,8 @@ eval:
   seeds: 3
   episodes: 50  # 3 x 50 for time; the reported rows ran again at the paper's 3 x 150
   precision: int8  # a 3v3 row in 0.36 of fp32's time, success not resolved apart
+methods:  # PE-T's own keys: the best of issue 54's levers on tuning seeds (results/pe-t-levers)
+  pe-t:
+    train:
+      team_frame: own
+      human_share: 0.1
