@@ -3,6 +3,7 @@
 # Compose it after the profile:
 #   hns eval --config configs/profiles/cpu.yaml --config configs/profiles/cpu-32px.yaml ...
 # (studies/scale.yaml's baseline is this: the learning curve started from it.)
+# Its PE-T was the paper's: compose configs/profiles/cpu-paper-pe-t.yaml too for PE-T runs.
 observation:
   size: 32
 collect:

@@ -118,7 +118,8 @@ std::vector<MethodKeys> take_method_blocks(YAML::Node& root, const std::string& 
     if (!method) throw ConfigError(source + ": key '" + key + "': not a method (" + choice_list<Method>() + ")");
     if (!entry.second.IsNull() && !entry.second.IsMap())
       throw ConfigError(source + ": key '" + key + "': expected a mapping of config sections");
-    if (entry.second.IsMap() && entry.second["train"].IsMap() && entry.second["train"]["method"])
+    const YAML::Node train = entry.second.IsMap() ? entry.second["train"] : YAML::Node();
+    if (train && train.IsMap() && train["method"])
       throw ConfigError(source + ": key '" + key + ".train.method': a method's block cannot change the method");
     Config scratch;  // its keys are checked now, whichever method runs
     apply_node(scratch, entry.second, source + " (" + key + ")");

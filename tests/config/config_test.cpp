@@ -163,6 +163,8 @@ TEST(Config, AMethodsBlockNamesItsMistakes) {
             ": key 'methods.pe-t.train.method': a method's block cannot change the method");
   EXPECT_EQ(error_of_file("methods: 3\n"), ": key 'methods': expected a mapping of method names");
   EXPECT_EQ(error_of_file("methods:\n  pe-t: [1]\n"), ": key 'methods.pe-t': expected a mapping of config sections");
+  EXPECT_EQ(error_of_file("methods:\n  pe-t:\n    tra- in:\n      epochs: 2\n"),  // a fuzzer's finding
+            " (methods.pe-t): unknown key 'tra- in'");
 }
 
 TEST(Config, CrossFieldChecks) {
