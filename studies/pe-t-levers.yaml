@@ -42,10 +42,6 @@ runs:
                                set: [train.precision=bf16, train.team_frame=own, train.human_share=0.1]}
   pe-t-bf16-ownframe-frozen: {method: pe-t, from: [pe-t-bf16-ownframe],
                               set: [train.precision=bf16, train.team_frame=own, train.head_encoders=frozen]}
-  pe-t-bf16-ownframe-teamhead: {method: pe-t, from: [pe-t-bf16-ownframe],
-                                set: [train.precision=bf16, train.team_frame=own, train.pet_head=team]}
-  pe-t-bf16-ownframe-teamhead-share01: {method: pe-t, from: [pe-t-bf16-ownframe-teamhead],
-                                        set: [train.precision=bf16, train.team_frame=own, train.pet_head=team, train.human_share=0.1]}
 rows:
   - {setting: 3v3, label: il-long, play: il-long-bf16}
   - {setting: 3v3, label: pe-t (profile), play: pe-t-bf16}
@@ -69,8 +65,6 @@ rows:
   - {setting: 3v3, label: team_frame own before fine-tuning, play: "pe-t-bf16-ownframe:pe-t-head"}
   - {setting: 3v3, label: team_frame own share 0.1, play: pe-t-bf16-ownframe-share01}
   - {setting: 3v3, label: team_frame own frozen encoder before fine-tuning, play: "pe-t-bf16-ownframe-frozen:pe-t-head"}
-  - {setting: 3v3, label: team_frame own + pet_head team before fine-tuning, play: "pe-t-bf16-ownframe-teamhead:pe-t-head"}
-  - {setting: 3v3, label: team_frame own + pet_head team share 0.1, play: pe-t-bf16-ownframe-teamhead-share01}
   - {setting: 3v3, label: IL-Long + PE-T (profile), play: "il-long-bf16,pe-t-bf16", team: 2+1}
   - {setting: 3v3, label: IL-Long + PE-T before fine-tuning, play: "il-long-bf16,pe-t-bf16:pe-t-head", team: 2+1}
   - {setting: 3v3, label: IL-Long + PE-T share 0.2, play: "il-long-bf16,pe-t-bf16-share02", team: 2+1}
@@ -92,13 +86,6 @@ tables:
            "3v3 team_frame own before fine-tuning", "3v3 team_frame own share 0.1", "3v3 team_frame own frozen encoder before fine-tuning",
            "3v3 IL-Long + PE-T (profile)", "3v3 IL-Long + PE-T before fine-tuning", "3v3 IL-Long + PE-T share 0.2",
            "3v3 IL-Long + PE-T share 0.1", "3v3 IL-Long + PE-T team-view clicks"]
-  combined:  # the two levers that start PE-T best, together (tuning seeds)
-    first_seed: 500
-    seeds: 2
-    episodes: 150
-    rows: ["3v3 il-long", "3v3 team_frame own before fine-tuning", "3v3 team_frame own share 0.1",
-           "3v3 team_frame own + pet_head team before fine-tuning",
-           "3v3 team_frame own + pet_head team share 0.1"]
   evaluation:  # the evaluation seeds: the chosen lever against IL-Long, results only
     first_seed: 1000
     seeds: 3
@@ -157,8 +144,3 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - [2+1 share 0.2 over the profile's 2+1, 3v3, IL-Long + PE-T share 0.2, IL-Long + PE-T (profile)]
   - [2+1 share 0.1 over the profile's 2+1, 3v3, IL-Long + PE-T share 0.1, IL-Long + PE-T (profile)]
   - [2+1 team-view over the profile's 2+1, 3v3, IL-Long + PE-T team-view clicks, IL-Long + PE-T (profile)]
-  - ["own + team head before over own before", 3v3, team_frame own + pet_head team before fine-tuning, team_frame own before fine-tuning]
-  - ["own + team head before over IL-Long", 3v3, team_frame own + pet_head team before fine-tuning, il-long]
-  - ["own + team head share 0.1 over own share 0.1", 3v3, team_frame own + pet_head team share 0.1, team_frame own share 0.1]
-  - ["own + team head share 0.1 over IL-Long", 3v3, team_frame own + pet_head team share 0.1, il-long]
-  - ["own + team head share 0.1 over before", 3v3, team_frame own + pet_head team share 0.1, team_frame own + pet_head team before fine-tuning]
