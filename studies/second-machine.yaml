@@ -12,7 +12,7 @@ runs_dir: work/cpu/runs
 train_seeds: [42, 43, 44]
 runs:  # NAME: method, from (runs whose finished stages it reuses), set (overrides), human (false: no D_human)
   il-long: {method: il-long, human: false}
-  pe-t: {method: pe-t}
+  pe-t: {method: pe-t}  # the paper's PE-T (cpu-paper-pe-t.yaml in the profile list)
   il: {method: il, human: false}
   il-ft: {method: il-ft, from: [il]}
   il-ft-future: {method: il-ft, from: [il-ft, il], set: [train.human_target=future]}
@@ -23,16 +23,19 @@ runs:  # NAME: method, from (runs whose finished stages it reuses), set (overrid
   pe-h: {method: pe-h, from: [il-long, pe-n]}
   pe-h-future: {method: pe-h, from: [pe-h, il-long, pe-n], set: [train.human_target=future]}
   pe-t-future: {method: pe-t, from: [pe-t], set: [train.human_target=future]}
-  pe-t-own01: {method: pe-t, set: [train.team_frame=own, train.human_share=0.1]}  # issue 54's best lever, fp32
+  pe-t-own01: {method: pe-t, set: [train.team_frame=own, train.human_share=0.1]}  # the profile's PE-T (methods.pe-t)
 readme:  # README.md's headline table: [setting, row label, as README shows it, the paper's figure]
   table: table
   rows:
     - [3v3, heuristic, heuristic, 36.4 ± 4.1]
     - [3v3, il-long, IL-Long, 66.4 ± 0.8]
-    - [3v3, pe-t, PE-T, 86.0 ± 4.3]
-    - [3v3, il-long+pe-t, IL-Long + PE-T (2+1), 83.1 ± 1.7]
+    - [3v3, "pe-t (own frame, share 0.1)", PE-T, 86.0 ± 4.3]
+    - [3v3, pe-t, "PE-T, the paper's team frame and batches", 86.0 ± 4.3]
+    - [3v3, "il-long+pe-t (own frame, share 0.1)", IL-Long + PE-T (2+1), 83.1 ± 1.7]
+    - [3v3, il-long+pe-t, "IL-Long + PE-T (2+1), the paper's PE-T", 83.1 ± 1.7]
     - [2v1, heuristic, heuristic, 31.6 ± 3.6]
     - [2v1, il-long, IL-Long, 71.8 ± 3.1]
+    - [2v1, "pe-t (own frame, share 0.1)", PE-T, 78.7 ± 1.9]
 rows:  # SETTING and LABEL name a row; play: the policies (RUN or RUN:STAGE, heuristic), team: K+M
   - {setting: 3v3, label: "pe-t (own frame, share 0.1)", play: pe-t-own01}
   - {setting: 3v3, label: "pe-t (own frame, before fine-tuning)", play: "pe-t-own01:pe-t-head"}
@@ -283,10 +286,13 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - ["IL-Long + PE-T 1+1 over IL-Long + IL-Long-FT 1+1", 2v1, "il-long+pe-t", "il-long+il-long-ft"]
   - ["IL-Long + PE-T 1+1, PE-T on the paper's label over IL-Long + IL-Long-FT 1+1", 2v1, "il-long+pe-t (future)", "il-long+il-long-ft"]
   - ["PE-T own frame, share 0.1 over IL-Long", 3v3, "pe-t (own frame, share 0.1)", il-long]
-  - ["PE-T own frame, share 0.1 over the profile's PE-T", 3v3, "pe-t (own frame, share 0.1)", pe-t]
+  - ["PE-T own frame, share 0.1 over the paper's PE-T", 3v3, "pe-t (own frame, share 0.1)", pe-t]
   - ["PE-T own frame, share 0.1 over before fine-tuning", 3v3, "pe-t (own frame, share 0.1)", "pe-t (own frame, before fine-tuning)"]
   - ["PE-T own frame before fine-tuning over IL-Long", 3v3, "pe-t (own frame, before fine-tuning)", il-long]
   - ["PE-T own frame, share 0.1 over IL-Long", 2v1, "pe-t (own frame, share 0.1)", il-long]
   - ["IL-Long + PE-T 2+1, own frame and share 0.1, over IL-Long", 3v3, "il-long+pe-t (own frame, share 0.1)", il-long]
-  - ["IL-Long + PE-T 2+1, own frame and share 0.1, over the profile's 2+1", 3v3, "il-long+pe-t (own frame, share 0.1)", "il-long+pe-t"]
+  - ["IL-Long + PE-T 2+1, own frame and share 0.1, over the paper's PE-T 2+1", 3v3, "il-long+pe-t (own frame, share 0.1)", "il-long+pe-t"]
+  - ["PE-T own frame before fine-tuning over the paper's PE-T before", 3v3, "pe-t (own frame, before fine-tuning)", "pe-t (before fine-tuning)"]
+  - ["PE-T own frame, share 0.1 over the paper's PE-T", 2v1, "pe-t (own frame, share 0.1)", pe-t]
   - ["IL-Long + PE-T 1+1, own frame and share 0.1, over IL-Long", 2v1, "il-long+pe-t (own frame, share 0.1)", il-long]
+  - ["IL-Long + PE-T 1+1, own frame and share 0.1, over the paper's PE-T 1+1", 2v1, "il-long+pe-t (own frame, share 0.1)", "il-long+pe-t"]
