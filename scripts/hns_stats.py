@@ -1,13 +1,13 @@
 """The paired statistics every table uses, in one place (standard library only): two `hns eval`
-JSONs of the same episodes paired game by game, the difference in success with its paired 95%
-interval, its pooling over training seeds and the claim rule. scripts/paired_diff.py is its
-command-line face; scripts/study imports it.
+JSONs of the same episodes paired game by game, the difference in success (or, on the games both
+won, in the last capture's time) with its paired 95% interval, its pooling over training seeds and
+the claim rule. scripts/paired_diff.py is its command-line face; scripts/study imports it.
 
 Each episode (seed, index) is one pair; the interval is mean(d) +- 1.96 * sd(d) / sqrt(n) over the
-per-episode differences d in {-1, 0, 1}. Several training seeds pool their paired games (each
-seed's keyed apart by its place), and each seed keeps its own difference. A difference over
-training seeds is a claim only where it is resolved (the interval excludes 0), every seed's own
-difference has the pooled one's sign, and there are at least two seeds.
+per-episode differences d. Several training seeds pool their paired games (each keyed apart by its
+seed's place), and each seed keeps its own difference. A difference over training seeds is a claim
+only where it is resolved (the interval excludes 0), every seed's own difference has the pooled
+one's sign, and there are at least two seeds.
 """
 import json
 import math
@@ -36,11 +36,16 @@ def episode_outcomes(data):
     return {(e["seed"], e["episode"]): 1.0 if e["success"] else 0.0 for e in data["episodes"]}
 
 
+def episode_captures(data):
+    """{(seed, episode): the last capture's time (s)} of the games won: paired, the games both won."""
+    return {(e["seed"], e["episode"]): e["last_capture_s"] for e in data["episodes"] if e["success"]}
+
+
 def read_eval(path):
     """One `hns eval` JSON as a dict: setting, team ('single' or 'K+M'), plays (each distinct
     policy's run as given, in team order: 'heuristic', a run folder or a checkpoint), eval_seeds
     (the seeds, in order), episodes (per seed), precision, success (the mean), guided (an operator
-    played beside the seekers), config (the resolved config's text) and outcomes. Format 1 (no
+    played beside the seekers), config (the resolved config's text), outcomes and captures. Format 1 (no
     format_version) keeps the plays and precision only in its config text; a JSON of outcomes
     only (a test's) has neither."""
     data = load(path)
@@ -56,7 +61,7 @@ def read_eval(path):
     return dict(setting=data.get("setting"), team=data.get("team", "single"), plays=plays,
                 eval_seeds=tuple(s["seed"] for s in seeds), episodes=seeds[0]["episodes"] if seeds else None,
                 precision=precision, success=data.get("success_mean"), guided="human_share" in data,
-                config=data.get("config", ""), outcomes=episode_outcomes(data))
+                config=data.get("config", ""), outcomes=episode_outcomes(data), captures=episode_captures(data))
 
 
 def pair_of(path_a, path_b, common):
@@ -74,8 +79,9 @@ def paired(a, b):
     """The paired difference over the episodes both hold: (mean of a - b, its 95% half-width,
     pairs, a's rate, b's rate), fractions of 1."""
     keys = sorted(set(a) & set(b))
-    d = [a[k] - b[k] for k in keys]
-    n = len(d)
+    d, n = [a[k] - b[k] for k in keys], len(keys)
+    if not n:
+        return math.nan, math.nan, 0, math.nan, math.nan
     mean = sum(d) / n
     sd = math.sqrt(sum((x - mean) ** 2 for x in d) / (n - 1)) if n > 1 else float("inf")
     return mean, 1.96 * sd / math.sqrt(n), n, sum(a[k] for k in keys) / n, sum(b[k] for k in keys) / n

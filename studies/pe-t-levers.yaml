@@ -42,6 +42,10 @@ runs:
                                set: [train.precision=bf16, train.team_frame=own, train.human_share=0.1]}
   pe-t-bf16-ownframe-frozen: {method: pe-t, from: [pe-t-bf16-ownframe],
                               set: [train.precision=bf16, train.team_frame=own, train.head_encoders=frozen]}
+  pe-t-bf16-ownframe-teamhead: {method: pe-t, from: [pe-t-bf16-ownframe],
+                                set: [train.precision=bf16, train.team_frame=own, train.pet_head=team]}
+  pe-t-bf16-ownframe-teamhead-share01: {method: pe-t, from: [pe-t-bf16-ownframe-teamhead],
+                                        set: [train.precision=bf16, train.team_frame=own, train.pet_head=team, train.human_share=0.1]}
 rows:
   - {setting: 3v3, label: il-long, play: il-long-bf16}
   - {setting: 3v3, label: pe-t (profile), play: pe-t-bf16}
@@ -65,6 +69,8 @@ rows:
   - {setting: 3v3, label: team_frame own before fine-tuning, play: "pe-t-bf16-ownframe:pe-t-head"}
   - {setting: 3v3, label: team_frame own share 0.1, play: pe-t-bf16-ownframe-share01}
   - {setting: 3v3, label: team_frame own frozen encoder before fine-tuning, play: "pe-t-bf16-ownframe-frozen:pe-t-head"}
+  - {setting: 3v3, label: team_frame own pet_head team before fine-tuning, play: "pe-t-bf16-ownframe-teamhead:pe-t-head"}
+  - {setting: 3v3, label: team_frame own pet_head team share 0.1, play: pe-t-bf16-ownframe-teamhead-share01}
   - {setting: 3v3, label: IL-Long + PE-T (profile), play: "il-long-bf16,pe-t-bf16", team: 2+1}
   - {setting: 3v3, label: IL-Long + PE-T before fine-tuning, play: "il-long-bf16,pe-t-bf16:pe-t-head", team: 2+1}
   - {setting: 3v3, label: IL-Long + PE-T share 0.2, play: "il-long-bf16,pe-t-bf16-share02", team: 2+1}
@@ -73,6 +79,12 @@ rows:
   - {setting: 3v3, label: heuristic + planner (full view), play: heuristic, operator: planner, set: [guide.planner_view=full]}
   - {setting: 3v3, label: heuristic + planner (team view), play: heuristic, operator: planner, set: [guide.planner_view=team]}
 tables:
+  ownframe_teamhead:  # the two team levers together (the own frame and pet_head team), tuning seeds
+    first_seed: 500
+    seeds: 2
+    episodes: 150
+    rows: ["3v3 il-long", "3v3 team_frame own before fine-tuning", "3v3 team_frame own share 0.1",
+           "3v3 team_frame own pet_head team before fine-tuning", "3v3 team_frame own pet_head team share 0.1"]
   table:  # the tuning seeds: where a lever is chosen
     first_seed: 500
     seeds: 2
@@ -138,6 +150,11 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - [team_frame own share 0.1 over IL-Long, 3v3, team_frame own share 0.1, il-long]
   - [team_frame own share 0.1 over before, 3v3, team_frame own share 0.1, team_frame own before fine-tuning]
   - [team_frame own share 0.1 over share 0.1, 3v3, team_frame own share 0.1, human_share 0.1]
+  - [own frame pet_head team over own frame (before fine-tuning), 3v3, team_frame own pet_head team before fine-tuning, team_frame own before fine-tuning]
+  - [own frame pet_head team before over IL-Long, 3v3, team_frame own pet_head team before fine-tuning, il-long]
+  - [own frame pet_head team share 0.1 over own frame share 0.1, 3v3, team_frame own pet_head team share 0.1, team_frame own share 0.1]
+  - [own frame pet_head team share 0.1 over IL-Long, 3v3, team_frame own pet_head team share 0.1, il-long]
+  - [own frame pet_head team share 0.1 over before, 3v3, team_frame own pet_head team share 0.1, team_frame own pet_head team before fine-tuning]
   - ["frozen encoder over trained (team_frame own, before)", 3v3, team_frame own frozen encoder before fine-tuning, team_frame own before fine-tuning]
   - [2+1 profile over before, 3v3, IL-Long + PE-T (profile), IL-Long + PE-T before fine-tuning]
   - [2+1 profile over IL-Long, 3v3, IL-Long + PE-T (profile), il-long]

@@ -24,6 +24,8 @@ runs:  # NAME: method, from (runs whose finished stages it reuses), set (overrid
   pe-h-future: {method: pe-h, from: [pe-h, il-long, pe-n], set: [train.human_target=future]}
   pe-t-future: {method: pe-t, from: [pe-t], set: [train.human_target=future]}
   pe-t-own01: {method: pe-t, set: [train.team_frame=own, train.human_share=0.1]}  # the profile's PE-T (methods.pe-t)
+  pe-t-own01-10min: {method: pe-t, from: [pe-t-own01], set: [train.team_frame=own, train.human_share=0.1, train.guidance_minutes=10]}
+  pe-t-own01-20min: {method: pe-t, from: [pe-t-own01], set: [train.team_frame=own, train.human_share=0.1, train.guidance_minutes=20]}
 readme:  # README.md's headline table: [setting, row label, as README shows it, the paper's figure]
   table: table
   rows:
@@ -42,6 +44,15 @@ rows:  # SETTING and LABEL name a row; play: the policies (RUN or RUN:STAGE, heu
   - {setting: 2v1, label: "pe-t (own frame, share 0.1)", play: pe-t-own01}
   - {setting: 3v3, label: "il-long+pe-t (own frame, share 0.1)", play: "il-long,pe-t-own01", team: "2+1"}
   - {setting: 2v1, label: "il-long+pe-t (own frame, share 0.1)", play: "il-long,pe-t-own01", team: "1+1"}
+  - {setting: 3v3, label: "pe-t (own frame, 10 min)", play: pe-t-own01-10min}
+  - {setting: 3v3, label: "pe-t (own frame, 20 min)", play: pe-t-own01-20min}
+  - {setting: 3v3, label: "il-long+pe-t (own frame, before fine-tuning)", play: "il-long,pe-t-own01:pe-t-head", team: "2+1"}
+  - {setting: 3v3, label: "il-long+pe-t (own frame, 10 min)", play: "il-long,pe-t-own01-10min", team: "2+1"}
+  - {setting: 3v3, label: "il-long+pe-t (own frame, 20 min)", play: "il-long,pe-t-own01-20min", team: "2+1"}
+  - {setting: 2v2, label: "heuristic+pe-t (own frame, before fine-tuning)", play: "heuristic,pe-t-own01:pe-t-head", team: "1+1"}
+  - {setting: 2v2, label: "heuristic+pe-t (own frame, 10 min)", play: "heuristic,pe-t-own01-10min", team: "1+1"}
+  - {setting: 2v2, label: "heuristic+pe-t (own frame, 20 min)", play: "heuristic,pe-t-own01-20min", team: "1+1"}
+  - {setting: 2v2, label: "heuristic+pe-t (own frame, share 0.1)", play: "heuristic,pe-t-own01", team: "1+1"}
   - {setting: 3v3, label: heuristic, play: heuristic}
   - {setting: 3v3, label: il-long, play: il-long}
   - {setting: 3v3, label: pe-t, play: pe-t}
@@ -149,6 +160,23 @@ tables:
       - "3v3 il-long+pe-h"
       - "2v1 il-long+pe-h"
       - "3v3 il-long+il-long-ft (future)"
+  guidance:  # the profile's PE-T fine-tuned on 0, 10, 20 and 40 minutes of the planner's clicks
+    first_seed: 1000
+    seeds: 3
+    episodes: 150
+    rows:
+      - "3v3 pe-t (own frame, before fine-tuning)"
+      - "3v3 pe-t (own frame, 10 min)"
+      - "3v3 pe-t (own frame, 20 min)"
+      - "3v3 pe-t (own frame, share 0.1)"
+      - "3v3 il-long+pe-t (own frame, before fine-tuning)"
+      - "3v3 il-long+pe-t (own frame, 10 min)"
+      - "3v3 il-long+pe-t (own frame, 20 min)"
+      - "3v3 il-long+pe-t (own frame, share 0.1)"
+      - "2v2 heuristic+pe-t (own frame, before fine-tuning)"
+      - "2v2 heuristic+pe-t (own frame, 10 min)"
+      - "2v2 heuristic+pe-t (own frame, 20 min)"
+      - "2v2 heuristic+pe-t (own frame, share 0.1)"
   table_3x50:
     first_seed: 1000
     seeds: 3
@@ -296,3 +324,11 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - ["PE-T own frame, share 0.1 over the paper's PE-T", 2v1, "pe-t (own frame, share 0.1)", pe-t]
   - ["IL-Long + PE-T 1+1, own frame and share 0.1, over IL-Long", 2v1, "il-long+pe-t (own frame, share 0.1)", il-long]
   - ["IL-Long + PE-T 1+1, own frame and share 0.1, over the paper's PE-T 1+1", 2v1, "il-long+pe-t (own frame, share 0.1)", "il-long+pe-t"]
+  - ["PE-T own frame, 10 min over before fine-tuning", 3v3, "pe-t (own frame, 10 min)", "pe-t (own frame, before fine-tuning)"]
+  - ["PE-T own frame, 20 min over before fine-tuning", 3v3, "pe-t (own frame, 20 min)", "pe-t (own frame, before fine-tuning)"]
+  - ["IL-Long + PE-T 2+1 own frame, 10 min over before fine-tuning", 3v3, "il-long+pe-t (own frame, 10 min)", "il-long+pe-t (own frame, before fine-tuning)"]
+  - ["IL-Long + PE-T 2+1 own frame, 20 min over before fine-tuning", 3v3, "il-long+pe-t (own frame, 20 min)", "il-long+pe-t (own frame, before fine-tuning)"]
+  - ["IL-Long + PE-T 2+1 own frame, 40 min over before fine-tuning", 3v3, "il-long+pe-t (own frame, share 0.1)", "il-long+pe-t (own frame, before fine-tuning)"]
+  - ["heuristic + PE-T 1+1 own frame, 10 min over before fine-tuning", 2v2, "heuristic+pe-t (own frame, 10 min)", "heuristic+pe-t (own frame, before fine-tuning)"]
+  - ["heuristic + PE-T 1+1 own frame, 20 min over before fine-tuning", 2v2, "heuristic+pe-t (own frame, 20 min)", "heuristic+pe-t (own frame, before fine-tuning)"]
+  - ["heuristic + PE-T 1+1 own frame, 40 min over before fine-tuning", 2v2, "heuristic+pe-t (own frame, share 0.1)", "heuristic+pe-t (own frame, before fine-tuning)"]
