@@ -1,7 +1,7 @@
 """scripts/study against a stand-in hns that records its calls, in a scratch checkout:
 status lists what is missing; run trains each needed run once (reusing stages with --from, the
 seed's own folder) and plays each missing row into games/; a rerun does nothing; tables writes
-the rows and the paired comparisons and --check fails once a table is edited; a study with an
+the rows and the paired comparisons (success, and capture time on the games both won) and --check fails once a table is edited; a study with an
 unknown key or a row playing an undeclared run is refused with a line naming it.
     python3 tests/cli/study_test.py SOURCE_DIR
 """
@@ -29,7 +29,8 @@ else:
     first, seeds, n = int(opt("--first-seed")), int(opt("--seeds")), int(opt("--episodes"))
     policy = opt("--policy")
     won = lambda s, k: (k + s + (3 if "pe-t" in policy else 0) + len(policy)) % 4 != 0
-    games = [dict(seed=s, episode=k, success=won(s, k), last_capture_s=60.0)
+    capture = 50.0 if "pe-t" in policy else 60.0  # a PE-T team catches 10 s sooner
+    games = [dict(seed=s, episode=k, success=won(s, k), last_capture_s=capture if won(s, k) else -1.0)
              for s in range(first, first + seeds) for k in range(n)]
     doc = dict(setting=opt("--setting"), policy="x", team="single" if "--team" not in args else opt("--team"),
                seeds=[dict(seed=s, episodes=n) for s in range(first, first + seeds)],
@@ -123,6 +124,8 @@ with tempfile.TemporaryDirectory() as tmp:
     comparisons = (root / "results/t/comparisons.csv").read_text().splitlines()
     check(len(comparisons) == 2 and comparisons[1].startswith("mix over IL-Long,3v3,42 43,") and ",40," in comparisons[1],
           f"the comparison pairs 2 x 2 x 10 games: {comparisons}")
+    check(comparisons[0].endswith(",capture_diff_s,capture_ci95_s,capture_pairs") and ",-10.0,0.0," in comparisons[1],
+          f"the capture time is paired on the games both won: {comparisons}")
     check(study(root, "tables", "--check", str(path))[0] == 0, "--check passes on what tables wrote")
     (root / "results/t/table.csv").write_text("edited\n")
     code, out = study(root, "tables", "--check", str(path))
