@@ -17,20 +17,20 @@ runs:
   il-long: {method: il-long, human: false}
   pe-t: {method: pe-t}
 rows:
-  - {setting: 2v1, label: heuristic, play: heuristic}
-  - {setting: 2v1, label: il-long, play: il-long}
-  - {setting: 2v1, label: il-long+pe-t 1+1, play: "il-long,pe-t", team: 1+1}
-  - {setting: 2v2, label: heuristic, play: heuristic}
-  - {setting: 2v2, label: il-long, play: il-long}
-  - {setting: 2v2, label: il-long+pe-t 1+1, play: "il-long,pe-t", team: 1+1}
-  - {setting: 3v2, label: heuristic, play: heuristic}
-  - {setting: 3v2, label: il-long, play: il-long}
-  - {setting: 3v2, label: il-long+pe-t 2+1, play: "il-long,pe-t", team: 2+1}
-  - {setting: 3v2, label: il-long+pe-t 1+2, play: "il-long,pe-t", team: 1+2}
-  - {setting: 3v3, label: heuristic, play: heuristic, set: [sim.noise.pose_position_std=0.01, sim.noise.pose_yaw_std=1, sim.noise.pose_dropout=0.02, sim.noise.pose_agents=all]}
-  - {setting: 3v3, label: il-long, play: il-long}
-  - {setting: 3v3, label: il-long+pe-t 2+1, play: "il-long,pe-t", team: 2+1, set: [sim.noise.pose_position_std=0.01, sim.noise.pose_yaw_std=1, sim.noise.pose_dropout=0.02, sim.noise.pose_agents=all]}
-  - {setting: 3v3, label: il-long+pe-t 1+2, play: "il-long,pe-t", team: 1+2}
+  - {setting: 2v1, label: heuristic, play: heuristic, paper: 11/20}
+  - {setting: 2v1, label: il-long, play: il-long, paper: 10/20}
+  - {setting: 2v1, label: il-long+pe-t 1+1, play: "il-long,pe-t", team: 1+1, paper: 12/20}
+  - {setting: 2v2, label: heuristic, play: heuristic, paper: 10/20}
+  - {setting: 2v2, label: il-long, play: il-long, paper: 7/20}
+  - {setting: 2v2, label: il-long+pe-t 1+1, play: "il-long,pe-t", team: 1+1, paper: 11/20}
+  - {setting: 3v2, label: heuristic, play: heuristic, paper: 13/20}
+  - {setting: 3v2, label: il-long, play: il-long, paper: 15/20}
+  - {setting: 3v2, label: il-long+pe-t 2+1, play: "il-long,pe-t", team: 2+1, paper: 16/20}
+  - {setting: 3v2, label: il-long+pe-t 1+2, play: "il-long,pe-t", team: 1+2, paper: 17/20}
+  - {setting: 3v3, label: heuristic, play: heuristic, set: [sim.noise.pose_position_std=0.01, sim.noise.pose_yaw_std=1, sim.noise.pose_dropout=0.02, sim.noise.pose_agents=all], paper: 11/20}
+  - {setting: 3v3, label: il-long, play: il-long, paper: 9/20}
+  - {setting: 3v3, label: il-long+pe-t 2+1, play: "il-long,pe-t", team: 2+1, set: [sim.noise.pose_position_std=0.01, sim.noise.pose_yaw_std=1, sim.noise.pose_dropout=0.02, sim.noise.pose_agents=all], paper: 16/20}
+  - {setting: 3v3, label: il-long+pe-t 1+2, play: "il-long,pe-t", team: 1+2, paper: 16/20}
   - {setting: 3v3, label: heuristic noise x0, play: heuristic, set: [sim.noise.pose_position_std=0, sim.noise.pose_yaw_std=0, sim.noise.pose_dropout=0, sim.noise.pose_agents=all]}
   - {setting: 3v3, label: il-long+pe-t 2+1 noise x0, play: "il-long,pe-t", team: 2+1, set: [sim.noise.pose_position_std=0, sim.noise.pose_yaw_std=0, sim.noise.pose_dropout=0, sim.noise.pose_agents=all]}
   - {setting: 3v3, label: heuristic noise x0 seekers only, play: heuristic, set: [sim.noise.pose_position_std=0, sim.noise.pose_yaw_std=0, sim.noise.pose_dropout=0, sim.noise.pose_agents=seekers]}

@@ -32,9 +32,9 @@ readme:  # README.md's headline table: [setting, row label, as README shows it, 
     - [3v3, heuristic, heuristic, 36.4 ± 4.1]
     - [3v3, il-long, IL-Long, 66.4 ± 0.8]
     - [3v3, "pe-t (own frame, share 0.1)", PE-T, 86.0 ± 4.3]
-    - [3v3, pe-t, "PE-T, the paper's team frame and batches", 86.0 ± 4.3]
+    - [3v3, "pe-t (paper's)", "PE-T, the paper's team frame and batches", 86.0 ± 4.3]
     - [3v3, "il-long+pe-t (own frame, share 0.1)", IL-Long + PE-T (2+1), 83.1 ± 1.7]
-    - [3v3, il-long+pe-t, "IL-Long + PE-T (2+1), the paper's PE-T", 83.1 ± 1.7]
+    - [3v3, "il-long+pe-t (paper's)", "IL-Long + PE-T (2+1), the paper's PE-T", 83.1 ± 1.7]
     - [2v1, heuristic, heuristic, 31.6 ± 3.6]
     - [2v1, il-long, IL-Long, 71.8 ± 3.1]
     - [2v1, "pe-t (own frame, share 0.1)", PE-T, 78.7 ± 1.9]
@@ -55,23 +55,23 @@ rows:  # SETTING and LABEL name a row; play: the policies (RUN or RUN:STAGE, heu
   - {setting: 2v2, label: "heuristic+pe-t (own frame, share 0.1)", play: "heuristic,pe-t-own01", team: "1+1"}
   - {setting: 3v3, label: heuristic, play: heuristic}
   - {setting: 3v3, label: il-long, play: il-long}
-  - {setting: 3v3, label: pe-t, play: pe-t}
-  - {setting: 3v3, label: "il-long+pe-t (1+2)", play: "il-long,pe-t", team: "1+2"}
+  - {setting: 3v3, label: "pe-t (paper's)", play: pe-t}
+  - {setting: 3v3, label: "il-long+pe-t (paper's, 1+2)", play: "il-long,pe-t", team: "1+2"}
   - {setting: 2v1, label: heuristic, play: heuristic}
   - {setting: 2v1, label: il-long, play: il-long}
-  - {setting: 2v1, label: pe-t, play: pe-t}
-  - {setting: 3v3, label: "il-long+pe-t (before fine-tuning)", play: "il-long,pe-t:pe-t-head", team: "2+1"}
-  - {setting: 3v3, label: "il-long+pe-t", play: "il-long,pe-t", team: "2+1"}
-  - {setting: 3v3, label: "il-long+pe-t (future)", play: "il-long,pe-t-future", team: "2+1"}
-  - {setting: 2v1, label: "il-long+pe-t (before fine-tuning)", play: "il-long,pe-t:pe-t-head", team: "1+1"}
-  - {setting: 2v1, label: "il-long+pe-t", play: "il-long,pe-t", team: "1+1"}
-  - {setting: 2v1, label: "il-long+pe-t (future)", play: "il-long,pe-t-future", team: "1+1"}
-  - {setting: 2v1, label: "heuristic+pe-t (before fine-tuning)", play: "heuristic,pe-t:pe-t-head", team: "1+1"}
-  - {setting: 2v1, label: "heuristic+pe-t", play: "heuristic,pe-t", team: "1+1"}
-  - {setting: 2v1, label: "heuristic+pe-t (future)", play: "heuristic,pe-t-future", team: "1+1"}
-  - {setting: 2v2, label: "heuristic+pe-t (before fine-tuning)", play: "heuristic,pe-t:pe-t-head", team: "1+1"}
-  - {setting: 2v2, label: "heuristic+pe-t", play: "heuristic,pe-t", team: "1+1"}
-  - {setting: 2v2, label: "heuristic+pe-t (future)", play: "heuristic,pe-t-future", team: "1+1"}
+  - {setting: 2v1, label: "pe-t (paper's)", play: pe-t}
+  - {setting: 3v3, label: "il-long+pe-t (paper's, before fine-tuning)", play: "il-long,pe-t:pe-t-head", team: "2+1"}
+  - {setting: 3v3, label: "il-long+pe-t (paper's)", play: "il-long,pe-t", team: "2+1"}
+  - {setting: 3v3, label: "il-long+pe-t (paper's, future)", play: "il-long,pe-t-future", team: "2+1"}
+  - {setting: 2v1, label: "il-long+pe-t (paper's, before fine-tuning)", play: "il-long,pe-t:pe-t-head", team: "1+1"}
+  - {setting: 2v1, label: "il-long+pe-t (paper's)", play: "il-long,pe-t", team: "1+1"}
+  - {setting: 2v1, label: "il-long+pe-t (paper's, future)", play: "il-long,pe-t-future", team: "1+1"}
+  - {setting: 2v1, label: "heuristic+pe-t (paper's, before fine-tuning)", play: "heuristic,pe-t:pe-t-head", team: "1+1"}
+  - {setting: 2v1, label: "heuristic+pe-t (paper's)", play: "heuristic,pe-t", team: "1+1"}
+  - {setting: 2v1, label: "heuristic+pe-t (paper's, future)", play: "heuristic,pe-t-future", team: "1+1"}
+  - {setting: 2v2, label: "heuristic+pe-t (paper's, before fine-tuning)", play: "heuristic,pe-t:pe-t-head", team: "1+1"}
+  - {setting: 2v2, label: "heuristic+pe-t (paper's)", play: "heuristic,pe-t", team: "1+1"}
+  - {setting: 2v2, label: "heuristic+pe-t (paper's, future)", play: "heuristic,pe-t-future", team: "1+1"}
   - {setting: 3v3, label: il, play: il}
   - {setting: 3v3, label: il-ft, play: il-ft}
   - {setting: 3v3, label: il-long-ft, play: il-long-ft}
@@ -90,10 +90,10 @@ rows:  # SETTING and LABEL name a row; play: the policies (RUN or RUN:STAGE, heu
   - {setting: 2v1, label: "il-long-ft (future)", play: il-long-ft-future}
   - {setting: 2v1, label: "pe-n (future)", play: pe-n-future}
   - {setting: 2v1, label: "pe-h (future)", play: pe-h-future}
-  - {setting: 3v3, label: "pe-t (before fine-tuning)", play: "pe-t:pe-t-head"}
-  - {setting: 3v3, label: "pe-t (future)", play: pe-t-future}
-  - {setting: 2v1, label: "pe-t (before fine-tuning)", play: "pe-t:pe-t-head"}
-  - {setting: 2v1, label: "pe-t (future)", play: pe-t-future}
+  - {setting: 3v3, label: "pe-t (paper's, before fine-tuning)", play: "pe-t:pe-t-head"}
+  - {setting: 3v3, label: "pe-t (paper's, future)", play: pe-t-future}
+  - {setting: 2v1, label: "pe-t (paper's, before fine-tuning)", play: "pe-t:pe-t-head"}
+  - {setting: 2v1, label: "pe-t (paper's, future)", play: pe-t-future}
   - {setting: 3v3, label: "il-long+il-long-ft", play: "il-long,il-long-ft", team: "2+1"}
   - {setting: 3v3, label: "il-long+il-long-ft (1+2)", play: "il-long,il-long-ft", team: "1+2"}
   - {setting: 2v1, label: "il-long+il-long-ft", play: "il-long,il-long-ft", team: "1+1"}
@@ -112,24 +112,24 @@ tables:
     rows:
       - "3v3 heuristic"
       - "3v3 il-long"
-      - "3v3 pe-t"
+      - "3v3 pe-t (paper's)"
       - "2v1 heuristic"
       - "2v1 il-long"
-      - "2v1 pe-t"
+      - "2v1 pe-t (paper's)"
       - "3v3 pe-t (own frame, share 0.1)"
       - "3v3 pe-t (own frame, before fine-tuning)"
       - "3v3 il-long+pe-t (own frame, share 0.1)"
       - "2v1 pe-t (own frame, share 0.1)"
       - "2v1 il-long+pe-t (own frame, share 0.1)"
-      - "3v3 il-long+pe-t (before fine-tuning)"
-      - "3v3 il-long+pe-t"
-      - "3v3 il-long+pe-t (future)"
-      - "2v1 il-long+pe-t (before fine-tuning)"
-      - "2v1 il-long+pe-t"
-      - "2v1 il-long+pe-t (future)"
-      - "2v2 heuristic+pe-t (before fine-tuning)"
-      - "2v2 heuristic+pe-t"
-      - "2v2 heuristic+pe-t (future)"
+      - "3v3 il-long+pe-t (paper's, before fine-tuning)"
+      - "3v3 il-long+pe-t (paper's)"
+      - "3v3 il-long+pe-t (paper's, future)"
+      - "2v1 il-long+pe-t (paper's, before fine-tuning)"
+      - "2v1 il-long+pe-t (paper's)"
+      - "2v1 il-long+pe-t (paper's, future)"
+      - "2v2 heuristic+pe-t (paper's, before fine-tuning)"
+      - "2v2 heuristic+pe-t (paper's)"
+      - "2v2 heuristic+pe-t (paper's, future)"
       - "3v3 il"
       - "3v3 il-ft"
       - "3v3 il-long-ft"
@@ -148,10 +148,10 @@ tables:
       - "2v1 il-long-ft (future)"
       - "2v1 pe-n (future)"
       - "2v1 pe-h (future)"
-      - "3v3 pe-t (before fine-tuning)"
-      - "3v3 pe-t (future)"
-      - "2v1 pe-t (before fine-tuning)"
-      - "2v1 pe-t (future)"
+      - "3v3 pe-t (paper's, before fine-tuning)"
+      - "3v3 pe-t (paper's, future)"
+      - "2v1 pe-t (paper's, before fine-tuning)"
+      - "2v1 pe-t (paper's, future)"
       - "3v3 il-long+il-long-ft"
       - "3v3 il-long+il-long-ft (1+2)"
       - "2v1 il-long+il-long-ft"
@@ -184,64 +184,64 @@ tables:
     rows:
       - "3v3 heuristic"
       - "3v3 il-long"
-      - "3v3 pe-t"
+      - "3v3 pe-t (paper's)"
       - "2v1 heuristic"
       - "2v1 il-long"
-      - "2v1 pe-t"
-      - "3v3 pe-t (before fine-tuning)"
-      - "3v3 pe-t (future)"
-      - "2v1 pe-t (before fine-tuning)"
-      - "2v1 pe-t (future)"
+      - "2v1 pe-t (paper's)"
+      - "3v3 pe-t (paper's, before fine-tuning)"
+      - "3v3 pe-t (paper's, future)"
+      - "2v1 pe-t (paper's, before fine-tuning)"
+      - "2v1 pe-t (paper's, future)"
   table_tune500:
     first_seed: 500
     seeds: 2
     episodes: 150
     rows:
       - "3v3 il-long"
-      - "3v3 pe-t"
+      - "3v3 pe-t (paper's)"
       - "2v1 heuristic"
       - "2v1 il-long"
-      - "2v1 pe-t"
-      - "3v3 il-long+pe-t (before fine-tuning)"
-      - "3v3 il-long+pe-t"
-      - "3v3 il-long+pe-t (future)"
-      - "2v1 il-long+pe-t (before fine-tuning)"
-      - "2v1 il-long+pe-t"
-      - "2v1 il-long+pe-t (future)"
-      - "2v1 heuristic+pe-t (before fine-tuning)"
-      - "2v1 heuristic+pe-t"
-      - "2v1 heuristic+pe-t (future)"
-      - "2v2 heuristic+pe-t (before fine-tuning)"
-      - "2v2 heuristic+pe-t"
-      - "2v2 heuristic+pe-t (future)"
-      - "3v3 pe-t (before fine-tuning)"
-      - "3v3 pe-t (future)"
-      - "2v1 pe-t (before fine-tuning)"
-      - "2v1 pe-t (future)"
+      - "2v1 pe-t (paper's)"
+      - "3v3 il-long+pe-t (paper's, before fine-tuning)"
+      - "3v3 il-long+pe-t (paper's)"
+      - "3v3 il-long+pe-t (paper's, future)"
+      - "2v1 il-long+pe-t (paper's, before fine-tuning)"
+      - "2v1 il-long+pe-t (paper's)"
+      - "2v1 il-long+pe-t (paper's, future)"
+      - "2v1 heuristic+pe-t (paper's, before fine-tuning)"
+      - "2v1 heuristic+pe-t (paper's)"
+      - "2v1 heuristic+pe-t (paper's, future)"
+      - "2v2 heuristic+pe-t (paper's, before fine-tuning)"
+      - "2v2 heuristic+pe-t (paper's)"
+      - "2v2 heuristic+pe-t (paper's, future)"
+      - "3v3 pe-t (paper's, before fine-tuning)"
+      - "3v3 pe-t (paper's, future)"
+      - "2v1 pe-t (paper's, before fine-tuning)"
+      - "2v1 pe-t (paper's, future)"
 comparisons:  # [name, setting, row A, row B]: A over B, paired on the same games
   - ["IL-Long over the heuristic", 3v3, il-long, heuristic]
-  - ["PE-T over IL-Long", 3v3, pe-t, il-long]
-  - ["IL-Long + PE-T 1+2 over IL-Long", 3v3, "il-long+pe-t (1+2)", il-long]
+  - ["PE-T (paper's) over IL-Long", 3v3, "pe-t (paper's)", il-long]
+  - ["IL-Long + PE-T (paper's) 1+2 over IL-Long", 3v3, "il-long+pe-t (paper's, 1+2)", il-long]
   - ["IL-Long over the heuristic", 2v1, il-long, heuristic]
-  - ["PE-T over IL-Long", 2v1, pe-t, il-long]
-  - ["IL-Long + PE-T 2+1 over IL-Long", 3v3, "il-long+pe-t", il-long]
-  - ["IL-Long + PE-T 2+1 before fine-tuning over IL-Long", 3v3, "il-long+pe-t (before fine-tuning)", il-long]
-  - ["IL-Long + PE-T 2+1 on the paper's label over IL-Long", 3v3, "il-long+pe-t (future)", il-long]
-  - ["IL-Long + PE-T 2+1 after fine-tuning over before", 3v3, "il-long+pe-t", "il-long+pe-t (before fine-tuning)"]
-  - ["IL-Long + PE-T 2+1 on the paper's label over before fine-tuning", 3v3, "il-long+pe-t (future)", "il-long+pe-t (before fine-tuning)"]
-  - ["IL-Long + PE-T 2+1 on the paper's label over on the clicks", 3v3, "il-long+pe-t (future)", "il-long+pe-t"]
-  - ["IL-Long + PE-T 1+1 over IL-Long", 2v1, "il-long+pe-t", il-long]
-  - ["IL-Long + PE-T 1+1 before fine-tuning over IL-Long", 2v1, "il-long+pe-t (before fine-tuning)", il-long]
-  - ["IL-Long + PE-T 1+1 on the paper's label over IL-Long", 2v1, "il-long+pe-t (future)", il-long]
-  - ["IL-Long + PE-T 1+1 after fine-tuning over before", 2v1, "il-long+pe-t", "il-long+pe-t (before fine-tuning)"]
-  - ["IL-Long + PE-T 1+1 on the paper's label over before fine-tuning", 2v1, "il-long+pe-t (future)", "il-long+pe-t (before fine-tuning)"]
-  - ["IL-Long + PE-T 1+1 on the paper's label over on the clicks", 2v1, "il-long+pe-t (future)", "il-long+pe-t"]
-  - ["heuristic + PE-T 1+1 after fine-tuning over before", 2v1, "heuristic+pe-t", "heuristic+pe-t (before fine-tuning)"]
-  - ["heuristic + PE-T 1+1 on the paper's label over before fine-tuning", 2v1, "heuristic+pe-t (future)", "heuristic+pe-t (before fine-tuning)"]
-  - ["heuristic + PE-T 1+1 on the paper's label over on the clicks", 2v1, "heuristic+pe-t (future)", "heuristic+pe-t"]
-  - ["heuristic + PE-T 1+1 after fine-tuning over before", 2v2, "heuristic+pe-t", "heuristic+pe-t (before fine-tuning)"]
-  - ["heuristic + PE-T 1+1 on the paper's label over before fine-tuning", 2v2, "heuristic+pe-t (future)", "heuristic+pe-t (before fine-tuning)"]
-  - ["heuristic + PE-T 1+1 on the paper's label over on the clicks", 2v2, "heuristic+pe-t (future)", "heuristic+pe-t"]
+  - ["PE-T (paper's) over IL-Long", 2v1, "pe-t (paper's)", il-long]
+  - ["IL-Long + PE-T (paper's) 2+1 over IL-Long", 3v3, "il-long+pe-t (paper's)", il-long]
+  - ["IL-Long + PE-T (paper's) 2+1 before fine-tuning over IL-Long", 3v3, "il-long+pe-t (paper's, before fine-tuning)", il-long]
+  - ["IL-Long + PE-T (paper's) 2+1 on the paper's label over IL-Long", 3v3, "il-long+pe-t (paper's, future)", il-long]
+  - ["IL-Long + PE-T (paper's) 2+1 after fine-tuning over before", 3v3, "il-long+pe-t (paper's)", "il-long+pe-t (paper's, before fine-tuning)"]
+  - ["IL-Long + PE-T (paper's) 2+1 on the paper's label over before fine-tuning", 3v3, "il-long+pe-t (paper's, future)", "il-long+pe-t (paper's, before fine-tuning)"]
+  - ["IL-Long + PE-T (paper's) 2+1 on the paper's label over on the clicks", 3v3, "il-long+pe-t (paper's, future)", "il-long+pe-t (paper's)"]
+  - ["IL-Long + PE-T (paper's) 1+1 over IL-Long", 2v1, "il-long+pe-t (paper's)", il-long]
+  - ["IL-Long + PE-T (paper's) 1+1 before fine-tuning over IL-Long", 2v1, "il-long+pe-t (paper's, before fine-tuning)", il-long]
+  - ["IL-Long + PE-T (paper's) 1+1 on the paper's label over IL-Long", 2v1, "il-long+pe-t (paper's, future)", il-long]
+  - ["IL-Long + PE-T (paper's) 1+1 after fine-tuning over before", 2v1, "il-long+pe-t (paper's)", "il-long+pe-t (paper's, before fine-tuning)"]
+  - ["IL-Long + PE-T (paper's) 1+1 on the paper's label over before fine-tuning", 2v1, "il-long+pe-t (paper's, future)", "il-long+pe-t (paper's, before fine-tuning)"]
+  - ["IL-Long + PE-T (paper's) 1+1 on the paper's label over on the clicks", 2v1, "il-long+pe-t (paper's, future)", "il-long+pe-t (paper's)"]
+  - ["heuristic + PE-T (paper's) 1+1 after fine-tuning over before", 2v1, "heuristic+pe-t (paper's)", "heuristic+pe-t (paper's, before fine-tuning)"]
+  - ["heuristic + PE-T (paper's) 1+1 on the paper's label over before fine-tuning", 2v1, "heuristic+pe-t (paper's, future)", "heuristic+pe-t (paper's, before fine-tuning)"]
+  - ["heuristic + PE-T (paper's) 1+1 on the paper's label over on the clicks", 2v1, "heuristic+pe-t (paper's, future)", "heuristic+pe-t (paper's)"]
+  - ["heuristic + PE-T (paper's) 1+1 after fine-tuning over before", 2v2, "heuristic+pe-t (paper's)", "heuristic+pe-t (paper's, before fine-tuning)"]
+  - ["heuristic + PE-T (paper's) 1+1 on the paper's label over before fine-tuning", 2v2, "heuristic+pe-t (paper's, future)", "heuristic+pe-t (paper's, before fine-tuning)"]
+  - ["heuristic + PE-T (paper's) 1+1 on the paper's label over on the clicks", 2v2, "heuristic+pe-t (paper's, future)", "heuristic+pe-t (paper's)"]
   - ["IL over the heuristic", 3v3, il, heuristic]
   - ["IL-Long over IL", 3v3, il-long, il]
   - ["IL-FT over IL", 3v3, il-ft, il]
@@ -251,21 +251,21 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - ["IL-Long-FT over IL-Long", 3v3, il-long-ft, il-long]
   - ["IL-Long-FT on the paper's label over IL-Long", 3v3, "il-long-ft (future)", il-long]
   - ["IL-Long-FT on the paper's label over IL-Long-FT on the clicks", 3v3, "il-long-ft (future)", il-long-ft]
-  - ["PE-T before fine-tuning over IL-Long", 3v3, "pe-t (before fine-tuning)", il-long]
-  - ["PE-T on the paper's label over IL-Long", 3v3, "pe-t (future)", il-long]
-  - ["PE-T on the paper's label over PE-T on the clicks", 3v3, "pe-t (future)", pe-t]
-  - ["PE-T on the paper's label over before fine-tuning", 3v3, "pe-t (future)", "pe-t (before fine-tuning)"]
-  - ["PE-T on the clicks over before fine-tuning", 3v3, pe-t, "pe-t (before fine-tuning)"]
+  - ["PE-T (paper's) before fine-tuning over IL-Long", 3v3, "pe-t (paper's, before fine-tuning)", il-long]
+  - ["PE-T (paper's) on the paper's label over IL-Long", 3v3, "pe-t (paper's, future)", il-long]
+  - ["PE-T (paper's) on the paper's label over PE-T on the clicks", 3v3, "pe-t (paper's, future)", "pe-t (paper's)"]
+  - ["PE-T (paper's) on the paper's label over before fine-tuning", 3v3, "pe-t (paper's, future)", "pe-t (paper's, before fine-tuning)"]
+  - ["PE-T (paper's) on the clicks over before fine-tuning", 3v3, "pe-t (paper's)", "pe-t (paper's, before fine-tuning)"]
   - ["PE-N over IL-Long", 3v3, pe-n, il-long]
   - ["PE-H over IL-Long", 3v3, pe-h, il-long]
-  - ["PE-T over PE-N", 3v3, pe-t, pe-n]
-  - ["PE-T over PE-H", 3v3, pe-t, pe-h]
+  - ["PE-T (paper's) over PE-N", 3v3, "pe-t (paper's)", pe-n]
+  - ["PE-T (paper's) over PE-H", 3v3, "pe-t (paper's)", pe-h]
   - ["PE-N on the paper's label over IL-Long", 3v3, "pe-n (future)", il-long]
   - ["PE-N on the paper's label over PE-N on the clicks", 3v3, "pe-n (future)", pe-n]
-  - ["PE-T over PE-N, each on the paper's label", 3v3, "pe-t (future)", "pe-n (future)"]
+  - ["PE-T (paper's) over PE-N, each on the paper's label", 3v3, "pe-t (paper's, future)", "pe-n (future)"]
   - ["PE-H on the paper's label over IL-Long", 3v3, "pe-h (future)", il-long]
   - ["PE-H on the paper's label over PE-H on the clicks", 3v3, "pe-h (future)", pe-h]
-  - ["PE-T over PE-H, each on the paper's label", 3v3, "pe-t (future)", "pe-h (future)"]
+  - ["PE-T (paper's) over PE-H, each on the paper's label", 3v3, "pe-t (paper's, future)", "pe-h (future)"]
   - ["IL over the heuristic", 2v1, il, heuristic]
   - ["IL-Long over IL", 2v1, il-long, il]
   - ["IL-FT over IL", 2v1, il-ft, il]
@@ -275,21 +275,21 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - ["IL-Long-FT over IL-Long", 2v1, il-long-ft, il-long]
   - ["IL-Long-FT on the paper's label over IL-Long", 2v1, "il-long-ft (future)", il-long]
   - ["IL-Long-FT on the paper's label over IL-Long-FT on the clicks", 2v1, "il-long-ft (future)", il-long-ft]
-  - ["PE-T before fine-tuning over IL-Long", 2v1, "pe-t (before fine-tuning)", il-long]
-  - ["PE-T on the paper's label over IL-Long", 2v1, "pe-t (future)", il-long]
-  - ["PE-T on the paper's label over PE-T on the clicks", 2v1, "pe-t (future)", pe-t]
-  - ["PE-T on the paper's label over before fine-tuning", 2v1, "pe-t (future)", "pe-t (before fine-tuning)"]
-  - ["PE-T on the clicks over before fine-tuning", 2v1, pe-t, "pe-t (before fine-tuning)"]
+  - ["PE-T (paper's) before fine-tuning over IL-Long", 2v1, "pe-t (paper's, before fine-tuning)", il-long]
+  - ["PE-T (paper's) on the paper's label over IL-Long", 2v1, "pe-t (paper's, future)", il-long]
+  - ["PE-T (paper's) on the paper's label over PE-T on the clicks", 2v1, "pe-t (paper's, future)", "pe-t (paper's)"]
+  - ["PE-T (paper's) on the paper's label over before fine-tuning", 2v1, "pe-t (paper's, future)", "pe-t (paper's, before fine-tuning)"]
+  - ["PE-T (paper's) on the clicks over before fine-tuning", 2v1, "pe-t (paper's)", "pe-t (paper's, before fine-tuning)"]
   - ["PE-N over IL-Long", 2v1, pe-n, il-long]
   - ["PE-H over IL-Long", 2v1, pe-h, il-long]
-  - ["PE-T over PE-N", 2v1, pe-t, pe-n]
-  - ["PE-T over PE-H", 2v1, pe-t, pe-h]
+  - ["PE-T (paper's) over PE-N", 2v1, "pe-t (paper's)", pe-n]
+  - ["PE-T (paper's) over PE-H", 2v1, "pe-t (paper's)", pe-h]
   - ["PE-N on the paper's label over IL-Long", 2v1, "pe-n (future)", il-long]
   - ["PE-N on the paper's label over PE-N on the clicks", 2v1, "pe-n (future)", pe-n]
-  - ["PE-T over PE-N, each on the paper's label", 2v1, "pe-t (future)", "pe-n (future)"]
+  - ["PE-T (paper's) over PE-N, each on the paper's label", 2v1, "pe-t (paper's, future)", "pe-n (future)"]
   - ["PE-H on the paper's label over IL-Long", 2v1, "pe-h (future)", il-long]
   - ["PE-H on the paper's label over PE-H on the clicks", 2v1, "pe-h (future)", pe-h]
-  - ["PE-T over PE-H, each on the paper's label", 2v1, "pe-t (future)", "pe-h (future)"]
+  - ["PE-T (paper's) over PE-H, each on the paper's label", 2v1, "pe-t (paper's, future)", "pe-h (future)"]
   - ["IL-Long + IL-Long-FT 2+1 over IL-Long", 3v3, "il-long+il-long-ft", il-long]
   - ["IL-Long + IL-Long-FT 1+2 over IL-Long", 3v3, "il-long+il-long-ft (1+2)", il-long]
   - ["IL-Long + IL-Long-FT 1+1 over IL-Long", 2v1, "il-long+il-long-ft", il-long]
@@ -301,29 +301,29 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - ["IL-Long + PE-H 1+1 over IL-Long", 2v1, "il-long+pe-h", il-long]
   - ["IL-Long + IL-Long-FT 2+1, IL-Long-FT on the paper's label, over IL-Long", 3v3, "il-long+il-long-ft (future)", il-long]
   - ["IL-Long + IL-Long-FT 2+1, IL-Long-FT on the clicks over on the paper's label", 3v3, "il-long+il-long-ft", "il-long+il-long-ft (future)"]
-  - ["IL-Long + PE-T 2+1 over IL-Long + PE-N 2+1", 3v3, "il-long+pe-t", "il-long+pe-n"]
-  - ["IL-Long + PE-T 2+1, PE-T on the paper's label over IL-Long + PE-N 2+1", 3v3, "il-long+pe-t (future)", "il-long+pe-n"]
-  - ["IL-Long + PE-T 1+1 over IL-Long + PE-N 1+1", 2v1, "il-long+pe-t", "il-long+pe-n"]
-  - ["IL-Long + PE-T 1+1, PE-T on the paper's label over IL-Long + PE-N 1+1", 2v1, "il-long+pe-t (future)", "il-long+pe-n"]
-  - ["IL-Long + PE-T 2+1 over IL-Long + PE-H 2+1", 3v3, "il-long+pe-t", "il-long+pe-h"]
-  - ["IL-Long + PE-T 2+1, PE-T on the paper's label over IL-Long + PE-H 2+1", 3v3, "il-long+pe-t (future)", "il-long+pe-h"]
-  - ["IL-Long + PE-T 1+1 over IL-Long + PE-H 1+1", 2v1, "il-long+pe-t", "il-long+pe-h"]
-  - ["IL-Long + PE-T 1+1, PE-T on the paper's label over IL-Long + PE-H 1+1", 2v1, "il-long+pe-t (future)", "il-long+pe-h"]
-  - ["IL-Long + PE-T 2+1 over IL-Long + IL-Long-FT 2+1", 3v3, "il-long+pe-t", "il-long+il-long-ft"]
-  - ["IL-Long + PE-T 2+1, PE-T on the paper's label over IL-Long + IL-Long-FT 2+1", 3v3, "il-long+pe-t (future)", "il-long+il-long-ft"]
-  - ["IL-Long + PE-T 1+1 over IL-Long + IL-Long-FT 1+1", 2v1, "il-long+pe-t", "il-long+il-long-ft"]
-  - ["IL-Long + PE-T 1+1, PE-T on the paper's label over IL-Long + IL-Long-FT 1+1", 2v1, "il-long+pe-t (future)", "il-long+il-long-ft"]
+  - ["IL-Long + PE-T (paper's) 2+1 over IL-Long + PE-N 2+1", 3v3, "il-long+pe-t (paper's)", "il-long+pe-n"]
+  - ["IL-Long + PE-T (paper's) 2+1, PE-T on the paper's label over IL-Long + PE-N 2+1", 3v3, "il-long+pe-t (paper's, future)", "il-long+pe-n"]
+  - ["IL-Long + PE-T (paper's) 1+1 over IL-Long + PE-N 1+1", 2v1, "il-long+pe-t (paper's)", "il-long+pe-n"]
+  - ["IL-Long + PE-T (paper's) 1+1, PE-T on the paper's label over IL-Long + PE-N 1+1", 2v1, "il-long+pe-t (paper's, future)", "il-long+pe-n"]
+  - ["IL-Long + PE-T (paper's) 2+1 over IL-Long + PE-H 2+1", 3v3, "il-long+pe-t (paper's)", "il-long+pe-h"]
+  - ["IL-Long + PE-T (paper's) 2+1, PE-T on the paper's label over IL-Long + PE-H 2+1", 3v3, "il-long+pe-t (paper's, future)", "il-long+pe-h"]
+  - ["IL-Long + PE-T (paper's) 1+1 over IL-Long + PE-H 1+1", 2v1, "il-long+pe-t (paper's)", "il-long+pe-h"]
+  - ["IL-Long + PE-T (paper's) 1+1, PE-T on the paper's label over IL-Long + PE-H 1+1", 2v1, "il-long+pe-t (paper's, future)", "il-long+pe-h"]
+  - ["IL-Long + PE-T (paper's) 2+1 over IL-Long + IL-Long-FT 2+1", 3v3, "il-long+pe-t (paper's)", "il-long+il-long-ft"]
+  - ["IL-Long + PE-T (paper's) 2+1, PE-T on the paper's label over IL-Long + IL-Long-FT 2+1", 3v3, "il-long+pe-t (paper's, future)", "il-long+il-long-ft"]
+  - ["IL-Long + PE-T (paper's) 1+1 over IL-Long + IL-Long-FT 1+1", 2v1, "il-long+pe-t (paper's)", "il-long+il-long-ft"]
+  - ["IL-Long + PE-T (paper's) 1+1, PE-T on the paper's label over IL-Long + IL-Long-FT 1+1", 2v1, "il-long+pe-t (paper's, future)", "il-long+il-long-ft"]
   - ["PE-T own frame, share 0.1 over IL-Long", 3v3, "pe-t (own frame, share 0.1)", il-long]
-  - ["PE-T own frame, share 0.1 over the paper's PE-T", 3v3, "pe-t (own frame, share 0.1)", pe-t]
+  - ["PE-T own frame, share 0.1 over the paper's PE-T", 3v3, "pe-t (own frame, share 0.1)", "pe-t (paper's)"]
   - ["PE-T own frame, share 0.1 over before fine-tuning", 3v3, "pe-t (own frame, share 0.1)", "pe-t (own frame, before fine-tuning)"]
   - ["PE-T own frame before fine-tuning over IL-Long", 3v3, "pe-t (own frame, before fine-tuning)", il-long]
   - ["PE-T own frame, share 0.1 over IL-Long", 2v1, "pe-t (own frame, share 0.1)", il-long]
   - ["IL-Long + PE-T 2+1, own frame and share 0.1, over IL-Long", 3v3, "il-long+pe-t (own frame, share 0.1)", il-long]
-  - ["IL-Long + PE-T 2+1, own frame and share 0.1, over the paper's PE-T 2+1", 3v3, "il-long+pe-t (own frame, share 0.1)", "il-long+pe-t"]
-  - ["PE-T own frame before fine-tuning over the paper's PE-T before", 3v3, "pe-t (own frame, before fine-tuning)", "pe-t (before fine-tuning)"]
-  - ["PE-T own frame, share 0.1 over the paper's PE-T", 2v1, "pe-t (own frame, share 0.1)", pe-t]
+  - ["IL-Long + PE-T 2+1, own frame and share 0.1, over the paper's PE-T 2+1", 3v3, "il-long+pe-t (own frame, share 0.1)", "il-long+pe-t (paper's)"]
+  - ["PE-T own frame before fine-tuning over the paper's PE-T before", 3v3, "pe-t (own frame, before fine-tuning)", "pe-t (paper's, before fine-tuning)"]
+  - ["PE-T own frame, share 0.1 over the paper's PE-T", 2v1, "pe-t (own frame, share 0.1)", "pe-t (paper's)"]
   - ["IL-Long + PE-T 1+1, own frame and share 0.1, over IL-Long", 2v1, "il-long+pe-t (own frame, share 0.1)", il-long]
-  - ["IL-Long + PE-T 1+1, own frame and share 0.1, over the paper's PE-T 1+1", 2v1, "il-long+pe-t (own frame, share 0.1)", "il-long+pe-t"]
+  - ["IL-Long + PE-T 1+1, own frame and share 0.1, over the paper's PE-T 1+1", 2v1, "il-long+pe-t (own frame, share 0.1)", "il-long+pe-t (paper's)"]
   - ["PE-T own frame, 10 min over before fine-tuning", 3v3, "pe-t (own frame, 10 min)", "pe-t (own frame, before fine-tuning)"]
   - ["PE-T own frame, 20 min over before fine-tuning", 3v3, "pe-t (own frame, 20 min)", "pe-t (own frame, before fine-tuning)"]
   - ["IL-Long + PE-T 2+1 own frame, 10 min over before fine-tuning", 3v3, "il-long+pe-t (own frame, 10 min)", "il-long+pe-t (own frame, before fine-tuning)"]
