@@ -56,6 +56,7 @@ rows:
 tables:
   table: {first_seed: 500, seeds: 2, episodes: 10, rows: ["3v3 heuristic", "3v3 il-long", "3v3 mix"]}
   extra: {first_seed: 1000, seeds: 1, episodes: 10, rows: ["3v3 before"]}
+  again: {first_seed: 500, seeds: 2, episodes: 10, rows: ["3v3 il-long"]}  # the same games as table's: played once
 comparisons:
   - [mix over IL-Long, 3v3, mix, il-long]
 '''
@@ -89,7 +90,7 @@ with tempfile.TemporaryDirectory() as tmp:
     # status: three runs a seed for the rows (pe-t because pe-t-future reuses it), five games a seed but one heuristic.
     code, out = study(root, "status", str(path))
     check(code == 0 and out.count("missing  train") == 6, f"status trains: {out}")
-    check(out.count("missing  eval") == 7, f"status plays 7 games: {out}")
+    check(out.count("missing  eval") == 7, f"status plays 7 games (a row two tables play alike once): {out}")
 
     code, out = study(root, "run", str(path))
     calls = (root / "calls").read_text().splitlines()
