@@ -49,6 +49,10 @@ rows:  # SETTING and LABEL name a row; play: the policies (RUN or RUN:STAGE, heu
   - {setting: 3v3, label: "il-long+pe-t (own frame, before fine-tuning)", play: "il-long,pe-t-own01:pe-t-head", team: "2+1"}
   - {setting: 3v3, label: "il-long+pe-t (own frame, 10 min)", play: "il-long,pe-t-own01-10min", team: "2+1"}
   - {setting: 3v3, label: "il-long+pe-t (own frame, 20 min)", play: "il-long,pe-t-own01-20min", team: "2+1"}
+  - {setting: 2v1, label: "heuristic+pe-t (own frame, before fine-tuning)", play: "heuristic,pe-t-own01:pe-t-head", team: "1+1"}
+  - {setting: 2v1, label: "heuristic+pe-t (own frame, 10 min)", play: "heuristic,pe-t-own01-10min", team: "1+1"}
+  - {setting: 2v1, label: "heuristic+pe-t (own frame, 20 min)", play: "heuristic,pe-t-own01-20min", team: "1+1"}
+  - {setting: 2v1, label: "heuristic+pe-t (own frame, share 0.1)", play: "heuristic,pe-t-own01", team: "1+1"}
   - {setting: 2v2, label: "heuristic+pe-t (own frame, before fine-tuning)", play: "heuristic,pe-t-own01:pe-t-head", team: "1+1"}
   - {setting: 2v2, label: "heuristic+pe-t (own frame, 10 min)", play: "heuristic,pe-t-own01-10min", team: "1+1"}
   - {setting: 2v2, label: "heuristic+pe-t (own frame, 20 min)", play: "heuristic,pe-t-own01-20min", team: "1+1"}
@@ -173,6 +177,10 @@ tables:
       - "3v3 il-long+pe-t (own frame, 10 min)"
       - "3v3 il-long+pe-t (own frame, 20 min)"
       - "3v3 il-long+pe-t (own frame, share 0.1)"
+      - "2v1 heuristic+pe-t (own frame, before fine-tuning)"
+      - "2v1 heuristic+pe-t (own frame, 10 min)"
+      - "2v1 heuristic+pe-t (own frame, 20 min)"
+      - "2v1 heuristic+pe-t (own frame, share 0.1)"
       - "2v2 heuristic+pe-t (own frame, before fine-tuning)"
       - "2v2 heuristic+pe-t (own frame, 10 min)"
       - "2v2 heuristic+pe-t (own frame, 20 min)"
@@ -329,6 +337,9 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - ["IL-Long + PE-T 2+1 own frame, 10 min over before fine-tuning", 3v3, "il-long+pe-t (own frame, 10 min)", "il-long+pe-t (own frame, before fine-tuning)"]
   - ["IL-Long + PE-T 2+1 own frame, 20 min over before fine-tuning", 3v3, "il-long+pe-t (own frame, 20 min)", "il-long+pe-t (own frame, before fine-tuning)"]
   - ["IL-Long + PE-T 2+1 own frame, 40 min over before fine-tuning", 3v3, "il-long+pe-t (own frame, share 0.1)", "il-long+pe-t (own frame, before fine-tuning)"]
+  - ["heuristic + PE-T 1+1 own frame, 10 min over before fine-tuning", 2v1, "heuristic+pe-t (own frame, 10 min)", "heuristic+pe-t (own frame, before fine-tuning)"]
+  - ["heuristic + PE-T 1+1 own frame, 20 min over before fine-tuning", 2v1, "heuristic+pe-t (own frame, 20 min)", "heuristic+pe-t (own frame, before fine-tuning)"]
+  - ["heuristic + PE-T 1+1 own frame, 40 min over before fine-tuning", 2v1, "heuristic+pe-t (own frame, share 0.1)", "heuristic+pe-t (own frame, before fine-tuning)"]
   - ["heuristic + PE-T 1+1 own frame, 10 min over before fine-tuning", 2v2, "heuristic+pe-t (own frame, 10 min)", "heuristic+pe-t (own frame, before fine-tuning)"]
   - ["heuristic + PE-T 1+1 own frame, 20 min over before fine-tuning", 2v2, "heuristic+pe-t (own frame, 20 min)", "heuristic+pe-t (own frame, before fine-tuning)"]
   - ["heuristic + PE-T 1+1 own frame, 40 min over before fine-tuning", 2v2, "heuristic+pe-t (own frame, share 0.1)", "heuristic+pe-t (own frame, before fine-tuning)"]
