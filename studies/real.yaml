@@ -63,3 +63,7 @@ comparisons:
   - [noise x0 over x1, 3v3, heuristic noise x0, heuristic]
   - [noise x2 over x1, 3v3, heuristic noise x2, heuristic]
   - [noise x4 over x1, 3v3, heuristic noise x4, heuristic]
+  - [seekers noisy x4 over x0, 3v3, heuristic noise x4 seekers only, heuristic noise x0 seekers only]
+  - [hiders noisy x4 over x0, 3v3, heuristic noise x4 hiders only, heuristic noise x0 hiders only]
+  - [noise x4 over x0, 3v3, heuristic noise x4, heuristic noise x0]
+  - [IL-Long + PE-T 2+1 noise x4 over x0, 3v3, il-long+pe-t 2+1 noise x4, il-long+pe-t 2+1 noise x0]
