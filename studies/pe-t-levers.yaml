@@ -150,6 +150,7 @@ comparisons:  # [name, setting, row A, row B]: A over B, paired on the same game
   - [team_frame own share 0.1 over IL-Long, 3v3, team_frame own share 0.1, il-long]
   - [team_frame own share 0.1 over before, 3v3, team_frame own share 0.1, team_frame own before fine-tuning]
   - [team_frame own share 0.1 over share 0.1, 3v3, team_frame own share 0.1, human_share 0.1]
+  - [team_frame own share 0.1 over the profile, 3v3, team_frame own share 0.1, pe-t (profile)]
   - [own frame pet_head team over own frame (before fine-tuning), 3v3, team_frame own pet_head team before fine-tuning, team_frame own before fine-tuning]
   - [own frame pet_head team before over IL-Long, 3v3, team_frame own pet_head team before fine-tuning, il-long]
   - [own frame pet_head team share 0.1 over own frame share 0.1, 3v3, team_frame own pet_head team share 0.1, team_frame own share 0.1]
