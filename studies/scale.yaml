@@ -1,5 +1,5 @@
 # What scales imitation at 32 x 32 (the learning curve that chose the 48 x 48 profile; its first
-# draw, on the AVX2 EPYC: results/cpu/scale.md, whose games were not kept): IL-Long on 3v3, one
+# draw, on the AVX2 EPYC: `git show bf103fa:results/cpu/scale.md`, whose games were not kept; this draw: results/scale): IL-Long on 3v3, one
 # lever at a time from configs/profiles/cpu-32px.yaml, each played on tuning seeds (2 x 150) and
 # paired against the profile as it is. The aggregation-rounds point of that curve (round r's
 # driver is round r-1's IL-Long) is collect.aggregate_rounds in the profile, not a run here.
