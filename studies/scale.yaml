@@ -13,7 +13,7 @@ data:
     f=work/scale/d_heuristic_80.h5 && build/src/cli/hns collect --config configs/profiles/cpu.yaml
     --config configs/profiles/cpu-32px.yaml --episodes 80 --out $f $([ -e $f ] && echo --resume)
 runs_dir: work/scale/runs
-train_seeds: [42, 43]  # the rerun on the AVX-512 EPYC (the first draw: 42-44 for two levers, 42 for the rest)
+train_seeds: [42, 43]  # the rerun on the AVX-512 EPYC (the first draw: 42-44 for augment and 48 px, 42-43 for 64 px, 42 for the rest)
 minutes: {data: 40, train: 8}
 runs:
   base: {method: il-long, human: false}
