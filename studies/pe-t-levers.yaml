@@ -5,7 +5,7 @@
 # datasets of the hg, hgr and teamview runs are `hns guide` recordings (their commands in the README).
 title: PE-T levers on tuning seeds (issue 54), bf16 runs, AVX-512 machine
 profile: [configs/profiles/cpu.yaml, configs/profiles/cpu-paper-pe-t.yaml]  # the paper's PE-T
-hns: work/bin/hns-s9  # 8411547: methods: blocks (the profile list); training as 70e67ea's (train.finetune_team)
+# Built with work/bin/hns-s9 (not in a fresh clone; `scripts/study --hns BINARY` runs another): 8411547: methods: blocks (the profile list); training as 70e67ea's (train.finetune_team)
 data:
   heuristic: work/cpu/d_heuristic.h5,work/cpu/d_aggregate_1.h5
   human: work/cpu/d_human_*.h5

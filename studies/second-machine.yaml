@@ -3,7 +3,7 @@
 # today's kind of machine: README's headline table is this study's. Its games: results/second-machine/games/.
 title: The 48 x 48 cpu profile, training seeds 42-44 (AVX-512 machine, README's headline)
 profile: [configs/profiles/cpu.yaml, configs/profiles/cpu-paper-pe-t.yaml]  # the paper's PE-T
-hns: work/bin/hns-s9  # 8411547 (methods: blocks); the own-frame PE-T runs and their games: 45be41d and 8411547 (training code alike); every other row ran on 9d52c2c's build
+# Built with work/bin/hns-s9 (not in a fresh clone; `scripts/study --hns BINARY` runs another): 8411547 (methods: blocks); the own-frame PE-T runs and their games: 45be41d and 8411547 (training code alike); every other row ran on 9d52c2c's build
 data:  # the pipeline's datasets; make: what writes them where heuristic is missing
   heuristic: work/cpu/d_heuristic.h5,work/cpu/d_aggregate_1.h5
   human: work/cpu/d_human_*.h5

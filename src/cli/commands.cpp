@@ -100,10 +100,16 @@ int serve_study(const Config& cfg, const GuideOptions& o, const std::vector<std:
 
 int run_guide(const GuideOptions& o) {
   return guarded([&]() -> int {
-    const Config cfg = resolve(o.common);
+    Config cfg = resolve(o.common);
     if (o.serve && o.replay) return fail("--serve and --replay: one at a time");
-    if ((o.serve || o.replay) && cfg.guide.operator_kind != OperatorKind::Human)
-      return fail(std::string(o.serve ? "--serve" : "--replay") + " is a person's session: guide.operator must be human");
+    // A served session is always a person's, whatever operator the profile's headless runs use.
+    if (o.serve && cfg.guide.operator_kind != OperatorKind::Human) {
+      std::printf("guide: --serve is a person's session: guide.operator %s -> human\n",
+                  choice_name(cfg.guide.operator_kind).c_str());
+      cfg.guide.operator_kind = OperatorKind::Human;
+    }
+    if (o.replay && cfg.guide.operator_kind != OperatorKind::Human)
+      return fail("--replay is a person's session: guide.operator must be human");
     if (!o.serve && (o.practice != 0 || o.minutes != 0)) return fail("--practice and --minutes need --serve");
     if (o.practice < 0 || o.practice > 1000 || o.minutes < 0 || o.max_participants < 1)
       return fail("--practice must be 0-1000, --minutes at least 0, --max-participants at least 1");
@@ -190,7 +196,7 @@ int run_eval(const EvalOptions& o) {
       std::printf("learned decisions: %ld in %.1f s = %.0f decisions/s\n", stats.decisions, stats.seconds,
                   stats.decisions / stats.seconds);
     result.guided = op_text.has_value();
-    std::cout << format_table({result});
+    std::cout << format_table({result}) << format_collaboration(result);
     if (result.guided) {
       double share = 0;
       for (const auto& s : result.seeds) share += s.human_share / result.seeds.size();

@@ -316,3 +316,24 @@ TEST(Cli, GuideWithoutADisplaySuggestsXvfb) {
   EXPECT_FALSE(fs::exists(out));
 }
 }  // namespace
+
+namespace {
+// A served session is a person's under any profile: the cpu profile's planner operator gives way,
+// and the start line says so (issue 66), where it was an error asking for guide.operator=human.
+TEST(Cli, ServeTakesThePersonsOperatorUnderAnyProfile) {
+  const fs::path out = scratch() / "served";
+  const fs::path log = scratch() / "serve.log";
+  const std::string cmd = "timeout --preserve-status -s INT 4 " + std::string(HNS_BINARY) + " guide --serve 127.0.0.1:0 --config " +
+                          std::string(HNS_SOURCE_DIR) + "/configs/profiles/cpu.yaml --out " + out.string() + " > " +
+                          log.string() + " 2>&1";
+  const int raw = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  EXPECT_EQ(WEXITSTATUS(raw), 0) << text;
+  EXPECT_NE(text.find("guide.operator planner -> human"), std::string::npos) << text;
+  EXPECT_NE(text.find("http://127.0.0.1:"), std::string::npos) << text;
+  EXPECT_EQ(text.find("must be human"), std::string::npos) << text;
+}
+}  // namespace
