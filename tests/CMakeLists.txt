@@ -103,8 +103,21 @@ if(HNS_WITH_PYTHON)
     message(STATUS "hns: ${Python3_EXECUTABLE} lacks pytest, numpy or h5py: the Python tests are not registered")
   else()
     add_test(NAME python_api
-      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python_api.py)
     set_tests_properties(python_api PROPERTIES TIMEOUT 600
       ENVIRONMENT "PYTHONPATH=${HNS_PYTHON_BUILD_DIR};HNS_BIN=$<TARGET_FILE:hns>")
+  endif()
+endif()
+
+# scripts/study_figures.py on a hand-made study (pytest, Debian's python3-matplotlib): no package needed.
+if(Python3_Interpreter_FOUND)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, matplotlib, yaml"
+                  RESULT_VARIABLE HNS_FIGURES_MISSING OUTPUT_QUIET ERROR_QUIET)
+  if(HNS_FIGURES_MISSING)
+    message(STATUS "hns: ${Python3_EXECUTABLE} lacks pytest, matplotlib or yaml: study_figures is not registered")
+  else()
+    add_test(NAME study_figures
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_study_figures.py)
+    set_tests_properties(study_figures PROPERTIES TIMEOUT 300)
   endif()
 endif()
