@@ -23,7 +23,8 @@ gtest_discover_tests(hns_tests DISCOVERY_TIMEOUT 60)
 
 if(HNS_WITH_TORCH)
   # LibTorch tests in their own binary: the others build without torch headers.
-  add_executable(hns_learn_tests learn/learn_test.cpp learn/samples_test.cpp learn/augment_test.cpp)
+  add_executable(hns_learn_tests learn/learn_test.cpp learn/samples_test.cpp learn/augment_test.cpp
+    learn/analyze_team_test.cpp)
   target_link_libraries(hns_learn_tests PRIVATE hns_learn hns_eval hns_guide GTest::gtest GTest::gtest_main)
   gtest_discover_tests(hns_learn_tests DISCOVERY_TIMEOUT 120)
   # Distributed training: real `hns train` ranks on 127.0.0.1 (builds with c10d/Gloo).

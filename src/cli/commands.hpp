@@ -132,6 +132,13 @@ struct AnalyzeGuidanceOptions {
   std::vector<std::string> data, fit;
 };
 
+struct AnalyzeTeamOptions {
+  CommonOptions common;
+  std::string network;  // a run folder or a team checkpoint
+  std::vector<std::string> data;
+  std::optional<std::string> out;  // the CSV
+};
+
 struct MergeOptions {
   std::vector<std::string> inputs;
   std::string out;
@@ -153,6 +160,7 @@ int run_info(const InfoOptions& o);
 int run_gradcam(const GradcamOptions& o);
 int run_analyze_targets(const AnalyzeTargetsOptions& o);
 int run_analyze_guidance(const AnalyzeGuidanceOptions& o);
+int run_analyze_team(const AnalyzeTeamOptions& o);
 int run_collect(const CollectOptions& o);
 int run_guide(const GuideOptions& o);
 int run_train(const TrainOptions& o);

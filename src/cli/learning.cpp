@@ -10,6 +10,7 @@
 
 #include "hns/eval/collect.hpp"
 #include "hns/learn/analyze.hpp"
+#include "hns/learn/analyze_team.hpp"
 #include "hns/learn/bench.hpp"
 #include "hns/learn/precision.hpp"
 #include "hns/learn/export.hpp"
@@ -316,6 +317,60 @@ int run_analyze_guidance(const AnalyzeGuidanceOptions& o) {
     for (const GuidanceEpoch& e : r.course)
       std::printf("epoch %d: fit_error_m=%.3f fit_within_45deg=%.3f held_out_error_m=%.3f held_out_within_45deg=%.3f\n",
                   e.epoch, e.fit.error_m, e.fit.within_45deg, e.held_out.error_m, e.held_out.within_45deg);
+    return 0;
+  });
+}
+
+namespace {
+
+// "1.23" or "-" for a measure without samples.
+std::string metres(double v) {
+  if (!std::isfinite(v)) return "-";
+  char text[16];
+  std::snprintf(text, sizeof text, "%.2f", v);
+  return text;
+}
+
+// One readable line per slot: the network beside the baselines and the bound.
+void print_team_report(const TeamReport& r, const TrainConfig& t) {
+  std::printf("team: %s (stage %s), %ld held-out samples of %d episode%s; errors in %s (train.targets=%s, "
+              "team_frame=%s)\n",
+              r.checkpoint.c_str(), r.stage.c_str(), r.samples, r.episodes, r.episodes == 1 ? "" : "s",
+              t.targets == Targets::Direction ? "unit vectors" : "m", choice_name(t.targets).c_str(),
+              choice_name(t.team_frame).c_str());
+  for (size_t k = 0; k < r.slots.size(); ++k) {
+    const TeamSlot& s = r.slots[k];
+    std::printf("  %-10s %6ld samples  network %5s  standing still %5s  constant velocity %5s", team_slot_name(k),
+                s.samples, metres(s.network).c_str(), metres(s.standing_still).c_str(),
+                metres(s.constant_velocity).c_str());
+    // The bound and the network on the same matched samples (a subset of the slot's).
+    if (k > 0 && s.bound_samples > 0)
+      std::printf("  own map %5s (network %s on those %ld)", metres(s.own_map_bound).c_str(),
+                  metres(s.network_on_bound).c_str(), s.bound_samples);
+    else if (k > 0)
+      std::printf("  own map     - (no matched sample)");
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+int run_analyze_team(const AnalyzeTeamOptions& o) {
+  return guarded([&]() -> int {
+    const Config cfg = run_folder_config(o.network, o.common);
+    // The output is checked (and locked) before any work.
+    std::optional<OutputLock> lock;
+    if (o.out) {
+      std::vector<std::string> inputs = spec_inputs(o.common, o.network);
+      inputs.insert(inputs.end(), o.data.begin(), o.data.end());
+      inputs.push_back(o.network);
+      check_file_output(*o.out, inputs, o.common.overwrite);
+      check_writable(*o.out);
+      lock.emplace(*o.out);
+    }
+    const TeamReport r = analyze_team(o.network, o.data, cfg);
+    print_team_report(r, cfg.train);
+    if (o.out) write_file_atomically(*o.out, team_report_csv(r));
     return 0;
   });
 }

@@ -322,6 +322,26 @@ std::vector<Command> command_table() {
             reclaim_overrides(o.fit, o.common.overrides);
             return run_analyze_guidance(o);
           }),
+      command<AnalyzeTeamOptions>(
+          "analyze", "team",
+          "a team stage's error slot by slot on held-out episodes, against standing still, constant velocity and "
+          "its own prediction from each teammate's own map",
+          kStandard | kOverwrite,
+          [](CLI::App& a, AnalyzeTeamOptions& o) {
+            a.add_option("network", o.network,
+                         "a run folder (its stages/team, else stages/mates) or a team checkpoint; its run's config.yaml "
+                         "is the base config")
+                ->required();
+            a.add_option("--data", o.data,
+                         "the run's D_heuristic, as hns train got it (a,b,...; the same order: the split is by episode)")
+                ->required()
+                ->delimiter(',');
+            a.add_option("--out", o.out, "output .csv (one row per slot)");
+          },
+          [](AnalyzeTeamOptions& o) {
+            reclaim_overrides(o.data, o.common.overrides);
+            return run_analyze_team(o);
+          }),
       command<MergeOptions>(
           "", "merge", "join the shards of collect (.h5) or eval (.json) into what one process writes", 0,
           [](CLI::App& m, MergeOptions& o) {

@@ -35,5 +35,6 @@ int run_quantize(const QuantizeOptions&) { return fail(needs_torch("hns quantize
 int run_gradcam(const GradcamOptions&) { return fail(needs_torch("hns analyze gradcam")); }
 int run_analyze_targets(const AnalyzeTargetsOptions&) { return fail(needs_torch("hns analyze targets")); }
 int run_analyze_guidance(const AnalyzeGuidanceOptions&) { return fail(needs_torch("hns analyze guidance")); }
+int run_analyze_team(const AnalyzeTeamOptions&) { return fail(needs_torch("hns analyze team")); }
 
 }  // namespace hns::cli

@@ -145,6 +145,17 @@ Config dataset_config(const DatasetReader& reader, const CommonOptions& common) 
   return load_command_config(std::move(base), common);
 }
 
+// The run's own config.yaml (of the folder a run or checkpoint path belongs to), then
+// the command's --config and overrides on top.
+Config run_folder_config(const std::string& run_or_checkpoint, const CommonOptions& common) {
+  Config base;
+  if (const auto run = run_folder_of(run_or_checkpoint)) {
+    const std::string path = *run + "/config.yaml";
+    apply_yaml(base, read_file(path).value_or(""), path);
+  }
+  return load_command_config(std::move(base), common);
+}
+
 Shard parse_shard(const std::string& text) {
   // K/N with whole numbers only: strtol on each side, nothing left over.
   const auto number = [&](const std::string& part, long& value) {

@@ -69,6 +69,10 @@ Shard parse_shard(const std::string& text);
 // A dataset's own config, then the command's --config and overrides on top.
 Config dataset_config(const DatasetReader& reader, const CommonOptions& common);
 
+// A train run's own config.yaml (the run folder of a run, policy or stage checkpoint
+// path; the defaults for another path), then the command's --config and overrides.
+Config run_folder_config(const std::string& run_or_checkpoint, const CommonOptions& common);
+
 // Runs a command body: every error becomes one line; bad input exits 2, a bug 1.
 template <class Body>
 int guarded(Body&& body) {

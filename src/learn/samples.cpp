@@ -59,6 +59,7 @@ SampleTargets make_targets(const EpisodeRecord& r, int t, int s, const TrainConf
     out.team[2 * k] = present ? float(p.x()) : pad;
     out.team[2 * k + 1] = present ? float(p.y()) : pad;
     out.present[k] = present ? 1 : 0;
+    out.seeker_of[k] = present ? static_cast<int8_t>(order[k]) : int8_t{-1};
   }
   // Relative targets: offsets from where the seeker is now (train.team_frame = own:
   // each teammate's from where that teammate is now); padding stays the sentinel.

@@ -17,11 +17,12 @@ namespace hns {
 // The targets of one sample, in world metres (train.targets = relative: minus
 // the seeker's own position at t).
 struct SampleTargets {
-  float own_il[2];     // own position at t + horizon_il
-  float own_long[2];   // own position at t + horizon_long
-  float team[8];       // all seekers at t + horizon_long, sorted by distance from own, padded
-  float mates[6];      // the same without its own pair
-  uint8_t present[4];  // 1 where team pair k is a real seeker, 0 where it is padding
+  float own_il[2];      // own position at t + horizon_il
+  float own_long[2];    // own position at t + horizon_long
+  float team[8];        // all seekers at t + horizon_long, sorted by distance from own, padded
+  float mates[6];       // the same without its own pair
+  uint8_t present[4];   // 1 where team pair k is a real seeker, 0 where it is padding
+  int8_t seeker_of[4];  // which seeker of the episode team pair k is (-1: padding)
 };
 
 struct SampleSet {
