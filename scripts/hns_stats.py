@@ -41,11 +41,19 @@ def episode_captures(data):
     return {(e["seed"], e["episode"]): e["last_capture_s"] for e in data["episodes"] if e["success"]}
 
 
+def episode_figures(data, key):
+    """Every episode's value of an optional per-episode figure (spread_m, close_in_deg), in file
+    order, the episodes without one (null, or a file from before it) left out."""
+    return [e[key] for e in data["episodes"] if e.get(key) is not None]
+
+
 def read_eval(path):
     """One `hns eval` JSON as a dict: setting, team ('single' or 'K+M'), plays (each distinct
     policy's run as given, in team order: 'heuristic', a run folder or a checkpoint), eval_seeds
     (the seeds, in order), episodes (per seed), precision, success (the mean), guided (an operator
-    played beside the seekers), config (the resolved config's text), outcomes and captures. Format 1 (no
+    played beside the seekers), config (the resolved config's text), outcomes and captures; the
+    seekers' collaboration: collaboration (the file has the figures: games before them do not),
+    spreads and close_ins (the episodes' spread_m and close_in_deg that are not null). Format 1 (no
     format_version) keeps the plays and precision only in its config text; a JSON of outcomes
     only (a test's) has neither."""
     data = load(path)
@@ -61,7 +69,9 @@ def read_eval(path):
     return dict(setting=data.get("setting"), team=data.get("team", "single"), plays=plays,
                 eval_seeds=tuple(s["seed"] for s in seeds), episodes=seeds[0]["episodes"] if seeds else None,
                 precision=precision, success=data.get("success_mean"), guided="human_share" in data,
-                config=data.get("config", ""), outcomes=episode_outcomes(data), captures=episode_captures(data))
+                config=data.get("config", ""), outcomes=episode_outcomes(data), captures=episode_captures(data),
+                collaboration=any("spread_m" in e for e in data["episodes"]),
+                spreads=episode_figures(data, "spread_m"), close_ins=episode_figures(data, "close_in_deg"))
 
 
 def pair_of(path_a, path_b, common):

@@ -5,6 +5,7 @@ add_executable(hns_tests
   sim/noise_test.cpp
   policy/policy_test.cpp
   policy/rollout_test.cpp
+  policy/collaboration_test.cpp
   eval/runner_test.cpp
   eval/eval_json_test.cpp
   data/dataset_test.cpp

@@ -9,6 +9,7 @@
 
 #include "hns/eval/collect.hpp"
 #include "hns/eval/runner.hpp"
+#include "hns/policy/collaboration.hpp"
 #include "hns/util/files.hpp"
 #include "hns/util/hash.hpp"
 #include "hns/util/progress.hpp"
@@ -22,7 +23,35 @@ EpisodeOutcome outcome_of(const EpisodeRecord& rec) {
   o.last_capture_s = rec.last_capture_s;
   o.seeker_steps = rec.controller.size();
   for (uint8_t c : rec.controller) o.human_steps += c == 1 ? 1 : 0;
+  o.spread_m = rec.motion.spread_m();
+  o.close_in_deg = rec.motion.close_in_deg();
+  o.seen_steps = rec.motion.seen_steps;
+  o.clustered_steps = rec.motion.clustered_steps;
   return o;
+}
+
+namespace {
+
+// The mean of the values some episodes have; none where none has one.
+std::optional<double> mean_of(const std::vector<EpisodeOutcome>& outcomes,
+                              std::optional<double> EpisodeOutcome::*figure) {
+  double sum = 0.0;
+  int n = 0;
+  for (const EpisodeOutcome& o : outcomes)
+    if (o.*figure) sum += *(o.*figure), ++n;
+  return n ? std::optional<double>(sum / n) : std::nullopt;
+}
+
+}  // namespace
+
+CollaborationSummary summarise_collaboration(const std::vector<EpisodeOutcome>& outcomes) {
+  CollaborationSummary c{mean_of(outcomes, &EpisodeOutcome::spread_m), mean_of(outcomes, &EpisodeOutcome::close_in_deg),
+                         std::nullopt};
+  // Clustered: pooled over every hider-seen step, not averaged per episode.
+  long seen = 0, clustered = 0;
+  for (const EpisodeOutcome& o : outcomes) seen += o.seen_steps, clustered += o.clustered_steps;
+  if (seen) c.clustered_share = static_cast<double>(clustered) / seen;
+  return c;
 }
 
 uint64_t eval_episode_seed(int seed, const Setting& setting, int i) {
@@ -45,6 +74,7 @@ SeedResult summarise_seed(int seed, const std::vector<EpisodeOutcome>& outcomes)
   r.success_rate = r.episodes ? static_cast<double>(successes) / r.episodes : 0.0;
   r.mean_last_capture_s = successes ? capture_sum / successes : -1.0;
   r.human_share = total ? static_cast<double>(human) / total : 0.0;
+  r.collaboration = summarise_collaboration(outcomes);
   r.outcomes = outcomes;
   return r;
 }
@@ -55,6 +85,10 @@ void summarise_seeds(EvalResult& result) {
   result.success_mean = sum / result.seeds.size();
   for (const auto& s : result.seeds) sq += (s.success_rate - result.success_mean) * (s.success_rate - result.success_mean);
   result.success_std = std::sqrt(sq / result.seeds.size());
+  // The game's collaboration: over all its episodes, as each seed's over its own.
+  std::vector<EpisodeOutcome> all;
+  for (const auto& s : result.seeds) all.insert(all.end(), s.outcomes.begin(), s.outcomes.end());
+  result.collaboration = summarise_collaboration(all);
 }
 
 EvalResult evaluate(const Config& cfg, const TeamSpec& team, const DeciderFactory& make_decider, const Shard& shard,
@@ -136,6 +170,16 @@ Json policy_json(const EvalPolicy& p) {
   return j;
 }
 
+// A figure that may be missing: JSON null where it is.
+Json maybe(const std::optional<double>& value) { return value ? Json(*value) : Json(nullptr); }
+
+// The collaboration figures of a seed or of the whole game.
+void put_collaboration(Json& j, const CollaborationSummary& c) {
+  j["mean_spread_m"] = maybe(c.spread_m);
+  j["mean_close_in_deg"] = maybe(c.close_in_deg);
+  j["clustered_share"] = maybe(c.clustered_share);
+}
+
 }  // namespace
 
 std::vector<EvalPolicy> eval_policies(const TeamSpec& team) {
@@ -173,12 +217,14 @@ std::string to_json(const EvalResult& r, const std::string& config_yaml) {
     e["success_rate"] = s.success_rate;
     e["mean_last_capture_s"] = s.mean_last_capture_s;
     if (r.guided) e["human_share"] = s.human_share;
+    put_collaboration(e, s.collaboration);
     share += s.human_share / r.seeds.size();
     j["seeds"].push_back(e);
   }
   j["success_mean"] = r.success_mean;
   j["success_std"] = r.success_std;
   if (r.guided) j["human_share"] = share;
+  put_collaboration(j, r.collaboration);
   // Every episode's outcome: what hns merge joins shards from.
   if (!r.shard.whole()) j["shard"] = r.shard.text();
   j["episodes"] = nlohmann::ordered_json::array();
@@ -193,6 +239,10 @@ std::string to_json(const EvalResult& r, const std::string& config_yaml) {
         e["human_steps"] = o.human_steps;
         e["seeker_steps"] = o.seeker_steps;
       }
+      e["spread_m"] = maybe(o.spread_m);
+      e["close_in_deg"] = maybe(o.close_in_deg);
+      e["seen_steps"] = o.seen_steps;
+      e["clustered_steps"] = o.clustered_steps;
       j["episodes"].push_back(e);
     }
   j["config"] = config_yaml;
@@ -225,6 +275,16 @@ void read_metadata(const Json& j, EvalResult& r) {
   for (const Json& p : j["policies"]) r.policies->push_back(read_policy(p));
 }
 
+// A figure that may be missing or null (files from before it, or nothing measured).
+std::optional<double> read_maybe(const Json& j, const char* key) {
+  if (!j.contains(key) || j[key].is_null()) return std::nullopt;
+  return j[key].get<double>();
+}
+
+CollaborationSummary read_collaboration(const Json& j) {
+  return {read_maybe(j, "mean_spread_m"), read_maybe(j, "mean_close_in_deg"), read_maybe(j, "clustered_share")};
+}
+
 // The seed summaries and the episode list.
 void read_outcomes(const Json& j, EvalReport& report) {
   EvalResult& r = report.result;
@@ -235,6 +295,7 @@ void read_outcomes(const Json& j, EvalReport& report) {
     seed.success_rate = s.at("success_rate").get<double>();
     seed.mean_last_capture_s = s.at("mean_last_capture_s").get<double>();
     seed.human_share = s.value("human_share", 0.0);
+    seed.collaboration = read_collaboration(s);
     r.seeds.push_back(seed);
   }
   for (const Json& e : j["episodes"]) {
@@ -244,6 +305,10 @@ void read_outcomes(const Json& j, EvalReport& report) {
     o.last_capture_s = e.at("last_capture_s").get<double>();
     o.human_steps = e.value("human_steps", size_t{0});
     o.seeker_steps = e.value("seeker_steps", size_t{0});
+    o.spread_m = read_maybe(e, "spread_m");
+    o.close_in_deg = read_maybe(e, "close_in_deg");
+    o.seen_steps = e.value("seen_steps", 0);
+    o.clustered_steps = e.value("clustered_steps", 0);
     report.episodes.emplace_back(e.at("seed").get<int>(), o);
   }
 }
@@ -269,6 +334,7 @@ EvalReport read_eval(const Json& j) {
   r.success_mean = j.value("success_mean", 0.0);
   r.success_std = j.value("success_std", 0.0);
   r.guided = j.contains("human_share");
+  r.collaboration = read_collaboration(j);
   const std::string shard = j.value("shard", "0/1");
   if (std::sscanf(shard.c_str(), "%d/%d", &r.shard.index, &r.shard.count) != 2 || r.shard.count < 1)
     throw EvalFormatError("shard '" + shard + "' is not K/N");
@@ -310,6 +376,18 @@ std::string format_table(const std::vector<EvalResult>& results) {
     out << line;
   }
   return out.str();
+}
+
+std::string format_collaboration(const EvalResult& r) {
+  auto figure = [](const std::optional<double>& v, const char* format, double scale = 1.0) {
+    char text[32] = "-";
+    if (v) std::snprintf(text, sizeof text, format, scale * *v);
+    return std::string(text);
+  };
+  const CollaborationSummary& c = r.collaboration;
+  return "seekers while a hider is seen: spread " + figure(c.spread_m, "%.1f m") + ", within " +
+         figure(kClusteredM, "%g m") + " " + figure(c.clustered_share, "%.1f%%", 100.0) +
+         " of steps; close-in angle at captures " + figure(c.close_in_deg, "%.1f deg") + "\n";
 }
 
 }  // namespace hns

@@ -8,7 +8,9 @@
 namespace hns {
 
 Episode::Episode(const SimConfig& cfg, Setting setting, uint64_t seed, int index)
-    : world_(std::make_unique<World>(cfg, setting, seed)), team_(std::make_unique<TeamController>(*world_)) {
+    : world_(std::make_unique<World>(cfg, setting, seed)),
+      team_(std::make_unique<TeamController>(*world_)),
+      meter_(approach_steps(cfg.time)) {
   record_.seed = seed;
   record_.setting = setting;
   record_.index = index;
@@ -16,7 +18,9 @@ Episode::Episode(const SimConfig& cfg, Setting setting, uint64_t seed, int index
 }
 
 Episode::Episode(const SimConfig& cfg, MapLayout map, const std::vector<Pose>& seekers, const std::vector<Pose>& hiders)
-    : world_(std::make_unique<World>(cfg, map, seekers, hiders)), team_(std::make_unique<TeamController>(*world_)) {
+    : world_(std::make_unique<World>(cfg, map, seekers, hiders)),
+      team_(std::make_unique<TeamController>(*world_)),
+      meter_(approach_steps(cfg.time)) {
   record_.setting = {static_cast<int>(seekers.size()), static_cast<int>(hiders.size())};
   record_.obstacles = map.obstacles;
 }
@@ -45,6 +49,7 @@ void Episode::record_rollout() {
 void Episode::begin_decision_step() {
   if (state_recorded_) return;
   record_state();
+  meter_.decision_step(snapshot_of(*world_));
   if (record_.has_rollout()) record_rollout();
   state_recorded_ = true;
 }
@@ -66,14 +71,17 @@ void Episode::run_decision_step() {
 EpisodeRecord Episode::finish() {
   // Stopped between begin_decision_step and run_decision_step (guidance quit): the
   // state at T is recorded already, and that step's rollout row has no step to label.
-  if (!state_recorded_)
+  if (!state_recorded_) {
     record_state();
-  else if (record_.has_rollout())
+    meter_.final_state(snapshot_of(*world_));
+  } else if (record_.has_rollout()) {
     record_.rollout.resize(record_.rollout.size() - world_->seekers().size() * record_.rollout_horizons.size() * 2);
+  }
   state_recorded_ = true;
   record_.num_steps = decision_step_;
   record_.success = world_->all_caught();
   record_.last_capture_s = world_->last_capture_time();
+  record_.motion = meter_.motion();
   return std::move(record_);
 }
 

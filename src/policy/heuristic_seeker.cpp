@@ -77,9 +77,9 @@ double HeuristicSeeker::heading(const World& world) {
 }
 
 // The nearest alive hider inside the detection box (and in sight, with occlusion).
-std::optional<Vec2> HeuristicSeeker::detect(const World& world) const {
+std::optional<Vec2> detected_hider(const World& world, int seeker) {
   const auto& sc = world.config().seeker;
-  const Vec2& p = world.seekers()[index_].pose.position;
+  const Vec2& p = world.seekers()[seeker].pose.position;
   std::optional<Vec2> best;
   double best_d2 = std::numeric_limits<double>::infinity();
   for (const Agent& h : world.hiders()) {
@@ -99,7 +99,7 @@ std::optional<Vec2> HeuristicSeeker::detect(const World& world) const {
 // near a wall.
 std::optional<Vec2> HeuristicSeeker::target(const World& world) {
   const auto& sc = world.config().seeker;
-  if (auto seen = detect(world)) {
+  if (auto seen = detected_hider(world, index_)) {
     last_seen_ = seen;
     return seen;
   }

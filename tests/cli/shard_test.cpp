@@ -119,6 +119,7 @@ TEST(Shards, EvalPartsMergeIntoTheOneRunJsonByteForByte) {
   ASSERT_EQ(hns("merge " + parts + "--out " + (dir / "merged.json").string()).status, 0);
   EXPECT_EQ(read_text(dir / "one.json"), read_text(dir / "merged.json"));
   EXPECT_NE(read_text(dir / "one.json").find("\"episodes\": ["), std::string::npos);
+  EXPECT_NE(read_text(dir / "merged.json").find("\"mean_spread_m\": "), std::string::npos);  // carried
 }
 
 void expect_one_line_error(const Run& r, const std::string& fragment) {

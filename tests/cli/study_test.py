@@ -1,7 +1,8 @@
 """scripts/study against a stand-in hns that records its calls, in a scratch checkout:
 status lists what is missing; run trains each needed run once (reusing stages with --from, the
 seed's own folder) and plays each missing row into games/; a rerun does nothing; tables writes
-the rows and the paired comparisons (success, and capture time on the games both won) and --check fails once a table is edited; a study with an
+the rows and the paired comparisons (success, and capture time on the games both won) and --check fails once a table is edited;
+games with the seekers' collaboration figures add their columns; a study with an
 unknown key or a row playing an undeclared run is refused with a line naming it.
     python3 tests/cli/study_test.py SOURCE_DIR
 """
@@ -131,6 +132,23 @@ with tempfile.TemporaryDirectory() as tmp:
     (root / "results/t/table.csv").write_text("edited\n")
     code, out = study(root, "tables", "--check", str(path))
     check(code == 1 and "results/t/table.csv differs" in out, f"--check fails on an edited table: {out}")
+
+    # Games with the seekers' collaboration figures add their columns, pooled over the row's
+    # episodes (nulls left out); rows whose games lack them are blank, and a table none of whose
+    # games has them keeps its columns.
+    extra = (root / "results/t/extra.csv").read_text()
+    for g in (root / "results/t/games").glob("*.json"):
+        doc = json.loads(g.read_text())
+        if '"heuristic"' in doc["config"]:
+            for e in doc["episodes"]:
+                e.update(spread_m=10.0 + 2 * (e["episode"] % 2), close_in_deg=90.0 if e["episode"] < 2 else None)
+            g.write_text(json.dumps(doc))
+    code, out = study(root, "tables", str(path))
+    table = (root / "results/t/table.csv").read_text().splitlines()
+    check(code == 0 and table[0] == "setting,policy,team,train_seeds,mean,spread,per_seed,spread_m,close_in_deg",
+          f"collaboration columns: {out} {table}")
+    check(table[1].endswith(",11.0,90.0") and table[2].endswith(",,"), f"pooled figures, blank without: {table}")
+    check((root / "results/t/extra.csv").read_text() == extra, "a table without the figures is unchanged")
 
     # Bad study files: one line naming the file and what is wrong.
     path.write_text(STUDY + "colour: red\n")

@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 std::string scratch(const std::string& name) { return (test_scratch_folder("hns_eval_json_") / name).string(); }
 
-// A mixed 3v3 team's result with two seeds of two episodes.
+// A mixed 3v3 team's result with two seeds of two episodes; the first episode of each
+// seed has collaboration figures, the second a spread only.
 EvalResult mixed_result() {
   EvalResult r;
   r.setting = parse_setting("3v3");
@@ -31,7 +32,8 @@ EvalResult mixed_result() {
   r.policies = std::vector<EvalPolicy>{{"heuristic", "heuristic", {}, {}, {}},
                                        {"il-long", "runs/a", "il-long", 7, "0123456789abcdef"}};
   for (int k = 0; k < 2; ++k) {
-    std::vector<EpisodeOutcome> outcomes{{0, true, 12.5, 0, 0}, {1, k == 0, k == 0 ? 30.0 : -1.0, 0, 0}};
+    std::vector<EpisodeOutcome> outcomes{{0, true, 12.5, 0, 0, 10.0 + k, 120.0, 40, 10},
+                                         {1, k == 0, k == 0 ? 30.0 : -1.0, 0, 0, 20.0, std::nullopt, 60, 0}};
     r.seeds.push_back(summarise_seed(1000 + k, outcomes));
   }
   summarise_seeds(r);
@@ -71,6 +73,17 @@ TEST(EvalJson, WhatIsWrittenReadsBack) {
   EXPECT_EQ(back.episodes[3].second.episode, 1);
   EXPECT_FALSE(back.episodes[3].second.success);
   EXPECT_EQ(back.config_yaml, yaml);
+  // The collaboration figures, per episode (null where none), per seed and overall.
+  EXPECT_EQ(back.episodes[2].second.spread_m, 11.0);
+  EXPECT_EQ(back.episodes[2].second.close_in_deg, 120.0);
+  EXPECT_FALSE(back.episodes[3].second.close_in_deg.has_value());
+  EXPECT_EQ(back.episodes[3].second.seen_steps, 60);
+  EXPECT_EQ(back.episodes[2].second.clustered_steps, 10);
+  EXPECT_DOUBLE_EQ(*back.result.seeds[1].collaboration.spread_m, 15.5);
+  EXPECT_DOUBLE_EQ(*back.result.seeds[1].collaboration.close_in_deg, 120.0);
+  EXPECT_DOUBLE_EQ(*back.result.collaboration.spread_m, 15.25);
+  EXPECT_DOUBLE_EQ(*back.result.collaboration.clustered_share, 20.0 / 200.0);
+  EXPECT_NE(read_file(path).value().find("\"close_in_deg\": null"), std::string::npos);
   // The format's name and version open the file.
   EXPECT_EQ(read_file(path).value().rfind("{\n  \"format\": \"hns-eval\",\n  \"format_version\": 2,", 0), 0u);
 }
@@ -89,6 +102,42 @@ TEST(EvalJson, AFileWithoutAVersionIsVersionOne) {
   EXPECT_FALSE(back.result.first_seed.has_value());
   EXPECT_FALSE(back.result.policies.has_value());
   ASSERT_EQ(back.episodes.size(), 1u);
+  // Nor the collaboration figures (files before them).
+  EXPECT_FALSE(back.episodes[0].second.spread_m.has_value());
+  EXPECT_FALSE(back.episodes[0].second.close_in_deg.has_value());
+  EXPECT_EQ(back.episodes[0].second.seen_steps, 0);
+  EXPECT_FALSE(back.result.seeds[0].collaboration.spread_m.has_value());
+  EXPECT_FALSE(back.result.collaboration.close_in_deg.has_value());
+  EXPECT_FALSE(back.result.collaboration.clustered_share.has_value());
+}
+
+// Every committed game (results/*/games/) was written before the collaboration figures:
+// each still reads, without them.
+TEST(EvalJson, CommittedGamesWithoutTheCollaborationFiguresRead) {
+  int read = 0;
+  for (const auto& study : fs::directory_iterator(fs::path(HNS_SOURCE_DIR) / "results")) {
+    if (!fs::is_directory(study.path() / "games")) continue;
+    for (const auto& game : fs::directory_iterator(study.path() / "games")) {
+      if (game.path().extension() != ".json") continue;
+      const EvalReport back = read_eval_json(game.path().string());
+      EXPECT_FALSE(back.episodes.empty()) << game.path();
+      ++read;
+    }
+  }
+  EXPECT_GT(read, 0);
+}
+
+// Means skip the episodes without a figure; the clustered share pools every seen step.
+TEST(EvalJson, CollaborationMeansSkipEpisodesWithoutTheFigure) {
+  std::vector<EpisodeOutcome> outcomes(3);
+  outcomes[0].spread_m = 10.0, outcomes[0].seen_steps = 10, outcomes[0].clustered_steps = 10;
+  outcomes[1].spread_m = 20.0, outcomes[1].close_in_deg = 90.0, outcomes[1].seen_steps = 30;
+  const CollaborationSummary c = summarise_collaboration(outcomes);
+  EXPECT_DOUBLE_EQ(*c.spread_m, 15.0);
+  EXPECT_DOUBLE_EQ(*c.close_in_deg, 90.0);
+  EXPECT_DOUBLE_EQ(*c.clustered_share, 0.25);
+  const CollaborationSummary none = summarise_collaboration({EpisodeOutcome{}});
+  EXPECT_FALSE(none.spread_m || none.close_in_deg || none.clustered_share);
 }
 
 TEST(EvalJson, ACorruptFileOrANewerVersionIsOneLineNamingTheFile) {

@@ -20,7 +20,21 @@ struct EpisodeOutcome {
   bool success = false;
   double last_capture_s = -1.0;
   size_t human_steps = 0, seeker_steps = 0;
+  // The seekers' collaboration (hns/policy/collaboration.hpp): the mean spread (m) and
+  // close-in angle (deg); none with one seeker, no hider seen or no capture measured,
+  // or in a file from before they were measured. The steps with a hider seen, and of
+  // them those with two seekers within 3 m.
+  std::optional<double> spread_m, close_in_deg;
+  int seen_steps = 0, clustered_steps = 0;
 };
+
+// The seekers' collaboration over some episodes: each figure's mean over the episodes
+// that have it, and the share of all their hider-seen steps that were clustered (none
+// where no episode has it).
+struct CollaborationSummary {
+  std::optional<double> spread_m, close_in_deg, clustered_share;
+};
+CollaborationSummary summarise_collaboration(const std::vector<EpisodeOutcome>& outcomes);
 
 struct SeedResult {
   int seed = 0;
@@ -28,6 +42,7 @@ struct SeedResult {
   double success_rate = 0.0;         // fraction in [0, 1]
   double mean_last_capture_s = 0.0;  // over successful episodes; -1 if none
   double human_share = 0.0;          // human-controlled share of seeker-steps
+  CollaborationSummary collaboration;
   std::vector<EpisodeOutcome> outcomes;  // in episode order
 };
 
@@ -53,6 +68,8 @@ struct EvalResult {
   std::vector<SeedResult> seeds;
   double success_mean = 0.0;  // over seeds
   double success_std = 0.0;   // population std over seeds (numpy's default)
+  // The seekers' collaboration over every episode of every seed.
+  CollaborationSummary collaboration;
   bool guided = false;
   Shard shard;  // a part of the evaluation (hns eval --shard), for hns merge
 };
@@ -113,5 +130,7 @@ std::vector<EvalPolicy> eval_policies(const TeamSpec& team);
 
 // A human-readable table of one or more results.
 std::string format_table(const std::vector<EvalResult>& results);
+// One line of a result's collaboration figures.
+std::string format_collaboration(const EvalResult& result);
 
 }  // namespace hns

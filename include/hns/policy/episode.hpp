@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 
+#include "hns/policy/collaboration.hpp"
 #include "hns/policy/team.hpp"
 #include "hns/sim/trajectory.hpp"
 #include "hns/sim/world.hpp"
@@ -49,6 +50,7 @@ class Episode {
   std::unique_ptr<World> world_;
   std::unique_ptr<TeamController> team_;
   EpisodeRecord record_;
+  CollaborationMeter meter_;  // fed every recorded state; its figures go into the record
   int decision_step_ = 0;
   bool state_recorded_ = false;
 };

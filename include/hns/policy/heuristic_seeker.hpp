@@ -24,7 +24,6 @@ class HeuristicSeeker {
   int explore_direction() const { return explore_direction_; }
 
  private:
-  std::optional<Vec2> detect(const World& world) const;
   std::optional<Vec2> target(const World& world);
   // The memory updates of one step; returns the goal (a hider or its last-seen spot).
   std::optional<Vec2> remember(const World& world);
@@ -36,6 +35,11 @@ class HeuristicSeeker {
   bool was_bumping_ = false;
   std::optional<Vec2> last_seen_;
 };
+
+// The nearest free hider inside seeker `seeker`'s axis-aligned detection box (and in
+// sight, with seeker.occlusion): what a heuristic seeker chases, and what "a hider is
+// seen" means to the collaboration measures (collaboration.hpp).
+std::optional<Vec2> detected_hider(const World& world, int seeker);
 
 // The square loop inset from the walls that exploring seekers follow: heading
 // toward the point `lookahead` metres along it from the nearest loop point.

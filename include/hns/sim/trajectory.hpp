@@ -6,6 +6,7 @@
 // Works with: Episode (hns/eval) which fills it, hns/data which stores it, and the
 // renderer which replays it.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,24 @@
 #include "hns/config/setting.hpp"
 
 namespace hns {
+
+// How the seekers of an episode moved together, from the state at every decision
+// step (CollaborationMeter, hns/policy/collaboration.hpp, measures it; all zero with
+// fewer than two seekers). Evaluation reports it; datasets do not store it.
+struct TeamMotion {
+  int seen_steps = 0;             // decision steps with a free hider in some seeker's detection box
+  double spread_sum_m = 0.0;      // the seekers' mean pairwise distance (m), summed over those steps
+  int clustered_steps = 0;        // those steps with two seekers within 3 m (kClusteredM)
+  int close_ins = 0;              // captures whose two nearest seekers both moved over the last 1 s
+  double close_in_sum_deg = 0.0;  // the angle (deg, 0-180) between those two approaches, summed
+  // The means; none where nothing was measured.
+  std::optional<double> spread_m() const {
+    return seen_steps ? std::optional<double>(spread_sum_m / seen_steps) : std::nullopt;
+  }
+  std::optional<double> close_in_deg() const {
+    return close_ins ? std::optional<double>(close_in_sum_deg / close_ins) : std::nullopt;
+  }
+};
 
 struct EpisodeRecord {
   uint64_t seed = 0;
@@ -48,6 +67,7 @@ struct EpisodeRecord {
   // The session stopped mid-episode (q/Esc, window closed, SIGINT/SIGTERM): the steps
   // up to then are kept; success is as it stood.
   bool truncated = false;
+  TeamMotion motion;  // the seekers' collaboration (evaluation's figures)
 
   int seekers() const { return setting.seekers; }
   int hiders() const { return setting.hiders; }
