@@ -20,16 +20,6 @@ runs:
   il-long-ft: {method: il-long-ft, from: [il-long]}
   pe-n: {method: pe-n}
   pe-h: {method: pe-h, from: [il-long, pe-n]}
-readme:
-  table: table
-  rows:
-    - [3v3, heuristic, heuristic, 36.4 ± 4.1]
-    - [3v3, il-long, IL-Long, 66.4 ± 0.8]
-    - [3v3, pe-t, PE-T, 86.0 ± 4.3]
-    - [3v3, il-long+pe-t, IL-Long + PE-T (2+1), 83.1 ± 1.7]
-    - [2v1, heuristic, heuristic, 31.6 ± 3.6]
-    - [2v1, il-long, IL-Long, 71.8 ± 3.1]
-    - [2v1, pe-t, PE-T, 78.7 ± 1.9]
 rows:
   - {setting: 3v3, label: heuristic, play: heuristic}
   - {setting: 3v3, label: guided heuristic (planner), play: heuristic, operator: planner}

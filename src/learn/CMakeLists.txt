@@ -1,5 +1,5 @@
 # The only module that includes LibTorch.
-hns_module(learn SOURCES samples.cpp augment.cpp stream.cpp methods.cpp forward.cpp stage_reuse.cpp model.cpp checkpoint.cpp loss.cpp net_modes.cpp train.cpp precision.cpp policy.cpp int8.cpp int8_calibration.cpp bench.cpp gradcam.cpp analyze.cpp analyze_team.cpp export.cpp
+hns_module(learn SOURCES samples.cpp augment.cpp stream.cpp methods.cpp forward.cpp stage_reuse.cpp model.cpp checkpoint.cpp loss.cpp net_modes.cpp train.cpp train_request.cpp precision.cpp policy.cpp int8.cpp int8_calibration.cpp bench.cpp gradcam.cpp analyze.cpp analyze_team.cpp export.cpp
   distributed.cpp
   DEPS hns_render hns_data hns_policy ${TORCH_LIBRARIES} opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_options(hns_learn PRIVATE -Wno-unused-parameter)
