@@ -126,8 +126,10 @@ with tempfile.TemporaryDirectory() as tmp:
     comparisons = (root / "results/t/comparisons.csv").read_text().splitlines()
     check(len(comparisons) == 2 and comparisons[1].startswith("mix over IL-Long,3v3,42 43,") and ",40," in comparisons[1],
           f"the comparison pairs 2 x 2 x 10 games: {comparisons}")
-    check(comparisons[0].endswith(",capture_diff_s,capture_ci95_s,capture_pairs") and ",-10.0,0.0," in comparisons[1],
-          f"the capture time is paired on the games both won: {comparisons}")
+    check(comparisons[0].endswith(",capture_diff_s,capture_ci95_s,capture_pairs,capture_claim,capture_per_seed")
+          and ",-10.0,0.0," in comparisons[1], f"the capture time is paired on the games both won: {comparisons}")
+    # Capture time by success's rule: both seeds 10 s sooner is a claim, and each seed's sign is kept.
+    check(comparisons[1].endswith(",26,yes,-10.0 -10.0"), f"the capture time's claim and seeds: {comparisons}")
     check(study(root, "tables", "--check", str(path))[0] == 0, "--check passes on what tables wrote")
     (root / "results/t/table.csv").write_text("edited\n")
     code, out = study(root, "tables", "--check", str(path))
