@@ -15,6 +15,7 @@ add_executable(hns_tests
   guide/guide_test.cpp
   util/files_test.cpp
   serve/serve_test.cpp
+  serve/experimenter_test.cpp
 )
 target_link_libraries(hns_tests PRIVATE hns_guide hns_serve GTest::gtest GTest::gtest_main ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(hns_tests PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -69,6 +70,9 @@ find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
   add_test(NAME guide_browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/guide/browser_test.py $<TARGET_FILE:hns>)
   set_tests_properties(guide_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+  # The experimenter's page in headless Chromium, eight live sessions listed.
+  add_test(NAME guide_experimenter COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/guide/experimenter_test.py $<TARGET_FILE:hns>)
+  set_tests_properties(guide_experimenter PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
 # Every writer on a full disk (a tmpfs in a private mount namespace; skipped where none can be had).

@@ -68,6 +68,14 @@ namespace {
 // Marks a folder `hns guide --serve` made (its participants' files).
 constexpr const char* kServeMarker = ".hns-guide-serve";
 
+// --participants a,b,c as ids, an empty one ("a,,b", "a,") kept for the check to name.
+std::vector<std::string> participant_ids(const GuideOptions& o) {
+  if (!o.participants) return {};
+  std::vector<std::string> ids = split_list(*o.participants);
+  if (o.participants->empty() || o.participants->back() == ',') ids.push_back("");
+  return ids;
+}
+
 // `hns guide --serve`: the folder checked and marked, the resolved config beside the
 // participants' files, then the server until SIGINT/SIGTERM.
 int serve_study(const Config& cfg, const GuideOptions& o, const std::vector<std::string>& inputs,
@@ -78,6 +86,7 @@ int serve_study(const Config& cfg, const GuideOptions& o, const std::vector<std:
   options.practice = static_cast<int>(o.practice);
   options.minutes = o.minutes;
   options.max_participants = static_cast<int>(o.max_participants);
+  options.participants = participant_ids(o);
   options.overwrite = o.common.overwrite;
   check_folder_output(o.out, kServeMarker, inputs);
   const bool ours = std::filesystem::exists(std::filesystem::path(o.out) / kServeMarker);
@@ -113,6 +122,9 @@ int run_guide(const GuideOptions& o) {
     if (!o.serve && (o.practice != 0 || o.minutes != 0)) return fail("--practice and --minutes need --serve");
     if (o.practice < 0 || o.practice > 1000 || o.minutes < 0 || o.max_participants < 1)
       return fail("--practice must be 0-1000, --minutes at least 0, --max-participants at least 1");
+    if (!o.serve && o.participants) return fail("--participants needs --serve");
+    const std::string listed = participant_list_problem(participant_ids(o), static_cast<int>(o.max_participants));
+    if (!listed.empty()) return fail(listed);
     if (cfg.guide.operator_kind == OperatorKind::Human && !o.serve && !o.replay) {
       const std::string problem = display_problem();
       if (!problem.empty()) return fail(problem);

@@ -35,6 +35,7 @@ struct GuideOptions {
   long practice = 0;
   double minutes = 0;
   long max_participants = 32;
+  std::optional<std::string> participants;  // --serve: the study's ids, comma-separated
   std::string out;
   bool resume = false;
 };

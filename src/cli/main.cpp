@@ -155,6 +155,9 @@ std::vector<Command> command_table() {
             g.add_option("--minutes", o.minutes,
                          "--serve: the timed block's length in minutes of play (0: --episodes episodes; the paper 40)");
             g.add_option("--max-participants", o.max_participants, "--serve: participants one server takes");
+            g.add_option("--participants", o.participants,
+                         "--serve: the study's participant ids (comma-separated): each gets their own link, only "
+                         "they may join, and the experimenter's page lists them from the start");
             g.add_option("--replay", o.replay,
                          "a D_human file of a person's sessions: play its episodes again with their recorded keys and "
                          "clicks (the same bytes out)");

@@ -11,10 +11,11 @@ set_target_properties(hns_serve_transport PROPERTIES CXX_STANDARD 17)
 target_compile_definitions(hns_serve_transport PRIVATE ASIO_STANDALONE)
 target_link_libraries(hns_serve_transport PUBLIC Threads::Threads)
 
-# The page ships inside the binary: no build step, no CDN.
+# The pages (the participant's, the experimenter's) ship inside the binary: no build step, no CDN.
 file(READ page.html HNS_PAGE_HTML)
+file(READ experimenter.html HNS_EXPERIMENTER_HTML)
 configure_file(page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/page.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS page.html)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS page.html experimenter.html)
 
-hns_module(serve SOURCES participant.cpp server.cpp bench.cpp ${CMAKE_CURRENT_BINARY_DIR}/page.cpp
+hns_module(serve SOURCES participant.cpp server.cpp experimenter.cpp bench.cpp ${CMAKE_CURRENT_BINARY_DIR}/page.cpp
   DEPS hns_guide hns_serve_transport nlohmann_json::nlohmann_json opencv_imgcodecs)

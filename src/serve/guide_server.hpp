@@ -17,6 +17,10 @@ class GuideServer {
   // Binds the address; returns the port (options.port 0: the one the system chose).
   int listen();
   const std::string& token() const;
+  const std::string& experimenter_token() const;
+  // A listed participant's key, made (OUT/ID.key) where they have none: their own link
+  // carries it. Before run(), once the output folder exists.
+  std::string enrol(const std::string& id);
   // Serves until stop() (from any thread).
   void run();
   void stop();

@@ -17,7 +17,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Json = nlohmann::json;
 constexpr size_t kMaxMessageBytes = 512;
-constexpr size_t kMaxInbox = 64;  // inputs waiting for the session thread
+constexpr size_t kMaxInbox = 64;                          // inputs waiting for the session thread
 constexpr uint64_t kPracticeTag = 0x5052414354494345ull;  // "PRACTICE"
 
 // One page message as a session message; throws std::invalid_argument naming what is wrong.
@@ -68,15 +68,23 @@ std::mutex& hdf5_mutex() {
   return m;
 }
 
-// The session minutes of a file's last episode (0 when none).
-double minutes_so_far(const std::string& path) {
-  if (!std::filesystem::exists(path)) return 0;
+// A participant file's episodes and the session minutes of its last one (0 when none).
+struct FileSummary {
+  int episodes = 0;
+  double minutes = 0;
+};
+FileSummary summary_of(const std::string& path) {
+  FileSummary out;
+  if (!std::filesystem::exists(path)) return out;
   std::lock_guard<std::mutex> lock(hdf5_mutex());
   const DatasetReader reader(path);
-  double minutes = 0;
-  for (const std::string& name : reader.episodes()) minutes = std::max(minutes, reader.read(name).session_minutes);
-  return minutes;
+  for (const std::string& name : reader.episodes())
+    out.minutes = std::max(out.minutes, reader.read(name).session_minutes);
+  out.episodes = static_cast<int>(reader.episodes().size());
+  return out;
 }
+
+double milliseconds(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 }  // namespace
 
 // A participant's file: continued when it exists (unless overwrite), else new.
@@ -154,6 +162,7 @@ void ParticipantSession::receive(const std::string& text) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (inbox_.size() >= kMaxInbox) throw std::invalid_argument("too many inputs at once: this one is dropped");
     inbox_.push_back(m);
+    last_input_ = Clock::now();
     wake_.notify_all();
   } catch (const std::invalid_argument& e) {
     send(Json{{"type", "error"}, {"error", e.what()}}.dump());
@@ -174,6 +183,19 @@ void ParticipantSession::stop() {
 SessionStats ParticipantSession::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return stats_;
+}
+
+SessionStatus ParticipantSession::status() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  SessionStatus s;
+  s.phase = phase_;
+  s.practice_episodes = practiced_;
+  s.episodes = recorded_;
+  s.minutes = stats_.minutes;
+  if (last_input_) s.input_age_s = std::chrono::duration<double>(Clock::now() - *last_input_).count();
+  s.stats = stats_;
+  s.stats.failure = failure_;
+  return s;
 }
 
 std::string ParticipantSession::failure() const {
@@ -228,24 +250,32 @@ void ParticipantSession::run_protocol() {
   const std::string final_path = (dir / (id_ + ".h5")).string(), partial_path = final_path + ".partial";
   const std::string practice_path = (dir / (id_ + ".practice.h5")).string();
   const std::string config_yaml = to_yaml(cfg_);
-  // A finished participant's file is whole: they only see the done page.
+  // A finished participant's file is whole: they only see the done page (the experimenter its figures).
   if (!protocol_.overwrite && std::filesystem::exists(final_path)) {
+    const FileSummary done = summary_of(final_path);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      recorded_ = done.episodes;
+      stats_.minutes = done.minutes;
+    }
     send_phase("done", "Your session is complete. Thank you!");
     return;
   }
   controls_ = std::make_unique<GuideControls>(GuideControls::of(cfg_));
   if (protocol_.practice > 0) {
     SharedWriter practice(practice_path, config_yaml, protocol_.overwrite);
-    for (int i = practice.complete_count(); i < protocol_.practice; ++i) {
+    for (int i = count_episodes(practice, practiced_); i < protocol_.practice; ++i) {
       const std::string text = "Practice episode " + std::to_string(i + 1) + " of " +
                                std::to_string(protocol_.practice) +
                                " (not recorded as guidance). Press Start when ready.";
       if (!wait_for_start("break", text)) return;
-      if (play(practice, i, derive_seed(seed_, kPracticeTag), true) == Outcome::Lost && stopping_) return;
+      const Outcome outcome = play(practice, i, derive_seed(seed_, kPracticeTag), true);
+      count_episodes(practice, practiced_);
+      if (outcome == Outcome::Lost && stopping_) return;
     }
     practice.close();
   }
-  double minutes = protocol_.overwrite ? 0 : minutes_so_far(partial_path);
+  double minutes = protocol_.overwrite ? 0 : summary_of(partial_path).minutes;
   SharedWriter writer(partial_path, config_yaml, protocol_.overwrite);
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -254,7 +284,7 @@ void ParticipantSession::run_protocol() {
   const auto more = [&](int index) {
     return protocol_.minutes > 0 ? minutes < protocol_.minutes : index < cfg_.guide.episodes;
   };
-  for (int index = writer.complete_count(); more(index); index = writer.complete_count()) {
+  for (int index = count_episodes(writer, recorded_); more(index); index = count_episodes(writer, recorded_)) {
     char text[200];
     if (protocol_.minutes > 0)
       std::snprintf(text, sizeof text,
@@ -276,6 +306,21 @@ void ParticipantSession::run_protocol() {
 
 bool ParticipantSession::should_leave() const { return stopping_ || !outbox_; }
 
+// A file's episode count, kept (in `into`) for the experimenter's page.
+int ParticipantSession::count_episodes(const SharedWriter& writer, int& into) {
+  const int n = writer.complete_count();
+  std::lock_guard<std::mutex> lock(mutex_);
+  into = n;
+  return n;
+}
+
+// How late this decision step started against its slot; over one step late, it is a late step.
+void ParticipantSession::note_lateness(Clock::duration late) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  stats_.last_late_ms = std::max(0.0, milliseconds(late));
+  stats_.max_late_ms = std::max(stats_.max_late_ms, stats_.last_late_ms);
+}
+
 ParticipantSession::Outcome ParticipantSession::play(SharedWriter& writer, int index, uint64_t run_seed,
                                                      bool practice) {
   const Setting setting = cfg_.guide.setting;
@@ -295,7 +340,7 @@ ParticipantSession::Outcome ParticipantSession::play(SharedWriter& writer, int i
     connection = connection_;
   }
   const auto started = Clock::now();
-  auto slot_end = started;
+  auto slot_end = started, paused_at = started;
   Outcome outcome = Outcome::Finished;
   // Sends this step's frame and status line.
   const auto show = [&] {
@@ -315,6 +360,7 @@ ParticipantSession::Outcome ParticipantSession::play(SharedWriter& writer, int i
     // Real time: each decision step owns one slot; a slot that starts over a step late
     // is a step the participant did not get in time.
     const auto now = Clock::now();
+    note_lateness(now - slot_end);
     if (now > slot_end + step) {
       std::lock_guard<std::mutex> lock(mutex_);
       ++stats_.late_steps;
@@ -333,7 +379,11 @@ ParticipantSession::Outcome ParticipantSession::play(SharedWriter& writer, int i
         inbox_.pop_front();
         if (m.start) continue;
         lock.unlock();
+        const bool was_paused = view.controls().paused();
         const bool go_on = view.controls().apply(guide, m.input, episode.decision_step());
+        // A pause stops the clock: the slot resumes with the time it had left (no late step).
+        if (!was_paused && view.controls().paused()) paused_at = Clock::now();
+        if (was_paused && !view.controls().paused()) slot_end += Clock::now() - paused_at;
         if (m.seq >= 0) send(Json{{"type", "applied"}, {"seq", m.seq}, {"step", episode.decision_step()}}.dump());
         if (!go_on) outcome = Outcome::Stopped;
         lock.lock();

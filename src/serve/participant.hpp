@@ -4,6 +4,7 @@
 // their own thread, their D_human file. Everything they do acts through the
 // GuideControls the window uses, so a session records what the window would.
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <memory>
@@ -50,10 +51,22 @@ class SharedWriter {
 
 struct SessionStats {
   long steps = 0, late_steps = 0;  // decision steps, and those that started over one step late
+  // How late decision steps started against their real-time slot (ms; a pause is not lateness).
+  double last_late_ms = 0, max_late_ms = 0;
   long frames = 0, dropped_frames = 0;
   int episodes = 0;
   double minutes = 0;
   std::string failure;
+};
+
+// Where a session stands, for the experimenter's page (experimenter.hpp).
+struct SessionStatus {
+  std::string phase;          // welcome, break, practice, timed, done or failed
+  int practice_episodes = 0;  // in OUT/ID.practice.h5
+  int episodes = 0;           // timed-block episodes in their file, earlier runs' included
+  double minutes = 0;         // minutes of timed play in their file
+  double input_age_s = -1;    // seconds since their last message (Start, a key, a click); -1: none yet
+  SessionStats stats;
 };
 
 // A participant id: 1-40 of [A-Za-z0-9_-] (it names their files).
@@ -78,6 +91,7 @@ class ParticipantSession {
   void request_stop();
   void stop();
   SessionStats stats() const;
+  SessionStatus status() const;
   // The session's error (a write that failed), empty while none.
   std::string failure() const;
 
@@ -95,6 +109,8 @@ class ParticipantSession {
   void send(const std::string& json);
   void send_phase(const std::string& phase, const std::string& text);
   bool should_leave() const;  // stop or disconnection, under mutex_
+  int count_episodes(const SharedWriter& writer, int& into);
+  void note_lateness(std::chrono::steady_clock::duration late);
 
   Config cfg_;
   Protocol protocol_;
@@ -110,6 +126,8 @@ class ParticipantSession {
   long connection_ = 0;  // counts attachments: an episode is lost when it changes
   std::atomic<bool> stopping_{false};
   SessionStats stats_;
+  int practiced_ = 0, recorded_ = 0;  // episodes in their practice and timed-block files
+  std::optional<std::chrono::steady_clock::time_point> last_input_;
   std::string phase_ = "welcome", phase_text_, failure_;
   std::thread thread_;
 };

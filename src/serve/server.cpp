@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -7,11 +8,12 @@
 #include <stdexcept>
 #include <thread>
 
+#include "experimenter.hpp"
 #include "guide_server.hpp"
 #include "hns/guide/controls.hpp"
 #include "hns/guide/record.hpp"
-#include "hns/util/files.hpp"
 #include "hns/serve/serve.hpp"
+#include "hns/util/files.hpp"
 #include "participant.hpp"
 #include "transport.hpp"
 
@@ -89,7 +91,7 @@ struct GuideServer::Impl {
   Config cfg;
   ServeOptions options;
   DeciderFactory teammates;
-  std::string token;
+  std::string token, experimenter_token;
   std::unique_ptr<Transport> transport;
   std::map<std::string, std::unique_ptr<ParticipantSession>> participants;
   std::map<ConnectionId, std::string> connected;  // connection -> participant
@@ -110,10 +112,49 @@ struct GuideServer::Impl {
     if (in >> key && !options.overwrite) keys[id] = key;
     return keys.count(id) ? key : "";
   }
+  // The participant's key, made (and kept in OUT/ID.key) where they have none yet.
+  std::string key_for(const std::string& id) {
+    std::string key = key_of(id);
+    if (!key.empty()) return key;
+    key = random_token();
+    write_file_atomically(key_file(id), key + "\n");
+    keys[id] = key;
+    return key;
+  }
+  bool listed(const std::string& id) const {
+    return std::find(options.participants.begin(), options.participants.end(), id) != options.participants.end();
+  }
+
+  // Every listed participant (in the list's order), then any other who joined.
+  nlohmann::json study_status() const {
+    std::vector<ParticipantRow> rows;
+    const auto row = [&](const std::string& id) {
+      ParticipantRow r{id, listed(id), current.count(id) > 0, std::nullopt};
+      auto it = participants.find(id);
+      if (it != participants.end()) r.session = it->second->status();
+      rows.push_back(r);
+    };
+    for (const std::string& id : options.participants) row(id);
+    for (const auto& [id, session] : participants)
+      if (!listed(id)) row(id);
+    const StudyTargets targets{options.practice, cfg.guide.episodes, options.minutes};
+    return experimenter_status(targets, rows);
+  }
+
+  // The experimenter's page and JSON take their own token alone (a participant's is refused).
+  HttpReply experimenter(const std::string& path, const std::string& given) const {
+    if (given != experimenter_token)
+      return {403, "text/plain", "the experimenter's link carries its own token (?token=...)\n"};
+    if (path == "/experimenter") return {200, "text/html; charset=utf-8", experimenter_page()};
+    // A session's error text (a file system's message) may not be UTF-8: replaced, never thrown.
+    return {200, "application/json",
+            study_status().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n"};
+  }
 
   HttpReply http(const std::string& resource) const {
     std::string path;
     auto query = parse_query(resource, path);
+    if (path == "/experimenter" || path == "/experimenter.json") return experimenter(path, query["token"]);
     if (path != "/" && path != "/index.html") return {404, "text/plain", "not found\n"};
     if (query["token"] != token)
       return {403, "text/plain", "a participant link carries the access token (?token=...)\n"};
@@ -127,6 +168,7 @@ struct GuideServer::Impl {
     if (query["token"] != token) return "wrong access token";
     const std::string id = query["participant"];
     if (id.empty()) return "a participant id is 1-40 letters, digits, '_' or '-'";
+    if (!options.participants.empty() && !listed(id)) return "participant " + id + " is not one of this study's";
     const std::string key = key_of(id);
     if (!key.empty() && query["key"] != key)
       return "participant " + id + " is another browser's (their link carries their key)";
@@ -155,12 +197,7 @@ struct GuideServer::Impl {
         std::fflush(stdout);
       }
     }
-    std::string key = key_of(id);
-    if (key.empty()) {
-      key = random_token();
-      write_file_atomically(key_file(id), key + "\n");
-      keys[id] = key;
-    }
+    const std::string key = key_for(id);
     connected[connection] = id;
     current[id] = connection;
     transport->send_text(connection, nlohmann::json{{"type", "key"}, {"key", key}}.dump());
@@ -191,6 +228,12 @@ GuideServer::GuideServer(const Config& cfg, const ServeOptions& options, Decider
   m.options = options;
   m.teammates = std::move(teammates);
   m.token = options.token.empty() ? random_token() : options.token;
+  m.experimenter_token = options.experimenter_token.empty() ? random_token() : options.experimenter_token;
+  // One token opens one door: a participant's link never reaches the experimenter's page.
+  if (m.experimenter_token == m.token)
+    throw std::invalid_argument("--serve: the experimenter's token is the participants'");
+  const std::string problem = participant_list_problem(options.participants, options.max_participants);
+  if (!problem.empty()) throw std::invalid_argument(problem);
   TransportHandlers handlers;
   handlers.http = [&m](const std::string& r) { return m.http(r); };
   handlers.refuse = [&m](const std::string& r) { return m.refuse(r); };
@@ -211,6 +254,8 @@ int GuideServer::listen() {
   }
 }
 const std::string& GuideServer::token() const { return impl_->token; }
+const std::string& GuideServer::experimenter_token() const { return impl_->experimenter_token; }
+std::string GuideServer::enrol(const std::string& id) { return impl_->key_for(id); }
 void GuideServer::run() { impl_->transport->run(); }
 void GuideServer::stop() { impl_->transport->stop(); }
 
@@ -232,6 +277,19 @@ namespace hns {
 
 using serve::GuideServer;
 
+std::string participant_list_problem(const std::vector<std::string>& ids, int max_participants) {
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (!serve::valid_participant(ids[i]))
+      return "--participants: '" + ids[i] + "' is not a participant id (1-40 letters, digits, '-' or '_')";
+    if (std::find(ids.begin(), ids.begin() + i, ids[i]) != ids.begin() + i)
+      return "--participants: '" + ids[i] + "' is named twice";
+  }
+  if (static_cast<int>(ids.size()) > max_participants)
+    return "--participants: " + std::to_string(ids.size()) + " ids, more than --max-participants " +
+           std::to_string(max_participants);
+  return "";
+}
+
 std::pair<std::string, int> parse_serve_address(const std::string& text) {
   const size_t colon = text.rfind(':');
   const std::string host = colon == std::string::npos ? "127.0.0.1" : text.substr(0, colon);
@@ -243,15 +301,27 @@ std::pair<std::string, int> parse_serve_address(const std::string& text) {
   return {host, static_cast<int>(p)};
 }
 
+namespace {
+// The participants' link, the experimenter's, and each listed participant's own (with their key).
+void print_links(GuideServer& server, const ServeOptions& options, int port) {
+  const std::string base = "http://" + options.host + ":" + std::to_string(port);
+  std::printf("guide: serving %s/?token=%s (a participant's link adds &participant=ID) -> %s\n", base.c_str(),
+              server.token().c_str(), options.out_dir.c_str());
+  std::printf("guide: experimenter: %s/experimenter?token=%s\n", base.c_str(), server.experimenter_token().c_str());
+  for (const std::string& id : options.participants)
+    std::printf("guide: participant %s: %s/?token=%s&participant=%s&key=%s\n", id.c_str(), base.c_str(),
+                server.token().c_str(), id.c_str(), server.enrol(id).c_str());
+  std::fflush(stdout);
+}
+}  // namespace
+
 int serve_guidance(const Config& cfg, const ServeOptions& options, const DeciderFactory& teammates,
                    const std::function<void()>& bound) {
   const GuideStopSignals signals;
   GuideServer server(cfg, options, teammates);
   const int port = server.listen();
   if (bound) bound();
-  std::printf("guide: serving http://%s:%d/?token=%s (a participant's link adds &participant=ID) -> %s\n",
-              options.host.c_str(), port, server.token().c_str(), options.out_dir.c_str());
-  std::fflush(stdout);
+  print_links(server, options, port);
   // SIGINT/SIGTERM (request_guide_stop) end the server; its sessions keep what they played.
   std::atomic<bool> done{false};
   std::thread watcher([&] {

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """`hns guide --serve` in a real browser: Debian's chromium, headless, driven through
-its DevTools protocol over a pipe (the standard library only).
+its DevTools protocol over a pipe (chromium.py).
 
 Two participants at once: alice selects seeker 1 and clicks the view's centre, then
 her tab is closed mid-episode; bob selects seeker 2, clicks elsewhere and presses Esc.
@@ -12,17 +12,16 @@ that `hns guide --replay` of each file (the window's input path) writes the same
 
   browser_test.py HNS [SCREENSHOT.png]     exits 77 (skip) without chromium
 """
-import json, os, re, shutil, signal, subprocess, sys, tempfile, time
+import os, re, shutil, signal, subprocess, sys, tempfile, time
 
 import h5py
 import numpy as np
 
+from chromium import Browser, Page, skip_without_chromium
+
 HNS = sys.argv[1]
 SHOT = sys.argv[2] if len(sys.argv) > 2 else None
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-if not CHROMIUM:
-    print("SKIP: chromium not installed (scripts/setup installs it)")
-    sys.exit(77)
+skip_without_chromium()
 
 OVERRIDES = ["observation.size=48", "sim.time.episode_seconds=8"]
 VIEW, EXTENT = 48 * 4, 25.5  # view pixels (guide.view_scale 4); the arena's half side with its walls
@@ -47,75 +46,9 @@ def stop(proc):
     return out
 
 
-class Browser:
-    """Chromium with --remote-debugging-pipe: NUL-terminated JSON on fds 3 (in) and 4 (out)."""
-
-    def __init__(self):
-        to_chrome_r, self.to_chrome = os.pipe()
-        self.from_chrome, from_chrome_w = os.pipe()
-        # The shell puts the pipe's ends on fds 3 and 4, where chromium expects them.
-        self.proc = subprocess.Popen(["/bin/sh", "-c", f'exec "$0" "$@" 3<&{to_chrome_r} 4>&{from_chrome_w}',
-                                      CHROMIUM, "--headless=new", "--no-sandbox", "--disable-gpu",
-                                      "--remote-debugging-pipe", f"--user-data-dir={tmp}/chrome",
-                                      "--window-size=1000,700", "about:blank"],
-                                     pass_fds=(to_chrome_r, from_chrome_w),
-                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        os.close(to_chrome_r)
-        os.close(from_chrome_w)
-        self.next_id, self.buffer = 0, b""
-
-    def call(self, method, session=None, **params):
-        self.next_id += 1
-        msg = {"id": self.next_id, "method": method, "params": params}
-        if session:
-            msg["sessionId"] = session
-        os.write(self.to_chrome, json.dumps(msg).encode() + b"\0")
-        while True:
-            while b"\0" not in self.buffer:
-                chunk = os.read(self.from_chrome, 1 << 16)
-                assert chunk, "chromium closed its pipe"
-                self.buffer += chunk
-            raw, self.buffer = self.buffer.split(b"\0", 1)
-            reply = json.loads(raw)
-            if reply.get("id") == self.next_id:
-                assert "error" not in reply, f"{method}: {reply['error']}"
-                return reply["result"]
-
-    def open(self, url):
-        target = self.call("Target.createTarget", url=url)["targetId"]
-        session = self.call("Target.attachToTarget", targetId=target, flatten=True)["sessionId"]
-        return Page(self, target, session)
-
-    def close(self):
-        self.proc.terminate()
-        self.proc.wait(timeout=30)
-
-
-class Page:
-    def __init__(self, browser, target, session):
-        self.b, self.target, self.session = browser, target, session
-
-    def js(self, expression):
-        r = self.b.call("Runtime.evaluate", self.session, expression=expression, returnByValue=True)
-        return r["result"].get("value")
-
-    def wait(self, expression, what, seconds=30):
-        end = time.time() + seconds
-        while time.time() < end:
-            if self.js(expression):
-                return
-            time.sleep(0.05)
-        phase = self.js("document.getElementById('phase-text').textContent")
-        raise AssertionError(f"timed out waiting for {what}; phase text: {phase}")
-
-    def mouse(self, x, y, button="left"):
-        for kind in ("mousePressed", "mouseReleased"):
-            self.b.call("Input.dispatchMouseEvent", self.session, type=kind, x=x, y=y, button=button, clickCount=1)
-
-    def key(self, key, code, text=None, vk=0):
-        self.b.call("Input.dispatchKeyEvent", self.session, type="keyDown", key=key, code=code,
-                    windowsVirtualKeyCode=vk, **({"text": text} if text else {}))
-        self.b.call("Input.dispatchKeyEvent", self.session, type="keyUp", key=key, code=code, windowsVirtualKeyCode=vk)
+class ParticipantPage(Page):
+    """The participant's page: its view, its Start button, its phase text."""
+    DESCRIBE = "document.getElementById('phase-text').textContent"
 
     def click_view(self, px, py, button="left"):
         """A click on view pixel (px, py): the canvas is shown scaled, so its centre on screen."""
@@ -131,9 +64,6 @@ class Page:
         self.mouse(*r)
         self.wait("document.body.dataset.phase === 'timed'", "the episode to start")
         self.wait("/s left/.test(document.getElementById('status').textContent)", "a status line")
-
-    def close(self):
-        self.b.call("Target.closeTarget", targetId=self.target)
 
 
 def world(px, py):
@@ -157,7 +87,7 @@ def check_click(ep, seeker, px, py):
     return len(human)
 
 
-browser = Browser()
+browser = Browser(f"{tmp}/chrome")
 server, port, token = serve()
 try:
     url = f"http://127.0.0.1:{port}/?token={token}&participant="
@@ -166,7 +96,7 @@ try:
     wrong.wait("document.body && document.body.innerText.includes('access token')", "the refusal of a page without the token")
     assert not wrong.js("!!document.getElementById('view')"), "a page without the token was served"
     wrong.close()
-    alice, bob = browser.open(url + "alice"), browser.open(url + "bob")
+    alice, bob = browser.open(url + "alice", ParticipantPage), browser.open(url + "bob", ParticipantPage)
     for page in (alice, bob):
         page.wait("document.getElementById('legend').rows.length >= 7", "the legend")
         legend = page.js("document.getElementById('legend').innerText")
@@ -180,10 +110,7 @@ try:
     bob.click_view(40, 150)
     time.sleep(1.0)
     if SHOT:
-        shot = browser.call("Page.captureScreenshot", alice.session, format="png")["data"]
-        import base64
-        with open(SHOT, "wb") as f:
-            f.write(base64.b64decode(shot))
+        alice.screenshot(SHOT)
     bob.key("Escape", "Escape", None, 27)
     bob.wait("document.body.dataset.phase === 'break'", "bob's break after Esc")
     alice.close()  # mid-episode: kept, truncated
@@ -196,11 +123,11 @@ print(out, end="")
 server, port, token = serve("--resume")
 try:
     # Without her key (made at her first connection, kept in OUT/alice.key and in her link) the id is refused.
-    eve = browser.open(f"http://127.0.0.1:{port}/?token={token}&participant=alice")
+    eve = browser.open(f"http://127.0.0.1:{port}/?token={token}&participant=alice", ParticipantPage)
     eve.wait("/Disconnected/.test(document.getElementById('phase-text').textContent)", "the refusal")
     eve.close()
     key = open(os.path.join(study, "alice.key")).read().strip()
-    alice = browser.open(f"http://127.0.0.1:{port}/?token={token}&participant=alice&key={key}")
+    alice = browser.open(f"http://127.0.0.1:{port}/?token={token}&participant=alice&key={key}", ParticipantPage)
     alice.start()
     alice.wait("document.body.dataset.phase === 'done'", "alice's done page", seconds=60)
     alice.close()
