@@ -54,8 +54,8 @@ tables:
     first_seed: 1000
     seeds: 3
     episodes: 150
-    rows: ["3v3 il-long", "3v3 pe-t", "3v3 il-long+pe-t", "3v3 heuristic", "3v3 guided heuristic (planner)",
-           "3v3 pe-t before fine-tuning", "2v2 heuristic", "2v2 heuristic+pe-t before fine-tuning", "2v2 heuristic+pe-t",
+    rows: ["3v3 il-long", "3v3 pe-t", "3v3 il-long+pe-t", "3v3 heuristic", "2v2 heuristic+pe-t before fine-tuning",
+           "2v2 heuristic+pe-t", "3v3 guided heuristic (planner)", "3v3 pe-t before fine-tuning", "2v2 heuristic",
            "3v3 il-long+pe-t (1+2)", "2v1 heuristic", "2v1 il-long", "2v1 pe-t"]
   guidance:  # 0, 10, 20 and 40 minutes of the planner's clicks
     first_seed: 1000
