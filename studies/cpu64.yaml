@@ -80,6 +80,8 @@ comparisons:
   - [il-long+pe-t over il-long, 3v3, il-long+pe-t, il-long]
   - [il-long over heuristic, 3v3, il-long, heuristic]
   - [pe-t fine-tuning, 3v3, pe-t, pe-t before fine-tuning]
+  - [pe-t before fine-tuning over il-long, 3v3, pe-t before fine-tuning, il-long]
+  - [il-long+pe-t before fine-tuning over il-long, 3v3, il-long+pe-t before fine-tuning, il-long]
   - [pe-t over il-long, 2v1, pe-t, il-long]
   - [guidance 40 min, 2v2, heuristic+pe-t, heuristic+pe-t before fine-tuning]
   - [guidance 40 min on the 2+1 team, 3v3, il-long+pe-t, il-long+pe-t before fine-tuning]
