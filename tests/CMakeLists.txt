@@ -101,29 +101,28 @@ if(HNS_WITH_PYTHON)
 endif()
 add_test(NAME install_tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${CMAKE_BINARY_DIR} ${HNS_INSTALL_TEST_PYTHON})
 
+# A pytest file of tests/python as one ctest, registered where the interpreter has its modules.
+function(hns_pytest name file modules timeout environment)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import ${modules}"
+                  RESULT_VARIABLE missing OUTPUT_QUIET ERROR_QUIET)
+  if(missing)
+    message(STATUS "hns: ${Python3_EXECUTABLE} lacks ${modules}: ${name} is not registered")
+    return()
+  endif()
+  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/${file})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout})
+  if(environment)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${environment}")
+  endif()
+endfunction()
+
 # The Python package (pytest from Debian's python3-pytest), against the CLI.
 if(HNS_WITH_PYTHON)
-  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy, h5py"
-                  RESULT_VARIABLE HNS_PYTEST_MISSING OUTPUT_QUIET ERROR_QUIET)
-  if(HNS_PYTEST_MISSING)
-    message(STATUS "hns: ${Python3_EXECUTABLE} lacks pytest, numpy or h5py: the Python tests are not registered")
-  else()
-    add_test(NAME python_api
-      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python_api.py)
-    set_tests_properties(python_api PROPERTIES TIMEOUT 600
-      ENVIRONMENT "PYTHONPATH=${HNS_PYTHON_BUILD_DIR};HNS_BIN=$<TARGET_FILE:hns>")
-  endif()
+  hns_pytest(python_api test_python_api.py "pytest, numpy, h5py" 600
+    "PYTHONPATH=${HNS_PYTHON_BUILD_DIR};HNS_BIN=$<TARGET_FILE:hns>")
 endif()
 
 # scripts/study_figures.py on a hand-made study (pytest, Debian's python3-matplotlib): no package needed.
 if(Python3_Interpreter_FOUND)
-  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, matplotlib, yaml"
-                  RESULT_VARIABLE HNS_FIGURES_MISSING OUTPUT_QUIET ERROR_QUIET)
-  if(HNS_FIGURES_MISSING)
-    message(STATUS "hns: ${Python3_EXECUTABLE} lacks pytest, matplotlib or yaml: study_figures is not registered")
-  else()
-    add_test(NAME study_figures
-      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_study_figures.py)
-    set_tests_properties(study_figures PROPERTIES TIMEOUT 300)
-  endif()
+  hns_pytest(study_figures test_study_figures.py "pytest, matplotlib, yaml" 300 "")
 endif()
